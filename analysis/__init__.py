@@ -1,0 +1,1 @@
+"""Frames, figures, reports and views built from soccerlog logs."""
