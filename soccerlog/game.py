@@ -1,0 +1,122 @@
+"""The tick loop of one game. Each tick (commands, state, events) is handed to sinks; recording is one
+sink among others, so a game without sinks pays nothing for them.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable, Sequence
+from dataclasses import dataclass, field
+from typing import NamedTuple, Protocol
+
+import numpy as np
+
+from soccerlog.sim.config import SimConfig
+from soccerlog.sim.types import Command
+from soccerlog.sim.world import TickEvent, World
+from soccerlog.teams import Team, make_team
+
+
+@dataclass(frozen=True)
+class GameConfig:
+    """What defines a game: the same config gives the same game, tick for tick.
+
+    >>> GameConfig("brian", "null", seconds=1.0).ticks
+    20
+    """
+
+    west: str
+    east: str
+    seconds: float = 600.0
+    seed: int = 0
+    sim: SimConfig = field(default_factory=SimConfig)
+
+    @property
+    def ticks(self) -> int:
+        return self.sim.ticks_for(self.seconds)
+
+
+class TickRecord(NamedTuple):
+    """Everything of one tick: the commands decided in it and the state after it (see World.snapshot)."""
+
+    tick: int
+    commands: tuple[Command, ...]  # robot index order: west 0..4, east 0..4
+    state: tuple[float, ...]
+    score: tuple[int, int]
+    events: list[TickEvent]
+
+
+@dataclass(frozen=True)
+class GameResult:
+    config: GameConfig
+    ticks: int
+    score_west: int
+    score_east: int
+    events: tuple[TickEvent, ...]
+
+    def to_dict(self) -> dict[str, object]:
+        c = self.config
+        return {
+            "west": c.west,
+            "east": c.east,
+            "seed": c.seed,
+            "ticks": self.ticks,
+            "score": {"west": self.score_west, "east": self.score_east},
+        }
+
+
+class Sink(Protocol):
+    """Receives a game as it is played; `end` is called also when the game stops early."""
+
+    def start(self, config: GameConfig, world: World) -> None: ...
+
+    def tick(self, record: TickRecord) -> None: ...
+
+    def end(self, result: GameResult) -> None: ...
+
+
+def game_rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator, np.random.Generator]:
+    """The world's, west's and east's generators, all drawn from the game seed."""
+    world, west, east = np.random.SeedSequence(seed).spawn(3)
+    return np.random.default_rng(world), np.random.default_rng(west), np.random.default_rng(east)
+
+
+def play_game(
+    config: GameConfig,
+    sinks: Sequence[Sink] = (),
+    teams: tuple[Team, Team] | None = None,
+    on_tick: Callable[[int], None] | None = None,
+) -> GameResult:
+    """Play one headless game. `teams` overrides the registry lookup (for learners); `on_tick(n)` is
+    called every 100 ticks with the ticks done (for progress bars).
+
+    >>> play_game(GameConfig("null", "null", seconds=1.0)).to_dict()["score"]
+    {'west': 0, 'east': 0}
+    """
+    world_rng, west_rng, east_rng = game_rngs(config.seed)
+    west, east = teams if teams is not None else (make_team(config.west), make_team(config.east))
+    west.reset("west", west_rng)
+    east.reset("east", east_rng)
+    world = World(config.sim, world_rng)
+    for sink in sinks:
+        sink.start(config, world)
+    events: list[TickEvent] = []
+    n_ticks = config.ticks
+    done = 0
+    try:
+        for tick in range(n_ticks):
+            commands = tuple(west.act(world.observations("west")) + east.act(world.observations("east")))
+            tick_events = world.step(commands)
+            events += tick_events
+            done = tick + 1
+            if sinks:
+                score = (world.score_west, world.score_east)
+                record = TickRecord(tick, commands, world.snapshot(), score, tick_events)
+                for sink in sinks:
+                    sink.tick(record)
+            if on_tick is not None and done % 100 == 0:
+                on_tick(done)
+    finally:
+        result = GameResult(config, done, world.score_west, world.score_east, tuple(events))
+        for sink in sinks:
+            sink.end(result)
+    return result

@@ -1,0 +1,57 @@
+"""What a robot senses each tick and what it commands: the team API of the original robot interface."""
+
+from __future__ import annotations
+
+from typing import Literal, NamedTuple
+
+Side = Literal["west", "east"]
+Vec = tuple[float, float]
+SIDES: tuple[Side, Side] = ("west", "east")
+
+
+class Command(NamedTuple):
+    """One robot's command for one tick.
+
+    heading_rad: the heading to turn toward (any angle; the robot turns at most the turn rate per tick).
+    speed: fraction 0..1 of the top speed along the heading (no reverse; clipped).
+    kick: kick this tick if the ball is in the kick zone.
+    action, state: the discrete action and state of a learning robot (-1 for scripted teams), logged only.
+    """
+
+    heading_rad: float = 0.0
+    speed: float = 0.0
+    kick: bool = False
+    action: int = -1
+    state: int = -1
+
+
+IDLE = Command()  # what a robot that never commands anything does: turn to face east, stay
+
+
+class Observation(NamedTuple):
+    """One robot's view of the world at the start of a tick, shaped like the original robot API.
+
+    Vectors are relative to the robot's centre in *global* axes (not rotated by its heading). Mate and
+    opponent vectors point to the nearest point of the other robot's rim. Angles of vectors are the
+    caller's business; `heading_rad` is in [0, 2pi), except on the first decision after a placement,
+    where it is in (-pi, pi] (the original reports the heading it was just set to).
+
+    >>> o = Observation(player=3, side="west", time_s=0.0, position=(0.0, 0.0), heading_rad=0.0,
+    ...                 ball=(0.1, 0.0), own_goal=(-1.37, 0.0), opp_goal=(1.37, 0.0), mates=(),
+    ...                 opponents=(), just_scored=0, can_kick=False)
+    >>> o.ball
+    (0.1, 0.0)
+    """
+
+    player: int
+    side: Side
+    time_s: float
+    position: Vec
+    heading_rad: float
+    ball: Vec
+    own_goal: Vec
+    opp_goal: Vec
+    mates: tuple[Vec, ...]  # the four teammates, by player number, self left out
+    opponents: tuple[Vec, ...]  # the five opponents, by player number
+    just_scored: int  # +1 own team scored on the previous tick, -1 conceded, else 0
+    can_kick: bool

@@ -1,0 +1,411 @@
+"""The SoccerBots world: pymunk bodies and shapes, and the fixed 50 ms tick of the original's rules.
+
+SoccerBots' rules are kinematic (cancelled moves, pushes that place the ball, reflections), so the
+world applies them around pymunk rather than leaving them to pymunk's impulse solver: pymunk holds the
+bodies and shapes (walls, corner discs, robots, ball) and answers the contact questions
+(`Space.point_query` for robot moves, `Space.segment_query` for the ball's path); the world never calls
+`Space.step`.
+
+Where pymunk's contacts differ from the original's rules, and what the port does:
+
+- pymunk's shapes collide as discs with radii; the original treats the ball as a *point* against robots
+  and corner discs, and as a disc of radius 0.02 against straight walls. The ball's pymunk shape is only
+  drawn and queried as a point (segment queries of radius 0); straight-wall bounces are computed from
+  the wall coordinates with the ball radius (and the west-wall quirk), not from pymunk's wall segments.
+- pymunk resolves overlaps by impulses; the original cancels a robot's whole move when its attempted
+  centre is closer than 0.12 to another robot (or 1.06 to a corner disc's centre): no sliding, no
+  pushing. The port asks `point_query(attempted, 0.06)` for robot and corner shapes and cancels.
+- A wall never stops a pymunk body by halves; the original drops the whole x or y component of a step
+  that would put the rim past a wall. The port does that with plain arithmetic before the query.
+- A ball contact found by the segment query only counts when the ball moves *into* the disc (its
+  velocity against the contact normal); a ball resting on a robot's rim and moving away is free. On a
+  contact the ball does not move that tick and its velocity is reflected about the normal.
+- The spec says a standing robot "stops a ball rolled into it"; with the point-contact reflection
+  above, a ball rolled into a standing robot is reflected instead (the push rule only fires when the
+  ball centre is inside a robot's attempted disc, which the reflection prevents). The port keeps the
+  explicit rules and lets this follow from them.
+- Straight-wall bounces mirror the overshoot back into the field (elastic); the end walls do not
+  bounce inside the goal mouth (abs(y) < 0.25), where the goal test takes over.
+- The stuck measure starts at `stuck_initial_m` (1.0) after every ball restart; the original does not
+  say, and 1.0 keeps a ball at rest at kick-off from being "re-centred" before anyone can touch it
+  (about 2.2 s of decay).
+- Noise is drawn for every push, also of a standing robot (speed 0), so the draw sequence depends only
+  on which contacts happen.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from typing import NamedTuple
+
+import numpy as np
+import pymunk
+
+from soccerlog.sim.config import SimConfig
+from soccerlog.sim.types import SIDES, Command, Observation, Side
+
+TWO_PI = 2.0 * math.pi
+
+_CAT_ROBOT = 0b0001
+_CAT_CORNER = 0b0010
+_CAT_WALL = 0b0100
+_CAT_BALL = 0b1000
+_FILTER_OBSTACLES = pymunk.ShapeFilter(categories=_CAT_BALL, mask=_CAT_ROBOT | _CAT_CORNER)
+
+# Decision and move order: west players 1, 2, 3, 4, 0, then east players 1, 2, 3, 4, 0 (robot indices).
+ROBOT_ORDER: tuple[int, ...] = (1, 2, 3, 4, 0, 6, 7, 8, 9, 5)
+
+
+def wrap_pi(angle_rad: float) -> float:
+    """Wrap an angle into (-pi, pi].
+
+    >>> round(wrap_pi(3 * math.pi / 2), 6)
+    -1.570796
+    """
+    a = math.fmod(angle_rad, TWO_PI)
+    if a > math.pi:
+        a -= TWO_PI
+    elif a <= -math.pi:
+        a += TWO_PI
+    return a
+
+
+def wrap_2pi(angle_rad: float) -> float:
+    """Wrap an angle into [0, 2pi)."""
+    a = math.fmod(angle_rad, TWO_PI)
+    if a < 0.0:
+        a += TWO_PI
+    return 0.0 if a >= TWO_PI else a
+
+
+class TickEvent(NamedTuple):
+    """Something that happened in a tick: kind is kickoff, goal, shot_clock_reset or stuck_reset."""
+
+    tick: int
+    kind: str
+    detail: dict[str, str | int | float]
+
+
+@dataclass
+class _Robot:
+    index: int
+    side: Side
+    player: int
+    x: float
+    y: float
+    heading_rad: float
+    body: pymunk.Body
+    shape: pymunk.Circle
+    vx: float = 0.0
+    vy: float = 0.0
+    just_placed: bool = True
+
+
+@dataclass
+class World:
+    """The world of one game. `step(commands)` advances one tick; state is read from attributes.
+
+    Robots are indexed 0..9: west players 0..4, then east players 0..4.
+
+    >>> w = World(SimConfig(), np.random.default_rng(0))
+    >>> w.step([Command()] * 10)
+    []
+    >>> w.tick
+    1
+    """
+
+    config: SimConfig
+    rng: np.random.Generator
+    tick: int = 0
+    score_west: int = 0
+    score_east: int = 0
+    ball_x: float = 0.0
+    ball_y: float = 0.0
+    ball_vx: float = 0.0
+    ball_vy: float = 0.0
+    shot_clock_ticks: int = 0
+    stuck_m: float = 0.0
+    just_scored_by: Side | None = None
+    robots: list[_Robot] = field(default_factory=list)
+    space: pymunk.Space = field(default_factory=pymunk.Space)
+    _pending: list[TickEvent] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        c = self.config
+        self._build_static()
+        self._ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+        ball_shape = pymunk.Circle(self._ball_body, c.ball_radius_m)
+        ball_shape.filter = pymunk.ShapeFilter(categories=_CAT_BALL, mask=0)
+        self.space.add(self._ball_body, ball_shape)
+        for index in range(2 * c.players_per_team):
+            side: Side = SIDES[index // c.players_per_team]
+            body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
+            shape = pymunk.Circle(body, c.robot_radius_m)
+            shape.filter = pymunk.ShapeFilter(categories=_CAT_ROBOT)
+            self.space.add(body, shape)
+            self.robots.append(_Robot(index, side, index % c.players_per_team, 0.0, 0.0, 0.0, body, shape))
+        self._pending.append(self._place_all(kickoff_side="west"))
+
+    # ----------------------------------------------------------------------------------------- setup
+    def _build_static(self) -> None:
+        c = self.config
+        static = self.space.static_body
+        hx, hy = c.half_length_m, c.half_width_m
+        corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
+        for a, b in zip(corners, corners[1:] + corners[:1], strict=True):
+            wall = pymunk.Segment(static, a, b, 0.0)
+            wall.filter = pymunk.ShapeFilter(categories=_CAT_WALL)
+            self.space.add(wall)
+        cx, cy = c.corner_disc_centre_m
+        self.corner_centres_m = [(sx * cx, sy * cy) for sx in (-1, 1) for sy in (-1, 1)]
+        for centre in self.corner_centres_m:
+            disc = pymunk.Circle(static, c.corner_disc_radius_m, centre)
+            disc.filter = pymunk.ShapeFilter(categories=_CAT_CORNER)
+            self.space.add(disc)
+        self.space.reindex_static()
+
+    def _place_all(self, kickoff_side: Side) -> TickEvent:
+        """Kick-off: ball at rest in the centre, each robot at its kick-off or receive position."""
+        c = self.config
+        for r in self.robots:
+            table = c.kickoff_positions_west_m if r.side == kickoff_side else c.receive_positions_west_m
+            x, y = table[r.player]
+            if r.side == "east":
+                x = -x
+            goal_x = c.half_length_m if r.side == "west" else -c.half_length_m
+            r.x, r.y, r.vx, r.vy = x, y, 0.0, 0.0
+            r.heading_rad = math.atan2(0.0 - y, goal_x - x)  # facing the opponents' goal, in (-pi, pi]
+            r.just_placed = True
+            self._sync(r)
+        self._restart_ball()
+        return TickEvent(self.tick, "kickoff", {"side": kickoff_side})
+
+    def _restart_ball(self) -> None:
+        self.ball_x = self.ball_y = self.ball_vx = self.ball_vy = 0.0
+        self.shot_clock_ticks = 0
+        self.stuck_m = self.config.stuck_initial_m
+        self._ball_body.position = (0.0, 0.0)
+
+    def _sync(self, r: _Robot) -> None:
+        r.body.position = (r.x, r.y)
+        self.space.reindex_shapes_for_body(r.body)
+
+    # ------------------------------------------------------------------------------------ sensing
+    def can_kick(self, index: int) -> bool:
+        """Whether the ball centre is within the kick zone ahead of robot `index`."""
+        c = self.config
+        r = self.robots[index]
+        dx = self.ball_x - (r.x + c.kick_point_ahead_m * math.cos(r.heading_rad))
+        dy = self.ball_y - (r.y + c.kick_point_ahead_m * math.sin(r.heading_rad))
+        return dx * dx + dy * dy <= c.kick_zone_radius_m * c.kick_zone_radius_m
+
+    def observations(self, side: Side) -> list[Observation]:
+        """The five observations of `side`, by player number, from the current state."""
+        c = self.config
+        n = c.players_per_team
+        rr = c.robot_radius_m
+        robots = self.robots
+        own = robots[:n] if side == "west" else robots[n:]
+        opp = robots[n:] if side == "west" else robots[:n]
+        gx = -c.half_length_m if side == "west" else c.half_length_m  # own goal x
+        time_s = self.tick * c.tick_s
+        just_scored = 0 if self.just_scored_by is None else 1 if self.just_scored_by == side else -1
+        bx, by = self.ball_x, self.ball_y
+        out: list[Observation] = []
+        for me in own:
+            x, y = me.x, me.y
+            mates = tuple(_rim_vector(x, y, m.x, m.y, rr) for m in own if m is not me)
+            opps = tuple(_rim_vector(x, y, o.x, o.y, rr) for o in opp)
+            heading = me.heading_rad if me.just_placed else wrap_2pi(me.heading_rad)
+            out.append(
+                Observation(
+                    player=me.player,
+                    side=side,
+                    time_s=time_s,
+                    position=(x, y),
+                    heading_rad=heading,
+                    ball=(bx - x, by - y),
+                    own_goal=(gx - x, -y),
+                    opp_goal=(-gx - x, -y),
+                    mates=mates,
+                    opponents=opps,
+                    just_scored=just_scored,
+                    can_kick=self.can_kick(me.index),
+                )
+            )
+        return out
+
+    # --------------------------------------------------------------------------------------- tick
+    def step(self, commands: Sequence[Command]) -> list[TickEvent]:
+        """Advance one tick with one command per robot (index order); return the tick's events.
+
+        Order (spec): kicks in decision order; the ball moves, bounces, decelerates, and runs the goal
+        test, shot clock and stuck test; the robots move one at a time in decision order, each pushing
+        the ball; after a goal every robot is placed at its kick-off or receive position.
+        """
+        c = self.config
+        events, self._pending = self._pending, []
+        self.just_scored_by = None
+        for i in ROBOT_ORDER:
+            self.robots[i].just_placed = False
+            if commands[i].kick and (self.can_kick(i) or not c.kick_requires_can_kick):
+                self._kick(i)
+        scorer = self._move_ball(events)
+        for i in ROBOT_ORDER:
+            self._move_robot(self.robots[i], commands[i])
+        self._ball_body.position = (self.ball_x, self.ball_y)
+        if scorer is not None:
+            if scorer == "west":
+                self.score_west += 1
+            else:
+                self.score_east += 1
+            events.append(
+                TickEvent(self.tick, "goal", {"side": scorer, "west": self.score_west, "east": self.score_east})
+            )
+            self.just_scored_by = scorer
+            events.append(self._place_all(kickoff_side="east" if scorer == "west" else "west"))
+        self.tick += 1
+        return events
+
+    def _noisy_direction(self, angle_rad: float) -> tuple[float, float]:
+        a = angle_rad + self.rng.random() * self.config.noise_max_rad
+        return math.cos(a), math.sin(a)
+
+    def _kick(self, index: int) -> None:
+        ux, uy = self._noisy_direction(self.robots[index].heading_rad)
+        speed = self.config.kick_speed_m_per_s
+        self.ball_vx, self.ball_vy = speed * ux, speed * uy
+
+    def _move_ball(self, events: list[TickEvent]) -> Side | None:
+        """The ball's own update; returns the side that scored, if any."""
+        c = self.config
+        dt = c.tick_s
+        x0, y0, vx, vy = self.ball_x, self.ball_y, self.ball_vx, self.ball_vy
+        moved_m = 0.0
+        if vx != 0.0 or vy != 0.0:
+            x1, y1 = x0 + vx * dt, y0 + vy * dt
+            contact = self._ball_contact(x0, y0, x1, y1, vx, vy)
+            if contact is not None:
+                nx, ny = contact
+                dot = vx * nx + vy * ny
+                vx, vy = vx - 2.0 * dot * nx, vy - 2.0 * dot * ny
+                x1, y1 = x0, y0
+            else:
+                x1, vx, y1, vy = self._wall_bounce(x1, vx, y1, vy)
+            moved_m = math.hypot(x1 - x0, y1 - y0)
+            speed = math.hypot(vx, vy)
+            slower = max(0.0, speed - c.ball_deceleration_m_per_s2 * dt)
+            scale = slower / speed if speed > 0.0 else 0.0
+            self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = x1, y1, vx * scale, vy * scale
+        if abs(self.ball_y) < c.goal_half_width_m:
+            if self.ball_x > c.half_length_m:
+                return "west"
+            if self.ball_x < -c.half_length_m:
+                return "east"
+        self.shot_clock_ticks += 1
+        self.stuck_m = c.stuck_decay * self.stuck_m + moved_m
+        if self.shot_clock_ticks >= c.shot_clock_ticks:
+            events.append(TickEvent(self.tick, "shot_clock_reset", {"x": self.ball_x, "y": self.ball_y}))
+            self._restart_ball()
+        elif self.stuck_m < c.stuck_threshold_m:
+            events.append(TickEvent(self.tick, "stuck_reset", {"x": self.ball_x, "y": self.ball_y}))
+            self._restart_ball()
+        return None
+
+    def _ball_contact(
+        self, x0: float, y0: float, x1: float, y1: float, vx: float, vy: float
+    ) -> tuple[float, float] | None:
+        """The normal of the first robot or corner disc the ball's centre would enter on its path."""
+        hits = self.space.segment_query((x0, y0), (x1, y1), 0.0, _FILTER_OBSTACLES)
+        best: tuple[float, float] | None = None
+        best_alpha = 2.0
+        for hit in hits:
+            nx, ny = hit.normal
+            if vx * nx + vy * ny < 0.0 and hit.alpha < best_alpha:
+                best, best_alpha = (nx, ny), hit.alpha
+        return best
+
+    def _wall_bounce(self, x: float, vx: float, y: float, vy: float) -> tuple[float, float, float, float]:
+        c = self.config
+        y_max = c.half_width_m - c.ball_radius_m
+        if y > y_max:
+            y, vy = 2.0 * y_max - y, -vy
+        elif y < -y_max:
+            y, vy = -2.0 * y_max - y, -vy
+        if abs(y) >= c.goal_half_width_m:
+            x_east = c.half_length_m - c.ball_radius_m
+            x_west = -(c.half_length_m + c.ball_radius_m) if c.quirk_west_wall_slip else -x_east
+            if x > x_east:
+                x, vx = 2.0 * x_east - x, -vx
+            elif x < x_west:
+                x, vx = 2.0 * x_west - x, -vx
+        return x, vx, y, vy
+
+    def _move_robot(self, r: _Robot, cmd: Command) -> None:
+        c = self.config
+        max_turn = c.robot_turn_rate_rad_per_s * c.tick_s
+        turn = wrap_pi(cmd.heading_rad - r.heading_rad)
+        turn = max(-max_turn, min(max_turn, turn))
+        r.heading_rad = r.heading_rad + turn
+        speed = min(1.0, max(0.0, cmd.speed)) * c.robot_max_speed_m_per_s
+        step_m = speed * c.tick_s
+        dx = step_m * math.cos(r.heading_rad)
+        dy = step_m * math.sin(r.heading_rad)
+        rr = c.robot_radius_m
+        if abs(r.x + dx) + rr > c.half_length_m:
+            dx = 0.0
+        if abs(r.y + dy) + rr > c.half_width_m:
+            dy = 0.0
+        ax, ay = r.x + dx, r.y + dy
+        bdx, bdy = self.ball_x - ax, self.ball_y - ay
+        dist2 = bdx * bdx + bdy * bdy
+        if dist2 < rr * rr:
+            self._push(ax, ay, bdx, bdy, dist2, math.hypot(dx, dy) / c.tick_s, r.heading_rad)
+        if dx == 0.0 and dy == 0.0:
+            r.vx = r.vy = 0.0
+            return
+        if self._blocked(r, ax, ay):
+            r.vx = r.vy = 0.0
+            return
+        r.vx, r.vy = dx / c.tick_s, dy / c.tick_s
+        r.x, r.y = ax, ay
+        self._sync(r)
+
+    def _blocked(self, r: _Robot, ax: float, ay: float) -> bool:
+        """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc."""
+        rr = self.config.robot_radius_m
+        for hit in self.space.point_query((ax, ay), rr, pymunk.ShapeFilter(mask=_CAT_ROBOT | _CAT_CORNER)):
+            if hit.shape is not r.shape and hit.distance < rr:
+                return True
+        return False
+
+    def _push(
+        self, ax: float, ay: float, bdx: float, bdy: float, dist2: float, speed: float, heading_rad: float
+    ) -> None:
+        """Place the ball on the rim of the attempted disc, moving away at the robot's speed (plus noise)."""
+        rr = self.config.robot_radius_m
+        angle = math.atan2(bdy, bdx) if dist2 > 0.0 else heading_rad
+        ux, uy = math.cos(angle), math.sin(angle)
+        self.ball_x, self.ball_y = ax + rr * ux, ay + rr * uy
+        nx, ny = self._noisy_direction(angle)
+        self.ball_vx, self.ball_vy = speed * nx, speed * ny
+
+    # ------------------------------------------------------------------------------------ state
+    def snapshot(self) -> tuple[float, ...]:
+        """The state as a flat tuple: ball x, y, vx, vy; then per robot x, y, heading [0, 2pi), vx, vy."""
+        out = [self.ball_x, self.ball_y, self.ball_vx, self.ball_vy]
+        for r in self.robots:
+            out += (r.x, r.y, wrap_2pi(r.heading_rad), r.vx, r.vy)
+        return tuple(out)
+
+
+def _rim_vector(x: float, y: float, ox: float, oy: float, radius_m: float) -> tuple[float, float]:
+    """Vector from (x, y) to the nearest point of the rim of the robot centred at (ox, oy)."""
+    dx, dy = ox - x, oy - y
+    d = math.hypot(dx, dy)
+    if d <= 0.0:
+        return (0.0, 0.0)
+    s = (d - radius_m) / d
+    return (dx * s, dy * s)

@@ -1,0 +1,37 @@
+"""The scripted teams, looked up by name from one registry."""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+from soccerlog.errors import UserError
+from soccerlog.teams.base import Team
+from soccerlog.teams.basic import BasicTeam
+from soccerlog.teams.brian import BrianTeam
+from soccerlog.teams.null import NullTeam
+
+REGISTRY: dict[str, Callable[[], Team]] = {
+    "null": NullTeam,
+    "basic": BasicTeam,
+    "brian": BrianTeam,
+}
+
+
+def team_names() -> list[str]:
+    return sorted(REGISTRY)
+
+
+def make_team(name: str) -> Team:
+    """A fresh team by registry name; an unknown name is a UserError listing the known ones.
+
+    >>> make_team("null").name
+    'null'
+    """
+    try:
+        factory = REGISTRY[name]
+    except KeyError:
+        raise UserError(f"unknown team {name!r}; known teams: {', '.join(team_names())}") from None
+    return factory()
+
+
+__all__ = ["REGISTRY", "Team", "make_team", "team_names"]

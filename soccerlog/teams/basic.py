@@ -1,0 +1,45 @@
+"""BasicTeam (weak): go to a spot by role, kick whenever possible, keep away from the nearest mate."""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+
+import numpy as np
+
+from soccerlog.sim.types import Command, Observation, Side
+from soccerlog.teams.geometry import add, angle, closest_rim, kickspot, norm, scale
+
+BACKSPOT_M = 0.30
+SPOT_OFFSET_Y_M = 0.70
+AVOID_M = 0.30
+
+
+class BasicTeam:
+    """teams.md, BasicTeam: #0 keeper, #1 back, #2/#4 north/south wings, #3 lead forward."""
+
+    name = "basic"
+
+    def reset(self, side: Side, rng: np.random.Generator) -> None:
+        pass
+
+    def act(self, observations: Sequence[Observation]) -> list[Command]:
+        return [self._decide(o) for o in observations]
+
+    def _decide(self, o: Observation) -> Command:
+        b = o.ball
+        dist_b = norm(b)
+        backspot = kickspot(o, BACKSPOT_M)
+        if o.player == 0:
+            goaliepos = scale(add(o.own_goal, b), 0.5)
+            target = goaliepos if dist_b > 0.5 else kickspot(o) if dist_b > 0.10 else b
+        elif o.player == 3:
+            target = kickspot(o) if dist_b > 0.30 else b
+        else:
+            spot = {1: backspot, 2: add(backspot, (0.0, SPOT_OFFSET_Y_M)), 4: add(backspot, (0.0, -SPOT_OFFSET_Y_M))}
+            target = spot[o.player] if dist_b > 0.5 else kickspot(o) if dist_b > 0.30 else b
+        heading = angle(target)
+        if o.player != 3:
+            mate = closest_rim(o.mates)
+            if mate is not None and norm(mate) < AVOID_M:
+                heading = angle(scale(mate, -1.0))
+        return Command(heading, 1.0, o.can_kick)

@@ -1,0 +1,69 @@
+"""BrianTeam (weak, homogeneous, no goalie): dribble and shoot when lined up, go round the ball, get open."""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+
+from soccerlog.sim.types import Command, Observation, Side, Vec
+from soccerlog.teams.geometry import add, angle, closest_rim, i_am_closest_to, norm, scale, sub, wrap_pi
+
+POST_Y_M = 0.21
+CLOSE_M = 0.12
+CLOSEST_MARGIN_M = 0.05
+BEHIND_X_M = 0.08
+ROUND_RAD = math.pi / 3.0
+
+
+def _in_sector(direction: Vec, a: Vec, b: Vec) -> bool:
+    """Whether the angle of `direction` lies between the angles of `a` and `b` (relative, wrapped)."""
+    ref = angle(direction)
+    da, db = wrap_pi(angle(a) - ref), wrap_pi(angle(b) - ref)
+    return min(da, db) <= 0.0 <= max(da, db)
+
+
+class BrianTeam:
+    """teams.md, BrianTeam; every robot runs the same decision."""
+
+    name = "brian"
+
+    def reset(self, side: Side, rng: np.random.Generator) -> None:
+        self._east = side == "east"
+
+    def act(self, observations: Sequence[Observation]) -> list[Command]:
+        return [self._decide(o) for o in observations]
+
+    def _decide(self, o: Observation) -> Command:
+        b, g, (px, py) = o.ball, o.opp_goal, o.position
+        east = o.side == "east"
+        top, bottom = add(g, (0.0, POST_Y_M)), add(g, (0.0, -POST_Y_M))
+        close = norm(b) <= CLOSE_M
+        ahead = b[0] < 0.0 if east else b[0] > 0.0
+        in_posts = _in_sector(b, top, bottom)
+        have_ball = close and ahead and in_posts
+        to_ball = angle(b)
+        if have_ball:
+            clear_shot = in_posts
+            # quirk: the egocentric goal vector minus twice... |G - 2p| mixes frames, as the original.
+            if clear_shot and norm(sub(g, (2.0 * px, 2.0 * py))) < 0.3:
+                return Command(to_ball, 1.0, o.can_kick)
+            deep = px > 1.0 if east else px < -1.0
+            return Command(to_ball, 1.0, deep and o.can_kick)
+        if i_am_closest_to(o, b, CLOSEST_MARGIN_M):
+            target = add(b, (BEHIND_X_M if east else -BEHIND_X_M, 0.0))
+            heading = angle(target)
+            if close:
+                heading += ROUND_RAD if (py > 0.1) != east else -ROUND_RAD
+            return Command(heading, 1.0, False)
+        in_their_half = px < 0.0 if east else px > 0.0
+        if in_their_half and i_am_closest_to(o, o.own_goal, CLOSEST_MARGIN_M):
+            return Command(angle((-px, -py)), 1.0, False)
+        opp = closest_rim(o.opponents)
+        if opp is not None and norm(opp) < CLOSE_M:
+            return Command(angle(scale(opp, -1.0)), 1.0, False)
+        mate = closest_rim(o.mates)
+        if mate is not None and norm(mate) < 2.0 * CLOSE_M:
+            return Command(angle(scale(mate, -1.0)), 1.0, False)
+        return Command(to_ball, 1.0, False)
