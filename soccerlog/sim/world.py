@@ -98,6 +98,7 @@ class _Robot:
     heading_rad: float
     body: pymunk.Body
     shape: pymunk.Circle
+    move_filter: pymunk.ShapeFilter
     vx: float = 0.0
     vy: float = 0.0
     just_placed: bool = True
@@ -131,6 +132,8 @@ class World:
     robots: list[_Robot] = field(default_factory=list)
     space: pymunk.Space = field(default_factory=pymunk.Space)
     _pending: list[TickEvent] = field(default_factory=list)
+    _rims: list[list[tuple[float, float]]] = field(default_factory=list)
+    _rims_tick: int = -1
 
     def __post_init__(self) -> None:
         c = self.config
@@ -143,9 +146,11 @@ class World:
             side: Side = SIDES[index // c.players_per_team]
             body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             shape = pymunk.Circle(body, c.robot_radius_m)
-            shape.filter = pymunk.ShapeFilter(categories=_CAT_ROBOT)
+            # Its own group, so that the robot's own shape never answers the robot's move query.
+            shape.filter = pymunk.ShapeFilter(group=index + 1, categories=_CAT_ROBOT)
             self.space.add(body, shape)
-            self.robots.append(_Robot(index, side, index % c.players_per_team, 0.0, 0.0, 0.0, body, shape))
+            query = pymunk.ShapeFilter(group=index + 1, mask=_CAT_ROBOT | _CAT_CORNER)
+            self.robots.append(_Robot(index, side, index % c.players_per_team, 0.0, 0.0, 0.0, body, shape, query))
         self._pending.append(self._place_all(kickoff_side="west"))
 
     # ----------------------------------------------------------------------------------------- setup
@@ -188,6 +193,17 @@ class World:
         self.stuck_m = self.config.stuck_initial_m
         self._ball_body.position = (0.0, 0.0)
 
+    def place_robot(self, index: int, x_m: float, y_m: float, heading_rad: float) -> None:
+        """Put robot `index` at a pose, at rest (for tests and scenario set-ups; no rule is checked)."""
+        r = self.robots[index]
+        r.x, r.y, r.heading_rad, r.vx, r.vy = x_m, y_m, heading_rad, 0.0, 0.0
+        self._sync(r)
+
+    def place_ball(self, x_m: float, y_m: float, vx_m_per_s: float = 0.0, vy_m_per_s: float = 0.0) -> None:
+        """Put the ball at a position and velocity (for tests and scenario set-ups)."""
+        self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = x_m, y_m, vx_m_per_s, vy_m_per_s
+        self._ball_body.position = (x_m, y_m)
+
     def _sync(self, r: _Robot) -> None:
         r.body.position = (r.x, r.y)
         self.space.reindex_shapes_for_body(r.body)
@@ -205,37 +221,58 @@ class World:
         """The five observations of `side`, by player number, from the current state."""
         c = self.config
         n = c.players_per_team
-        rr = c.robot_radius_m
-        robots = self.robots
-        own = robots[:n] if side == "west" else robots[n:]
-        opp = robots[n:] if side == "west" else robots[:n]
+        rims = self._rim_vectors()
+        own = range(n) if side == "west" else range(n, 2 * n)
+        opp = range(n, 2 * n) if side == "west" else range(n)
         gx = -c.half_length_m if side == "west" else c.half_length_m  # own goal x
         time_s = self.tick * c.tick_s
         just_scored = 0 if self.just_scored_by is None else 1 if self.just_scored_by == side else -1
         bx, by = self.ball_x, self.ball_y
         out: list[Observation] = []
-        for me in own:
+        for i in own:
+            me = self.robots[i]
             x, y = me.x, me.y
-            mates = tuple(_rim_vector(x, y, m.x, m.y, rr) for m in own if m is not me)
-            opps = tuple(_rim_vector(x, y, o.x, o.y, rr) for o in opp)
-            heading = me.heading_rad if me.just_placed else wrap_2pi(me.heading_rad)
+            row = rims[i]
             out.append(
                 Observation(
                     player=me.player,
                     side=side,
                     time_s=time_s,
                     position=(x, y),
-                    heading_rad=heading,
+                    heading_rad=me.heading_rad if me.just_placed else wrap_2pi(me.heading_rad),
                     ball=(bx - x, by - y),
                     own_goal=(gx - x, -y),
                     opp_goal=(-gx - x, -y),
-                    mates=mates,
-                    opponents=opps,
+                    mates=tuple([row[j] for j in own if j != i]),
+                    opponents=tuple([row[j] for j in opp]),
                     just_scored=just_scored,
-                    can_kick=self.can_kick(me.index),
+                    can_kick=self.can_kick(i),
                 )
             )
         return out
+
+    def _rim_vectors(self) -> list[list[tuple[float, float]]]:
+        """rims[i][j]: the vector from robot i's centre to the nearest point of robot j's rim.
+
+        Computed once per tick (both teams decide from the same world) and shared by both sides.
+        """
+        if self._rims_tick == self.tick:
+            return self._rims
+        rr = self.config.robot_radius_m
+        robots = self.robots
+        count = len(robots)
+        rims: list[list[tuple[float, float]]] = [[(0.0, 0.0)] * count for _ in range(count)]
+        for i in range(count):
+            xi, yi = robots[i].x, robots[i].y
+            row = rims[i]
+            for j in range(i + 1, count):
+                dx, dy = robots[j].x - xi, robots[j].y - yi
+                d = math.hypot(dx, dy)
+                s = (d - rr) / d if d > 0.0 else 0.0
+                row[j] = (dx * s, dy * s)
+                rims[j][i] = (-dx * s, -dy * s)
+        self._rims, self._rims_tick = rims, self.tick
+        return rims
 
     # --------------------------------------------------------------------------------------- tick
     def step(self, commands: Sequence[Command]) -> list[TickEvent]:
@@ -317,12 +354,22 @@ class World:
     def _ball_contact(
         self, x0: float, y0: float, x1: float, y1: float, vx: float, vy: float
     ) -> tuple[float, float] | None:
-        """The normal of the first robot or corner disc the ball's centre would enter on its path."""
-        hits = self.space.segment_query((x0, y0), (x1, y1), 0.0, _FILTER_OBSTACLES)
+        """The normal of the first robot or corner disc the ball's centre would enter on its path.
+
+        A path that starts on or inside a disc gets pymunk's zero normal; then the normal is the
+        direction from the disc's centre to the ball, and only a ball moving inward is in contact.
+        """
         best: tuple[float, float] | None = None
         best_alpha = 2.0
-        for hit in hits:
+        for hit in self.space.segment_query((x0, y0), (x1, y1), 0.0, _FILTER_OBSTACLES):
             nx, ny = hit.normal
+            if nx == 0.0 and ny == 0.0:
+                shape = hit.shape
+                cx, cy = shape.body.position + shape.offset  # type: ignore[attr-defined]
+                d = math.hypot(x0 - cx, y0 - cy)
+                if d == 0.0:
+                    continue
+                nx, ny = (x0 - cx) / d, (y0 - cy) / d
             if vx * nx + vy * ny < 0.0 and hit.alpha < best_alpha:
                 best, best_alpha = (nx, ny), hit.alpha
         return best
@@ -376,10 +423,7 @@ class World:
     def _blocked(self, r: _Robot, ax: float, ay: float) -> bool:
         """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc."""
         rr = self.config.robot_radius_m
-        for hit in self.space.point_query((ax, ay), rr, pymunk.ShapeFilter(mask=_CAT_ROBOT | _CAT_CORNER)):
-            if hit.shape is not r.shape and hit.distance < rr:
-                return True
-        return False
+        return any(hit.distance < rr for hit in self.space.point_query((ax, ay), rr, r.move_filter))
 
     def _push(
         self, ax: float, ay: float, bdx: float, bdy: float, dist2: float, speed: float, heading_rad: float
@@ -400,12 +444,3 @@ class World:
             out += (r.x, r.y, wrap_2pi(r.heading_rad), r.vx, r.vy)
         return tuple(out)
 
-
-def _rim_vector(x: float, y: float, ox: float, oy: float, radius_m: float) -> tuple[float, float]:
-    """Vector from (x, y) to the nearest point of the rim of the robot centred at (ox, oy)."""
-    dx, dy = ox - x, oy - y
-    d = math.hypot(dx, dy)
-    if d <= 0.0:
-        return (0.0, 0.0)
-    s = (d - radius_m) / d
-    return (dx * s, dy * s)
