@@ -394,9 +394,14 @@ class World:
         c = self.config
         max_turn = c.robot_turn_rate_rad_per_s * c.tick_s
         turn = wrap_pi(cmd.heading_rad - r.heading_rad)
-        turn = max(-max_turn, min(max_turn, turn))
+        if turn > max_turn:
+            turn = max_turn
+        elif turn < -max_turn:
+            turn = -max_turn
         r.heading_rad = r.heading_rad + turn
-        speed = min(1.0, max(0.0, cmd.speed)) * c.robot_max_speed_m_per_s
+        fraction = cmd.speed
+        fraction = 1.0 if fraction > 1.0 else 0.0 if not fraction > 0.0 else fraction  # NaN -> 0
+        speed = fraction * c.robot_max_speed_m_per_s
         step_m = speed * c.tick_s
         dx = step_m * math.cos(r.heading_rad)
         dy = step_m * math.sin(r.heading_rad)
