@@ -1,0 +1,62 @@
+"""Metrics and rewards of a run of ticks, from states: the one function the recorder and `rescore` share.
+
+States are in the log's robot order (index 0..4 west players, 5..9 east players); `goal_by` holds one
+`reward.Goal` code per tick (who scored in that tick).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable
+from dataclasses import dataclass
+
+import numpy as np
+
+from soccerlog.metrics import DEFAULT_PARAMS, MetricParams, TeamMetrics, compute_metrics
+from soccerlog.reward import SIDES, Goal, Weights, delayed_reward, immediate_reward
+
+
+@dataclass(frozen=True, eq=False)
+class ScoredTicks:
+    """Metrics of both perspectives and each side's immediate, delayed and total reward, per tick."""
+
+    metrics: TeamMetrics
+    immediate: dict[str, np.ndarray]
+    delayed: dict[str, np.ndarray]
+
+    def total(self, side: str) -> np.ndarray:
+        return self.immediate[side] + self.delayed[side]
+
+
+def goal_codes(ticks: np.ndarray, goals: Iterable[tuple[int, str]]) -> np.ndarray:
+    """(T,) int8 `Goal` codes for `ticks` from (tick, scoring side) pairs.
+
+    >>> goal_codes(np.arange(4), [(2, "east")]).tolist()
+    [0, 0, 2, 0]
+    """
+    ticks = np.asarray(ticks)
+    codes = np.zeros(ticks.shape[0], dtype=np.int8)
+    if ticks.size:
+        first = int(ticks[0])
+        for tick, side in goals:
+            k = tick - first
+            if 0 <= k < codes.shape[0] and ticks[k] == tick:
+                codes[k] = Goal.WEST if side == "west" else Goal.EAST
+    return codes
+
+
+def score_ticks(
+    robot_xy: np.ndarray,
+    ball_xy: np.ndarray,
+    goal_by: np.ndarray,
+    weights: Weights,
+    params: MetricParams = DEFAULT_PARAMS,
+    prev_has: tuple[bool, bool] = (False, False),
+) -> ScoredTicks:
+    """Metrics and rewards of T ticks: robot_xy (T, 10, 2), ball_xy (T, 2), goal_by (T,).
+
+    Pass the previous batch's `metrics.last_has` as `prev_has` to continue a game batch by batch.
+    """
+    metrics = compute_metrics(robot_xy[:, :5], robot_xy[:, 5:], ball_xy, params, prev_has)
+    immediate = {side: immediate_reward(metrics.values(side), weights) for side in SIDES}
+    delayed = {side: delayed_reward(goal_by, side) for side in SIDES}
+    return ScoredTicks(metrics, immediate, delayed)
