@@ -5,15 +5,25 @@ from __future__ import annotations
 from collections.abc import Callable
 
 from soccerlog.errors import UserError
+from soccerlog.teams.aik import AIKHomoG
 from soccerlog.teams.base import Team
 from soccerlog.teams.basic import BasicTeam
 from soccerlog.teams.brian import BrianTeam
+from soccerlog.teams.dteam import DTeam
+from soccerlog.teams.kechze import Kechze
 from soccerlog.teams.null import NullTeam
+from soccerlog.teams.schemademo import SchemaDemo
+from soccerlog.teams.sibhetero import SibHeteroG
 
 REGISTRY: dict[str, Callable[[], Team]] = {
     "null": NullTeam,
     "basic": BasicTeam,
     "brian": BrianTeam,
+    "schemademo": SchemaDemo,
+    "dteam": DTeam,
+    "kechze": Kechze,
+    "sibhetero": SibHeteroG,
+    "aik": AIKHomoG,
 }
 
 

@@ -14,13 +14,21 @@ __all__ = [
     "ROBOT_RADIUS_M",
     "add",
     "angle",
+    "angle_between",
+    "closest_index",
     "closest_rim",
+    "cross",
+    "dot",
+    "extend",
     "i_am_closest_to",
     "kickspot",
     "norm",
+    "polar",
+    "rotate",
     "scale",
     "sub",
     "unit",
+    "with_length",
     "wrap_2pi",
     "wrap_pi",
 ]
@@ -53,6 +61,50 @@ def angle(a: Vec) -> float:
     return math.atan2(a[1], a[0])
 
 
+def dot(a: Vec, b: Vec) -> float:
+    return a[0] * b[0] + a[1] * b[1]
+
+
+def cross(a: Vec, b: Vec) -> float:
+    """The z component of a x b (positive when b is counter-clockwise of a)."""
+    return a[0] * b[1] - a[1] * b[0]
+
+
+def polar(r: float, theta_rad: float) -> Vec:
+    """The vector of length `r` at angle `theta_rad`."""
+    return (r * math.cos(theta_rad), r * math.sin(theta_rad))
+
+
+def rotate(a: Vec, rad: float) -> Vec:
+    """`a` rotated counter-clockwise by `rad`.
+
+    >>> tuple(round(v, 6) for v in rotate((1.0, 0.0), math.pi / 2))
+    (0.0, 1.0)
+    """
+    c, s = math.cos(rad), math.sin(rad)
+    return (a[0] * c - a[1] * s, a[0] * s + a[1] * c)
+
+
+def with_length(a: Vec, r: float) -> Vec:
+    """`a` scaled to length `r` (negative `r` points the other way); the zero vector stays zero."""
+    return scale(unit(a), r)
+
+
+def extend(a: Vec, d: float) -> Vec:
+    """`a` made longer by `d` along itself: a mate's rim vector extended by R points at its centre."""
+    n = math.hypot(a[0], a[1])
+    return (a[0] * (n + d) / n, a[1] * (n + d) / n) if n > 0.0 else (0.0, 0.0)
+
+
+def angle_between(a_rad: float, b_rad: float) -> float:
+    """The unsigned angle between two directions, in [0, pi], whatever ranges they come in.
+
+    >>> round(angle_between(0.1, 2 * math.pi - 0.1), 6)
+    0.2
+    """
+    return abs(wrap_pi(a_rad - b_rad))
+
+
 def kickspot(obs: Observation, distance_m: float = ROBOT_RADIUS_M) -> Vec:
     """The point `distance_m` behind the ball on the goal-to-ball line (relative to the robot).
 
@@ -68,6 +120,21 @@ def kickspot(obs: Observation, distance_m: float = ROBOT_RADIUS_M) -> Vec:
 def closest_rim(vectors: Sequence[Vec]) -> Vec | None:
     """The shortest of a list of rim vectors, or None for an empty list."""
     return min(vectors, key=norm, default=None)
+
+
+def closest_index(vectors: Sequence[Vec], point: Vec = (0.0, 0.0)) -> int | None:
+    """Index of the vector nearest to `point` (both relative to me); the first wins a tie; None if empty.
+
+    >>> closest_index([(1.0, 0.0), (0.2, 0.0), (0.2, 0.0)])
+    1
+    """
+    px, py = point
+    best, best_d2 = None, math.inf
+    for i, (x, y) in enumerate(vectors):
+        d2 = (x - px) * (x - px) + (y - py) * (y - py)
+        if d2 < best_d2:
+            best, best_d2 = i, d2
+    return best
 
 
 def i_am_closest_to(obs: Observation, target: Vec, margin_m: float = 0.0, tie_is_mine: bool = True) -> bool:
