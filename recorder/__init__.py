@@ -1,1 +1,28 @@
-"""The MCAP log layer of soccerlog. Knows nothing of the simulator."""
+"""The MCAP log layer of soccerlog. Knows nothing of the simulator.
+
+- :class:`LogWriter` writes a game (array batches, events, config, attachments) as a soccerlog MCAP log.
+- :func:`open` reads one back: config, events, per-tick arrays and the per-tick table, recovering
+  unfinished or damaged files.
+- ``recorder.schema`` defines the format: channels, message types, metric and possession names.
+"""
+
+from recorder import schema
+from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open
+from recorder.writer import LogWriter
+
+__all__ = [
+    "ActionArrays",
+    "ChannelInfo",
+    "Event",
+    "Log",
+    "LogError",
+    "LogWriter",
+    "MetricArrays",
+    "MissingChannelWarning",
+    "RecoveryWarning",
+    "RewardArrays",
+    "StateArrays",
+    "open",
+    "schema",
+]

@@ -1,0 +1,349 @@
+"""The soccerlog log format: every channel, its topic, message type, schema and version, in one place.
+
+A soccerlog log is an MCAP file whose messages are Protobuf, with the schema embedded in the file (a
+``FileDescriptorSet`` in each Schema record), so any MCAP tool (Foxglove, Rerun, ``mcap``) decodes every
+channel into named fields without any code of ours. The schema is built here from Python (no ``protoc``
+step, no generated code): :func:`file_descriptor_set` is the single source of truth.
+
+Conventions of the format (version :data:`FORMAT_VERSION`):
+
+- Robot order everywhere: 10 robots, index 0..4 = west players 0..4, 5..9 = east players 0..4.
+- Tick record k (k = 0..N-1) holds simulator step k: the commands decided in that step and the state
+  *after* it. Its MCAP log time (and publish time) is ``start_time_ns + (k + 1) * tick_ns``, integer
+  nanoseconds of simulated time; its sim time ``t`` is ``(k + 1) * tick_ns / 1e9`` seconds.
+- Units: metres, metres per second, radians (headings), speed as a fraction 0..1 of the robot's maximum.
+- Every per-tick message is written with *all* its fields present, in field-number order, with
+  fixed-width scalar types (``double``, ``fixed32``/``fixed64``, ``sfixed32``/``sfixed64``, and
+  single-byte enums/bools), so that every message of a channel has the same byte layout. That is still
+  plain Protobuf (a standard decoder reads it, and a standard encoder's output is read back too, by a
+  slower path); it lets the writer encode and the reader decode whole batches with numpy
+  (see ``recorder/_wire.py``).
+
+Message layouts (package ``soccerlog.v1``), "array of structs": one nested message per robot, so tools
+show ``robots[3].x``:
+
+- ``GameState`` on ``/game/state``: ``tick``, ``t``, ``ball {x, y, vx, vy}``,
+  ``robots[10] {team, player, x, y, heading_rad, vx, vy}``, ``score {west, east}``.
+- ``Actions`` on ``/game/actions``: ``tick``, ``t``,
+  ``commands[10] {team, player, heading_rad, speed, kick, action, state}`` (action/state -1 = none).
+- ``TeamMetrics`` on ``/metrics/west`` and ``/metrics/east``: ``tick``, ``t``, ``team``, the twelve
+  metrics under their canonical names, ``possession_state`` (enum ``NONE, BOTH, OWN, GAINED, LOST, OPP``).
+- ``TeamReward`` on ``/reward/west`` and ``/reward/east``: ``tick``, ``t``, ``team``, ``immediate``,
+  ``delayed``, ``total``.
+- ``GameEvent`` on ``/game/events``: ``tick``, ``t``, ``kind`` (a plain string, so new kinds need no
+  schema change), ``detail[] {key, text | integer | number}``.
+
+File-level records:
+
+- MCAP metadata ``soccerlog.format``: format name and version, start time, tick length, robot order,
+  metric and possession names.
+- MCAP metadata ``soccerlog.config``: the game's config, one entry per top-level key, each value
+  JSON-encoded.
+- Attachments: larger artefacts (Q-tables, config files), by name.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+from functools import cache
+from typing import Any
+
+from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+
+FORMAT_NAME = "soccerlog"
+FORMAT_VERSION = 1
+PACKAGE = "soccerlog.v1"
+PROTO_FILE_NAME = "soccerlog/v1/log.proto"
+MESSAGE_ENCODING = "protobuf"
+SCHEMA_ENCODING = "protobuf"
+
+METADATA_FORMAT = "soccerlog.format"
+METADATA_CONFIG = "soccerlog.config"
+
+N_PLAYERS = 5
+N_ROBOTS = 2 * N_PLAYERS
+SIDES: tuple[str, str] = ("west", "east")
+TEAM_CODES: dict[str, int] = {"west": 0, "east": 1}
+ROBOT_ORDER = "0..4 = west players 0..4, 5..9 = east players 0..4"
+
+DEFAULT_TICK_NS = 50_000_000
+
+METRIC_NAMES: tuple[str, ...] = (
+    "ballVicinityOccupancy",
+    "ownGoalVicinityOccupancy",
+    "oppGoalVicinityOccupancy",
+    "ballSeparationOwn",
+    "ballSeparationOpp",
+    "ownGoalSeparationOwn",
+    "ownGoalSeparationOpp",
+    "oppGoalSeparationOwn",
+    "oppGoalSeparationOpp",
+    "ownAreaOfConvexHull",
+    "oppAreaOfConvexHull",
+    "ballPossession",
+)
+N_METRICS = len(METRIC_NAMES)
+
+# Possession state names (the spec's) and their codes in the log: code = index.
+POSSESSION_STATES: tuple[str, ...] = ("NONE", "BOTH", "OWN", "GAINED", "LOST", "OPP")
+POSSESSION_CODES: dict[str, int] = {name: code for code, name in enumerate(POSSESSION_STATES)}
+
+EVENT_KINDS: tuple[str, ...] = ("kickoff", "goal", "shot_clock_reset", "stuck_reset", "game_end")
+# A goal event names the scoring team ("west" or "east") under this detail key ("team" is also accepted).
+GOAL_TEAM_KEY = "side"
+
+# ---------------------------------------------------------------------------------------------------
+# Channels
+# ---------------------------------------------------------------------------------------------------
+
+TOPIC_STATE = "/game/state"
+TOPIC_ACTIONS = "/game/actions"
+TOPIC_EVENTS = "/game/events"
+
+
+def metrics_topic(side: str) -> str:
+    return f"/metrics/{_check_side(side)}"
+
+
+def reward_topic(side: str) -> str:
+    return f"/reward/{_check_side(side)}"
+
+
+def _check_side(side: str) -> str:
+    if side not in SIDES:
+        raise ValueError(f"side must be 'west' or 'east', not {side!r}")
+    return side
+
+
+@dataclass(frozen=True)
+class ChannelSpec:
+    """One channel of the format. ``channel_id`` and ``schema_id`` are fixed, so files are reproducible."""
+
+    topic: str
+    message_type: str  # message name inside PACKAGE
+    schema_version: int
+    channel_id: int
+    kind: str  # "state" | "actions" | "metrics" | "reward" | "events"
+    side: str | None = None
+
+    @property
+    def full_type(self) -> str:
+        return f"{PACKAGE}.{self.message_type}"
+
+    @property
+    def schema_id(self) -> int:
+        return MESSAGE_TYPES.index(self.message_type) + 1
+
+    @property
+    def metadata(self) -> dict[str, str]:
+        meta = {"soccerlog.schema_version": str(self.schema_version), "soccerlog.kind": self.kind}
+        if self.side is not None:
+            meta["soccerlog.side"] = self.side
+        if self.kind in ("state", "actions"):
+            meta["soccerlog.robot_order"] = ROBOT_ORDER
+        return meta
+
+
+# Top-level message types that have a channel, in schema-id order.
+MESSAGE_TYPES: tuple[str, ...] = ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent")
+
+CHANNELS: tuple[ChannelSpec, ...] = (
+    ChannelSpec(TOPIC_STATE, "GameState", 1, 1, "state"),
+    ChannelSpec(TOPIC_ACTIONS, "Actions", 1, 2, "actions"),
+    ChannelSpec("/metrics/west", "TeamMetrics", 1, 3, "metrics", "west"),
+    ChannelSpec("/metrics/east", "TeamMetrics", 1, 4, "metrics", "east"),
+    ChannelSpec("/reward/west", "TeamReward", 1, 5, "reward", "west"),
+    ChannelSpec("/reward/east", "TeamReward", 1, 6, "reward", "east"),
+    ChannelSpec(TOPIC_EVENTS, "GameEvent", 1, 7, "events"),
+)
+CHANNELS_BY_TOPIC: dict[str, ChannelSpec] = {c.topic: c for c in CHANNELS}
+TICK_TOPICS: tuple[str, ...] = tuple(c.topic for c in CHANNELS if c.kind != "events")
+
+
+def log_time_ns(tick: Any, start_time_ns: int, tick_ns: int) -> Any:
+    """Log time of tick record ``tick`` (int or int64 array)."""
+    return start_time_ns + (tick + 1) * tick_ns
+
+
+def sim_time_s(tick: Any, tick_ns: int) -> Any:
+    """Simulated time in seconds after tick ``tick`` (int or int64 array): ``(tick + 1) * tick_ns / 1e9``."""
+    return (tick + 1) * tick_ns / 1e9
+
+
+# ---------------------------------------------------------------------------------------------------
+# The Protobuf schema, built as a FileDescriptorProto
+# ---------------------------------------------------------------------------------------------------
+
+_F = descriptor_pb2.FieldDescriptorProto
+_SCALARS = {
+    "double": _F.TYPE_DOUBLE,
+    "fixed32": _F.TYPE_FIXED32,
+    "fixed64": _F.TYPE_FIXED64,
+    "sfixed32": _F.TYPE_SFIXED32,
+    "sfixed64": _F.TYPE_SFIXED64,
+    "sint64": _F.TYPE_SINT64,
+    "bool": _F.TYPE_BOOL,
+    "string": _F.TYPE_STRING,
+}
+
+
+def _message(file: descriptor_pb2.FileDescriptorProto | descriptor_pb2.DescriptorProto, name: str, fields):
+    msg = file.message_type.add() if isinstance(file, descriptor_pb2.FileDescriptorProto) else (file.nested_type.add())
+    msg.name = name
+    for number, (fname, ftype, *rest) in enumerate(fields, start=1):
+        repeated = "repeated" in rest
+        oneof = next((r[6:] for r in rest if r.startswith("oneof:")), None)
+        f = msg.field.add()
+        f.name = fname
+        f.number = number
+        f.label = _F.LABEL_REPEATED if repeated else _F.LABEL_OPTIONAL
+        f.json_name = fname
+        if ftype in _SCALARS:
+            f.type = _SCALARS[ftype]
+        elif ftype.startswith("enum:"):
+            f.type = _F.TYPE_ENUM
+            f.type_name = f".{PACKAGE}.{ftype[5:]}"
+        else:
+            f.type = _F.TYPE_MESSAGE
+            f.type_name = f".{PACKAGE}.{ftype}"
+        if oneof is not None:
+            names = [o.name for o in msg.oneof_decl]
+            if oneof not in names:
+                msg.oneof_decl.add().name = oneof
+                names.append(oneof)
+            f.oneof_index = names.index(oneof)
+    return msg
+
+
+def _enum(parent, name: str, values) -> None:
+    enum = parent.enum_type.add()
+    enum.name = name
+    for number, value in enumerate(values):
+        v = enum.value.add()
+        v.name = value
+        v.number = number
+
+
+@cache
+def file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
+    """The schema of every soccerlog message, as a proto3 file descriptor."""
+    fd = descriptor_pb2.FileDescriptorProto()
+    fd.name = PROTO_FILE_NAME
+    fd.package = PACKAGE
+    fd.syntax = "proto3"
+    _enum(fd, "Team", ("WEST", "EAST"))
+    _message(fd, "Ball", [("x", "double"), ("y", "double"), ("vx", "double"), ("vy", "double")])
+    _message(
+        fd,
+        "Robot",
+        [
+            ("team", "enum:Team"),
+            ("player", "fixed32"),
+            ("x", "double"),
+            ("y", "double"),
+            ("heading_rad", "double"),
+            ("vx", "double"),
+            ("vy", "double"),
+        ],
+    )
+    _message(fd, "Score", [("west", "fixed32"), ("east", "fixed32")])
+    _message(
+        fd,
+        "GameState",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("ball", "Ball"),
+            ("robots", "Robot", "repeated"),
+            ("score", "Score"),
+        ],
+    )
+    _message(
+        fd,
+        "RobotCommand",
+        [
+            ("team", "enum:Team"),
+            ("player", "fixed32"),
+            ("heading_rad", "double"),
+            ("speed", "double"),
+            ("kick", "bool"),
+            ("action", "sfixed32"),
+            ("state", "sfixed64"),
+        ],
+    )
+    _message(
+        fd,
+        "Actions",
+        [("tick", "fixed64"), ("t", "double"), ("commands", "RobotCommand", "repeated")],
+    )
+    metrics = _message(
+        fd,
+        "TeamMetrics",
+        [("tick", "fixed64"), ("t", "double"), ("team", "enum:Team")]
+        + [(name, "double") for name in METRIC_NAMES]
+        + [("possession_state", "enum:TeamMetrics.Possession")],
+    )
+    _enum(metrics, "Possession", POSSESSION_STATES)
+    _message(
+        fd,
+        "TeamReward",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("team", "enum:Team"),
+            ("immediate", "double"),
+            ("delayed", "double"),
+            ("total", "double"),
+        ],
+    )
+    _message(
+        fd,
+        "EventDetail",
+        [
+            ("key", "string"),
+            ("text", "string", "oneof:value"),
+            ("integer", "sint64", "oneof:value"),
+            ("number", "double", "oneof:value"),
+        ],
+    )
+    _message(
+        fd,
+        "GameEvent",
+        [("tick", "fixed64"), ("t", "double"), ("kind", "string"), ("detail", "EventDetail", "repeated")],
+    )
+    return fd
+
+
+@cache
+def file_descriptor_set() -> bytes:
+    """The serialized ``FileDescriptorSet`` stored in every Schema record (deterministic bytes)."""
+    fds = descriptor_pb2.FileDescriptorSet()
+    fds.file.append(file_descriptor_proto())
+    return fds.SerializeToString(deterministic=True)
+
+
+@cache
+def _pool() -> descriptor_pool.DescriptorPool:
+    pool = descriptor_pool.DescriptorPool()
+    pool.Add(file_descriptor_proto())
+    return pool
+
+
+def descriptor(message_type: str):
+    """The ``Descriptor`` of a message type (``"GameState"`` or ``"soccerlog.v1.GameState"``)."""
+    name = message_type if message_type.startswith(PACKAGE + ".") else f"{PACKAGE}.{message_type}"
+    return _pool().FindMessageTypeByName(name)
+
+
+def message_class(message_type: str) -> type:
+    """A Protobuf message class for a soccerlog message type, built from :func:`file_descriptor_proto`."""
+    return message_factory.GetMessageClass(descriptor(message_type))
+
+
+def message_classes_from_schema(schema_data: bytes) -> dict[str, type]:
+    """Message classes (by full name) built from a Schema record's ``FileDescriptorSet``."""
+    fds = descriptor_pb2.FileDescriptorSet.FromString(schema_data)
+    pool = descriptor_pool.DescriptorPool()
+    for fd in fds.file:
+        pool.Add(fd)
+    return message_factory.GetMessageClassesForFiles([fd.name for fd in fds.file], pool)
