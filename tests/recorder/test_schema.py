@@ -1,0 +1,139 @@
+"""The format definition: channels, the embedded Protobuf schema, the fixed layouts, foreign encoders."""
+
+from __future__ import annotations
+
+import warnings
+
+import numpy as np
+import pytest
+from google.protobuf import descriptor_pb2
+
+import recorder
+from recorder import _wire, schema
+from recorder._codec import ChannelCodec
+from tests.recorder.synth import SIDES, synth_game
+
+
+def test_channel_table():
+    topics = [c.topic for c in schema.CHANNELS]
+    assert topics == [
+        "/game/state",
+        "/game/actions",
+        "/metrics/west",
+        "/metrics/east",
+        "/reward/west",
+        "/reward/east",
+        "/game/events",
+    ]
+    assert len({c.channel_id for c in schema.CHANNELS}) == len(schema.CHANNELS)
+    assert schema.metrics_topic("east") == "/metrics/east" and schema.reward_topic("west") == "/reward/west"
+    with pytest.raises(ValueError, match="west"):
+        schema.metrics_topic("north")
+
+
+def test_names_and_codes():
+    assert len(schema.METRIC_NAMES) == 12 and schema.METRIC_NAMES[-1] == "ballPossession"
+    assert schema.POSSESSION_CODES == {"NONE": 0, "BOTH": 1, "OWN": 2, "GAINED": 3, "LOST": 4, "OPP": 5}
+    enum = schema.descriptor("TeamMetrics").enum_types_by_name["Possession"]
+    assert [(v.name, v.number) for v in enum.values] == list(schema.POSSESSION_CODES.items())
+    metric_fields = [f.name for f in schema.descriptor("TeamMetrics").fields][3:15]
+    assert tuple(metric_fields) == schema.METRIC_NAMES
+
+
+def test_descriptor_set_is_deterministic_and_self_contained():
+    data = schema.file_descriptor_set()
+    fds = descriptor_pb2.FileDescriptorSet.FromString(data)
+    assert [f.name for f in fds.file] == [schema.PROTO_FILE_NAME] and not fds.file[0].dependency
+    classes = schema.message_classes_from_schema(data)
+    for name in schema.MESSAGE_TYPES:
+        assert f"{schema.PACKAGE}.{name}" in classes
+
+
+@pytest.mark.parametrize("spec", [c for c in schema.CHANNELS if c.kind != "events"], ids=lambda c: c.topic)
+def test_fixed_layout_is_plain_protobuf(spec):
+    """A batch encoded by the writer decodes with the standard Protobuf library, field by field."""
+    game = synth_game(5, seed=3)
+    batch = {
+        "state": game.states,
+        "actions": game.actions,
+        "metrics": game.metrics.get(spec.side or "west"),
+        "reward": game.rewards.get(spec.side or "west"),
+    }[spec.kind]
+    codec = ChannelCodec(spec)
+    data, times = codec.encode(batch, sequence0=0, start_time_ns=0, tick_ns=50_000_000)
+    rows = np.frombuffer(data, np.uint8).reshape(5, codec.record_size)
+    cls = schema.message_class(spec.message_type)
+    for k in range(5):
+        msg = cls.FromString(bytes(rows[k, _wire.MESSAGE_HEADER_SIZE :]))
+        assert msg.tick == k and msg.t == (k + 1) * 50_000_000 / 1e9
+        if spec.kind == "state":
+            assert [r.team for r in msg.robots] == [0] * 5 + [1] * 5
+            assert [r.player for r in msg.robots] == list(range(5)) * 2
+            assert msg.robots[7].heading_rad == batch.robot_heading_rad[k, 7]
+            assert msg.robots[2].vy == batch.robot_vxy[k, 2, 1]
+            assert (msg.score.west, msg.score.east) == tuple(batch.score[k])
+        elif spec.kind == "actions":
+            assert msg.commands[3].kick == batch.kick[k, 3] and msg.commands[9].state == batch.state[k, 9]
+            assert msg.commands[6].action == batch.action[k, 6]
+        elif spec.kind == "metrics":
+            assert msg.team == schema.TEAM_CODES[spec.side]
+            assert [getattr(msg, n) for n in schema.METRIC_NAMES] == batch.values[k].tolist()
+            assert msg.possession_state == batch.possession[k]
+        else:
+            assert (msg.immediate, msg.delayed, msg.total) == (batch.immediate[k], batch.delayed[k], batch.total[k])
+    assert codec.decode_records(rows)[0].equals(batch)
+    np.testing.assert_array_equal(times, (np.arange(5) + 1) * 50_000_000)
+
+
+def test_log_written_by_a_standard_encoder_is_read(tmp_path):
+    """Messages serialized by the Protobuf library (zero fields omitted, so no fixed layout), schema
+    and channels inside the chunks (the mcap package's writer): the reader's generic path."""
+    from mcap.well_known import MessageEncoding
+    from mcap.writer import Writer
+
+    game = synth_game(250, seed=5)
+    path = tmp_path / "foreign.mcap"
+    codecs = {c.topic: ChannelCodec(c) for c in schema.CHANNELS if c.kind != "events"}
+    with path.open("wb") as f:
+        w = Writer(f, chunk_size=20_000)
+        w.start(profile="", library="someone-else")
+        w.add_metadata(schema.METADATA_FORMAT, {"format": "soccerlog", "format_version": "1", "tick_ns": "50000000"})
+        w.add_metadata(schema.METADATA_CONFIG, {"seed": "5"})
+        ids = {}
+        for spec in schema.CHANNELS:
+            sid = w.register_schema(spec.full_type, "protobuf", schema.file_descriptor_set())
+            ids[spec.topic] = w.register_channel(spec.topic, MessageEncoding.Protobuf, sid)
+        batches = {"/game/state": game.states, "/game/actions": game.actions}
+        for side in SIDES:
+            batches[schema.metrics_topic(side)] = game.metrics[side]
+            batches[schema.reward_topic(side)] = game.rewards[side]
+        for k in range(game.n):
+            for topic, batch in batches.items():
+                codec = codecs[topic]
+                one = batch.select(slice(k, k + 1))
+                raw, times = codec.encode(one, sequence0=k, start_time_ns=0, tick_ns=50_000_000)
+                cls = schema.message_class(codec.spec.message_type)
+                payload = cls.FromString(raw[_wire.MESSAGE_HEADER_SIZE :]).SerializeToString()
+                w.add_message(ids[topic], int(times[0]), payload, int(times[0]), k)
+        w.finish()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        log = recorder.open(path)
+        assert log.config == {"seed": 5}
+        assert log.states().equals(game.states)
+        assert log.actions().equals(game.actions)
+        for side in SIDES:
+            assert log.metrics(side).equals(game.metrics[side])
+            assert log.rewards(side).equals(game.rewards[side])
+        t = log.t_range_of_ticks(100, 120)
+        assert log.states(t).equals(game.states.select(slice(100, 120)))
+        assert log.n_ticks == 250
+
+    # the same file cut in half: no summary, channels declared only inside chunks
+    cut = tmp_path / "foreign_cut.mcap"
+    cut.write_bytes(path.read_bytes()[: path.stat().st_size // 2])
+    with pytest.warns(recorder.RecoveryWarning, match="recovered"):
+        log = recorder.open(cut)
+    n = log.n_ticks
+    assert 0 < n < 250 and log.recovered
+    assert log.states().equals(game.states.select(slice(0, n)))
