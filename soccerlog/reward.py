@@ -1,0 +1,246 @@
+"""Reward of the spec (shared/spec/metrics.md): weights, immediate/delayed/total reward, score rate.
+
+``immediate(t) = sum_i w_i * m_i(t)`` over the twelve metrics in ``METRIC_NAMES`` order,
+``delayed(t) = +1 / -1`` when the side scores / concedes at tick t, ``reward = immediate + delayed``.
+Who scored at a tick is encoded as an int8 ``Goal`` code per tick: 0 none, 1 west, 2 east.
+"""
+
+from __future__ import annotations
+
+import difflib
+import json
+import math
+from collections.abc import Mapping, Sequence
+from dataclasses import dataclass
+from enum import IntEnum
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from soccerlog.errors import UserError
+from soccerlog.metrics import METRIC_NAMES, N_METRICS
+
+SIDES: tuple[str, ...] = ("west", "east")
+
+
+class Goal(IntEnum):
+    """Who scored at a tick (int8 per tick in arrays): nobody, the west team, the east team."""
+
+    NONE = 0
+    WEST = 1
+    EAST = 2
+
+
+def _json_repr(value: Any) -> str:
+    """A value as JSON would spell it (true, null, "text"), for error messages."""
+    try:
+        return json.dumps(value)
+    except (TypeError, ValueError):
+        return repr(value)
+
+
+@dataclass(frozen=True, eq=False)
+class Weights:
+    """Twelve finite reward weights in ``METRIC_NAMES`` order; ``vector`` is a read-only float64 (12,)."""
+
+    vector: np.ndarray
+
+    def __post_init__(self) -> None:
+        vec = np.array(self.vector, dtype=np.float64)  # a private copy
+        if vec.shape != (N_METRICS,):
+            raise ValueError(f"Weights need a ({N_METRICS},) vector, got shape {vec.shape}")
+        if not np.isfinite(vec).all():
+            raise ValueError(f"Weights must be finite, got {vec.tolist()}")
+        vec.flags.writeable = False
+        object.__setattr__(self, "vector", vec)
+
+    def __eq__(self, other: object) -> bool:
+        return isinstance(other, Weights) and bool(np.array_equal(self.vector, other.vector))
+
+    def __hash__(self) -> int:
+        return hash(tuple(self.vector.tolist()))
+
+    def __getitem__(self, name: str) -> float:
+        """The weight of metric ``name``."""
+        return float(self.vector[METRIC_NAMES.index(name)])
+
+    @classmethod
+    def equal(cls) -> Weights:
+        """All weights 1.0: the paper's baseline."""
+        return cls(np.ones(N_METRICS))
+
+    @classmethod
+    def from_mapping(cls, d: Any, source: str = "weights") -> Weights:
+        """Weights from ``{metric name: number}`` with exactly the twelve names. Raises ``UserError``
+        (one line, prefixed by ``source``, naming the key) for a non-object, unknown or missing keys,
+        non-numbers (strings, booleans, null) and non-finite numbers."""
+        if not isinstance(d, Mapping):
+            raise UserError(
+                f"{source}: expected a JSON object mapping the {N_METRICS} metric names to numbers, got {_json_type(d)}"
+            )
+        for key in d:
+            if key not in METRIC_NAMES:
+                close = difflib.get_close_matches(str(key), METRIC_NAMES, n=1)
+                hint = f"; did you mean {close[0]!r}?" if close else f"; known: {', '.join(METRIC_NAMES)}"
+                raise UserError(f"{source}: unknown key {key!r}{hint}")
+        missing = [name for name in METRIC_NAMES if name not in d]
+        if missing:
+            plural = "s" if len(missing) > 1 else ""
+            raise UserError(f"{source}: missing key{plural} {', '.join(repr(k) for k in missing)}")
+        values = []
+        for name in METRIC_NAMES:
+            raw = d[name]
+            if isinstance(raw, bool) or not isinstance(raw, int | float):
+                raise UserError(f"{source}: {name!r} must be a number, got {_json_repr(raw)}")
+            try:
+                value = float(raw)
+            except OverflowError:
+                value = math.inf
+            if not math.isfinite(value):
+                raise UserError(f"{source}: {name!r} must be a finite number, got {_json_repr(raw)}")
+            values.append(value)
+        return cls(np.array(values))
+
+    def to_dict(self) -> dict[str, float]:
+        """``{metric name: weight}`` in canonical order (the weights file format)."""
+        return dict(zip(METRIC_NAMES, self.vector.tolist(), strict=True))
+
+
+def _json_type(value: Any) -> str:
+    if value is None:
+        return "null"
+    if isinstance(value, bool):
+        return "a boolean"
+    if isinstance(value, int | float):
+        return "a number"
+    if isinstance(value, str):
+        return "a string"
+    if isinstance(value, list | tuple):
+        return "an array"
+    return type(value).__name__
+
+
+def load_weights(path: str | Path) -> Weights:
+    """Read a weights file (a JSON object of the twelve metric names to finite numbers).
+    Every problem raises a one-line ``UserError`` naming the file and the key or JSON line."""
+    path = Path(path)
+    source = f"weights file {path}"
+    try:
+        text = path.read_text(encoding="utf-8")
+    except FileNotFoundError:
+        raise UserError(f"{source} not found") from None
+    except IsADirectoryError:
+        raise UserError(f"{source} is a directory") from None
+    except UnicodeDecodeError:
+        raise UserError(f"{source} is not UTF-8 text") from None
+    except OSError as exc:
+        raise UserError(f"cannot read {source}: {exc.strerror or exc}") from None
+
+    def no_duplicates(pairs: list[tuple[str, Any]]) -> dict[str, Any]:
+        out: dict[str, Any] = {}
+        for key, value in pairs:
+            if key in out:
+                raise UserError(f"{source}: duplicate key {key!r}")
+            out[key] = value
+        return out
+
+    try:
+        data = json.loads(text, object_pairs_hook=no_duplicates)
+    except json.JSONDecodeError as exc:
+        raise UserError(f"{source}: not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+    except RecursionError:
+        raise UserError(f"{source}: JSON nested too deeply") from None
+    return Weights.from_mapping(data, source=source)
+
+
+#: The paper's learned weights (Table 2). Their scale fits the paper's unnormalised metrics, not ours.
+PAPER_WEIGHTS = Weights.from_mapping(
+    {
+        "ownGoalVicinityOccupancy": 3.745,
+        "ballSeparationOwn": 2.116,
+        "oppGoalSeparationOpp": -1.604,
+        "oppGoalVicinityOccupancy": 1.266,
+        "ballVicinityOccupancy": 1.124,
+        "ownAreaOfConvexHull": 0.910,
+        "ownGoalSeparationOpp": -0.748,
+        "ballPossession": 0.634,
+        "oppAreaOfConvexHull": -0.425,
+        "ownGoalSeparationOwn": 0.336,
+        "oppGoalSeparationOwn": -0.199,
+        "ballSeparationOpp": 0.039,
+    },
+    source="PAPER_WEIGHTS",
+)
+
+
+# ------------------------------------------------------------------------------------------------- rewards
+
+
+def _values(values: np.ndarray) -> np.ndarray:
+    v = np.asarray(values, dtype=np.float64)
+    if v.ndim != 2 or v.shape[1] != N_METRICS:
+        raise ValueError(f"metric values must have shape (T, {N_METRICS}), got {v.shape}")
+    return v
+
+
+def immediate_reward(values: np.ndarray, weights: Weights) -> np.ndarray:
+    """``(T,)`` immediate reward: sum_i w_i * m_i, summed left to right in canonical order (so the
+    result is the same on every platform, whatever BLAS numpy uses)."""
+    v = _values(values)
+    w = weights.vector
+    out = np.zeros(v.shape[0])
+    for i in range(N_METRICS):
+        out += w[i] * v[:, i]
+    return out
+
+
+def immediate_rewards(values: np.ndarray, weights: np.ndarray | Sequence[Weights]) -> np.ndarray:
+    """``(T, K)`` immediate rewards under K weight vectors at once (``(K, 12)`` array or K ``Weights``):
+    one matrix product. Agrees with ``immediate_reward`` per column to rounding (~1e-15), not bit for bit."""
+    v = _values(values)
+    if isinstance(weights, np.ndarray):
+        w = np.asarray(weights, dtype=np.float64)
+    else:
+        w = np.array([wt.vector for wt in weights], dtype=np.float64).reshape(-1, N_METRICS)
+    if w.ndim != 2 or w.shape[1] != N_METRICS:
+        raise ValueError(f"weight matrix must have shape (K, {N_METRICS}), got {w.shape}")
+    return v @ w.T
+
+
+def _side(side: str) -> Goal:
+    if side not in SIDES:
+        raise ValueError(f"side must be 'west' or 'east', got {side!r}")
+    return Goal.WEST if side == "west" else Goal.EAST
+
+
+def delayed_reward(goal_by: np.ndarray, side: str) -> np.ndarray:
+    """``(T,)`` delayed reward of ``side``: +1.0 at ticks it scores, -1.0 at ticks it concedes, else 0.
+    ``goal_by``: ``(T,)`` ``Goal`` codes (0 none, 1 west, 2 east)."""
+    codes = np.asarray(goal_by)
+    if codes.ndim != 1:
+        raise ValueError(f"goal_by must have shape (T,), got {codes.shape}")
+    if not np.isin(codes, (Goal.NONE, Goal.WEST, Goal.EAST)).all():
+        raise ValueError("goal_by codes must be 0 (none), 1 (west) or 2 (east)")
+    own = _side(side)
+    opp = Goal.EAST if own == Goal.WEST else Goal.WEST
+    return (codes == own).astype(np.float64) - (codes == opp)
+
+
+def total_reward(values: np.ndarray, weights: Weights, goal_by: np.ndarray, side: str) -> np.ndarray:
+    """``(T,)`` reward(t) = immediate(t) + delayed(t) of ``side``; ``values`` are that side's metrics."""
+    return immediate_reward(values, weights) + delayed_reward(goal_by, side)
+
+
+def score_rate(own_goals: int, opp_goals: int) -> float:
+    """The paper's Equation 3: s_own * (s_own - s_opp) / (s_own + s_opp) when winning, s_opp * (...) when
+    losing, 0 for a draw. 5-0 -> 5, 3-1 -> 1.5, 1-3 -> -1.5, 0-5 -> -5."""
+    for name, goals in (("own_goals", own_goals), ("opp_goals", opp_goals)):
+        if isinstance(goals, bool) or not isinstance(goals, int | np.integer) or goals < 0:
+            raise ValueError(f"{name} must be a non-negative integer, got {goals!r}")
+    s_own, s_opp = int(own_goals), int(opp_goals)
+    if s_own > s_opp:
+        return s_own * (s_own - s_opp) / (s_own + s_opp)
+    if s_own < s_opp:
+        return s_opp * (s_own - s_opp) / (s_own + s_opp)
+    return 0.0
