@@ -639,7 +639,7 @@ class Log:
         """Messages per channel id as recorded (statistics), or as indexed when there are none."""
         if self._stats_counts is not None:
             return dict(self._stats_counts)
-        counts: dict[int, int | None] = {}
+        counts: dict[int, int | None] = dict.fromkeys(self._channels, 0)
         for chunk in self._chunks:
             if self._chunk_status.get(chunk.offset):
                 continue

@@ -1,0 +1,139 @@
+"""`soccerlog info LOG`: what a game log holds (teams, seed, length, score, channels, damage)."""
+
+from __future__ import annotations
+
+import argparse
+import json
+import sys
+import warnings
+from collections import Counter
+from typing import Any
+
+import recorder
+from soccerlog.errors import UserError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "info",
+        help="describe a game log: teams, seed, length, score, channels, damage",
+        description=(
+            "Describe a soccerlog game log (MCAP): teams, seed, recorded length, final score, channels "
+            "and message counts, events, attachments, and whether the file was damaged or unfinished "
+            "(every chunk's CRC is checked). Damage is reported as warnings on stderr; the exit code "
+            "is 0 as long as the file is a soccerlog log."
+        ),
+    )
+    p.add_argument("log", metavar="LOG", help="the .mcap game log")
+    p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    p.set_defaults(func=run)
+
+
+def open_log(path: str) -> tuple[recorder.Log, list[warnings.WarningMessage]]:
+    """Open a log for a CLI command: LogError -> UserError, warnings collected (not printed)."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        try:
+            log = recorder.open(path)
+        except recorder.LogError as exc:
+            raise UserError(str(exc)) from exc
+    return log, list(caught)
+
+
+def print_warnings(command: str, caught: list[warnings.WarningMessage]) -> None:
+    """One line per distinct warning on stderr: "note" for absent channels, "warning" for damage."""
+    seen = set()
+    for w in caught:
+        message = str(w.message)
+        if message not in seen:
+            seen.add(message)
+            kind = "note" if issubclass(w.category, recorder.MissingChannelWarning) else "warning"
+            print(f"soccerlog {command}: {kind}: {message}", file=sys.stderr)
+
+
+def _teams(config: dict[str, Any]) -> dict[str, Any]:
+    for source in (config.get("game"), config.get("teams"), config):
+        if isinstance(source, dict) and "west" in source and "east" in source:
+            return {"west": source["west"], "east": source["east"]}
+    return {"west": None, "east": None}
+
+
+def _game_value(config: dict[str, Any], key: str) -> Any:
+    game = config.get("game")
+    if isinstance(game, dict) and key in game:
+        return game[key]
+    return config.get(key)
+
+
+def describe(log: recorder.Log) -> dict[str, Any]:
+    """Everything `info` prints, as a JSON-ready dict."""
+    log.verify()
+    states = log.states()
+    score = states.score[-1].tolist() if len(states) else [0, 0]
+    channels = [
+        {
+            "topic": info.topic,
+            "type": info.message_type,
+            "schema_version": info.schema_version,
+            "messages": info.message_count,
+        }
+        for info in log.channels.values()
+    ]
+    attachments = [{"name": name, "bytes": len(data)} for name, data in log.attachments.items()]
+    tick_s = log.tick_ns / 1e9
+    return {
+        "path": str(log.path),
+        "format_version": int(log.format.get("format_version", 0)) or None,
+        "library": log.library,
+        "teams": _teams(log.config),
+        "seed": _game_value(log.config, "seed"),
+        "ticks": log.n_ticks,
+        "seconds": round(log.n_ticks * tick_s, 9),
+        "planned_ticks": _game_value(log.config, "ticks"),
+        "tick_ns": log.tick_ns,
+        "start_time_ns": log.start_time_ns,
+        "score": {"west": int(score[0]), "east": int(score[1])},
+        "channels": channels,
+        "events": dict(Counter(e.kind for e in log.events)),
+        "attachments": attachments,
+        "recovered": log.recovered,
+        "warnings": list(log.warnings),
+        "config": log.config,
+    }
+
+
+def run(args: argparse.Namespace) -> int:
+    log, caught = open_log(args.log)
+    with warnings.catch_warnings(record=True) as more:
+        warnings.simplefilter("always")
+        info = describe(log)
+    print_warnings("info", caught + more)
+    if args.json:
+        print(json.dumps(info, indent=2))
+        return 0
+    teams = info["teams"]
+    planned = info["planned_ticks"]
+    length = f"{info['ticks']} ticks = {info['seconds']:.2f} s"
+    if planned is not None and planned != info["ticks"]:
+        length += f" (planned {planned})"
+    lines = [
+        f"log          {info['path']}",
+        f"format       soccerlog log format {info['format_version']} ({info['library']})",
+        f"teams        {teams['west']} (west) vs {teams['east']} (east)",
+        f"seed         {info['seed']}",
+        f"length       {length}",
+        f"score        {info['score']['west']} - {info['score']['east']} (west - east)",
+        f"recovered    {'yes: damaged or unfinished file, see warnings' if info['recovered'] else 'no'}",
+        "channels",
+    ]
+    width = max((len(c["topic"]) for c in info["channels"]), default=0)
+    type_width = max((len(c["type"]) for c in info["channels"]), default=0)
+    for c in info["channels"]:
+        count = "?" if c["messages"] is None else str(c["messages"])
+        lines.append(f"  {c['topic']:<{width}}  {c['type']:<{type_width}}  {count:>7} messages")
+    events = ", ".join(f"{kind} {n}" for kind, n in info["events"].items()) or "none"
+    lines.append(f"events       {events}")
+    atts = ", ".join(f"{a['name']} ({a['bytes']} bytes)" for a in info["attachments"]) or "none"
+    lines.append(f"attachments  {atts}")
+    print("\n".join(lines))
+    return 0
