@@ -1,6 +1,6 @@
 """Time a 10-minute game (12,000 ticks) of brian vs brian, headless, and print ticks per second.
 
-    .venv/bin/python bench/bench_game.py [--repeats 3] [--west brian --east brian]
+.venv/bin/python bench/bench_game.py [--repeats 3] [--west brian --east brian]
 """
 
 from __future__ import annotations
@@ -24,12 +24,13 @@ def main() -> None:
         t0 = time.perf_counter()
         result = play_game(config)
         times.append(time.perf_counter() - t0)
-        print(f"seed {seed}: {result.ticks} ticks in {times[-1]:.3f} s ({result.ticks / times[-1]:,.0f} ticks/s), "
-              f"score {result.score_west}-{result.score_east}")
+        print(
+            f"seed {seed}: {result.ticks} ticks in {times[-1]:.3f} s ({result.ticks / times[-1]:,.0f} ticks/s), "
+            f"score {result.score_west}-{result.score_east}"
+        )
     best = min(times)
     ticks = GameConfig(args.west, args.east, seconds=args.seconds).ticks
-    print(f"best: {best:.3f} s per {args.seconds:g} s game of {args.west} vs {args.east} "
-          f"= {ticks / best:,.0f} ticks/s")
+    print(f"best: {best:.3f} s per {args.seconds:g} s game of {args.west} vs {args.east} = {ticks / best:,.0f} ticks/s")
 
 
 if __name__ == "__main__":

@@ -208,6 +208,26 @@ def immediate_rewards(values: np.ndarray, weights: np.ndarray | Sequence[Weights
     return v @ w.T
 
 
+def immediate_rewards_exact(values: np.ndarray, weights: np.ndarray, block_ticks: int = 512) -> np.ndarray:
+    """``(T, K)`` immediate rewards under K weight vectors (``(K, 12)``), each column bit for bit equal to
+    ``immediate_reward`` under that vector: the same products summed in the same order, vectorised over
+    K and computed in blocks of ticks that stay in cache. What ``rescore`` uses to reproduce logged rewards.
+    """
+    v = _values(values)
+    w = np.asarray(weights, dtype=np.float64)
+    if w.ndim != 2 or w.shape[1] != N_METRICS:
+        raise ValueError(f"weight matrix must have shape (K, {N_METRICS}), got {w.shape}")
+    out = np.zeros((v.shape[0], w.shape[0]))
+    product = np.empty((min(block_ticks, v.shape[0]), w.shape[0]))
+    for start in range(0, v.shape[0], block_ticks):
+        block = out[start : start + block_ticks]
+        tmp = product[: block.shape[0]]
+        for i in range(N_METRICS):
+            np.multiply(v[start : start + block_ticks, i, None], w[None, :, i], out=tmp)
+            block += tmp
+    return out
+
+
 def _side(side: str) -> Goal:
     if side not in SIDES:
         raise ValueError(f"side must be 'west' or 'east', got {side!r}")

@@ -26,6 +26,8 @@ def run(args: argparse.Namespace) -> int:
     if args.json:
         print(json.dumps(result.to_dict()))
     else:
-        print(f"{config.west} (west) {result.score_west} - {result.score_east} {config.east} (east)"
-              f"  [seed {config.seed}, {result.ticks} ticks]")
+        print(
+            f"{config.west} (west) {result.score_west} - {result.score_east} {config.east} (east)"
+            f"  [seed {config.seed}, {result.ticks} ticks]"
+        )
     return 0

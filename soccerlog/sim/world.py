@@ -448,4 +448,3 @@ class World:
         for r in self.robots:
             out += (r.x, r.y, wrap_2pi(r.heading_rad), r.vx, r.vy)
         return tuple(out)
-

@@ -1,0 +1,56 @@
+"""`soccerlog record`: play a game and record it as an MCAP log."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+from soccerlog.cli.options import add_game_options, game_config_from
+from soccerlog.errors import UserError
+from soccerlog.game import play_game
+from soccerlog.recording import RecordingSink
+from soccerlog.reward import Weights, load_weights
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "record",
+        help="play a game and record it as an MCAP log",
+        description="Play one game and record everything (states, actions, the twelve metrics of both teams, "
+        "rewards, events, config) as an MCAP log. With no arguments: a full 10-minute game of sibhetero vs "
+        "kechze, seed 0, under equal weights, to game.mcap.",
+    )
+    add_game_options(p, west="sibhetero", east="kechze")
+    p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
+    p.add_argument("-o", "--output", default="game.mcap", metavar="LOG.mcap", help="output log (default game.mcap)")
+    p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
+    p.add_argument("--quiet", action="store_true", help="no progress bar")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    config = game_config_from(args)
+    weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
+    out = Path(args.output)
+    if out.exists() and not args.force:
+        raise UserError(f"{out} exists; pass --force to overwrite it")
+    if not out.parent.is_dir():
+        raise UserError(f"output folder {out.parent} does not exist")
+    sink = RecordingSink(out, weights=weights, weights_source=str(source))
+    with tqdm(
+        total=config.ticks,
+        unit="tick",
+        desc=f"{config.west} v {config.east}",
+        disable=True if args.quiet else None,
+        file=sys.stderr,
+        leave=False,
+    ) as bar:
+        result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n))
+    print(
+        f"{out}: {config.west} (west) {result.score_west} - {result.score_east} {config.east} (east), "
+        f"{result.ticks} ticks, seed {config.seed}"
+    )
+    return 0

@@ -1,0 +1,162 @@
+"""Rescoring: a logged game's rewards recomputed from its logged states under any weight vectors.
+
+The metrics are recomputed from the states (not read from the logged metric channels), once per log,
+with the log's own metric parameters unless others are given; then every weight vector is applied in
+one pass (`reward.immediate_rewards_exact`), which gives bit for bit what the recorder computed online.
+The metrics are computed from the whole game at once, starting from tick 0, as the recorder's batches do.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Sequence
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import recorder
+from soccerlog.errors import UserError
+from soccerlog.metrics import MetricParams, TeamMetrics, compute_metrics
+from soccerlog.reward import SIDES, Weights, delayed_reward, immediate_rewards_exact, load_weights, score_rate
+from soccerlog.scoring import goal_codes
+
+
+@dataclass(frozen=True)
+class NamedWeights:
+    """A weight vector and the name it is reported under (its file's name)."""
+
+    name: str
+    weights: Weights
+
+
+def load_weight_sets(paths: Sequence[str | Path]) -> list[NamedWeights]:
+    """Weight files, or folders of them (every *.json inside, sorted by name), in the order given."""
+    out: list[NamedWeights] = []
+    for p in map(Path, paths):
+        if p.is_dir():
+            files = sorted(p.glob("*.json"))
+            if not files:
+                raise UserError(f"{p}: folder has no *.json weights files")
+            out += [NamedWeights(str(f), load_weights(f)) for f in files]
+        else:
+            out.append(NamedWeights(str(p), load_weights(p)))
+    names = [w.name for w in out]
+    if len(set(names)) != len(names):
+        raise UserError("the same weights file is given twice")
+    return out
+
+
+def open_log(path: str | Path) -> recorder.Log:
+    """recorder.open with its errors as UserErrors (one line, exit code 2 in the CLI)."""
+    try:
+        return recorder.open(path)
+    except recorder.LogError as exc:
+        raise UserError(str(exc)) from None
+
+
+def log_metric_params(log: recorder.Log) -> MetricParams:
+    """The metric parameters a log was recorded with (the defaults if it does not say)."""
+    stored = log.config.get("metric_params")
+    return MetricParams.from_dict(stored) if stored else MetricParams()
+
+
+def log_goals(log: recorder.Log) -> list[tuple[int, str]]:
+    """(tick, scoring side) of every goal event of a log."""
+    return [(e.tick, str(e.detail["side"])) for e in log.events if e.kind == "goal" and "side" in e.detail]
+
+
+@dataclass(frozen=True, eq=False)
+class Rescored:
+    """One log rescored under K weight vectors.
+
+    The metrics are computed once; per-tick rewards (T, K) are computed on demand (`immediate`), while
+    the shaped returns of all K vectors come from the metrics' column sums in one small product, so a
+    summary under 1,000 vectors costs about what it costs under one.
+    """
+
+    log_path: str
+    weights: list[NamedWeights]
+    tick: np.ndarray
+    metrics: TeamMetrics
+    delayed: dict[str, np.ndarray]  # side -> (T,)
+    goals: dict[str, int]
+
+    @property
+    def matrix(self) -> np.ndarray:
+        """(K, 12) weight vectors in canonical order."""
+        return np.array([nw.weights.vector for nw in self.weights], dtype=np.float64).reshape(-1, 12)
+
+    def immediate(self, side: str) -> np.ndarray:
+        """(T, K) immediate reward of `side` under each vector, bit for bit what the recorder computes."""
+        return immediate_rewards_exact(self.metrics.values(side), self.matrix)
+
+    def reward(self, side: str) -> np.ndarray:
+        """(T, K) total reward of `side` under each weight vector."""
+        return self.immediate(side) + self.delayed[side][:, None]
+
+    def returns(self, side: str) -> np.ndarray:
+        """(K,) shaped return (sum over ticks of the total reward) of `side` under each vector."""
+        column_sums = self.metrics.values(side).sum(axis=0)
+        return self.matrix @ column_sums + self.delayed[side].sum()
+
+    def summary(self) -> list[dict[str, Any]]:
+        """Per weight vector and side: shaped return, goals for and against, score rate."""
+        rows = []
+        returns = {side: self.returns(side) for side in SIDES}
+        for k, nw in enumerate(self.weights):
+            for side, other in (("west", "east"), ("east", "west")):
+                rows.append(
+                    {
+                        "log": self.log_path,
+                        "weights": nw.name,
+                        "team": side,
+                        "return": float(returns[side][k]),
+                        "goals_for": self.goals[side],
+                        "goals_against": self.goals[other],
+                        "score_rate": score_rate(self.goals[side], self.goals[other]),
+                    }
+                )
+        return rows
+
+
+def rescore_log(log: recorder.Log, weights: Sequence[NamedWeights], params: MetricParams | None = None) -> Rescored:
+    """Recompute the metrics of `log` from its states, ready to give its rewards under every vector."""
+    if not weights:
+        raise UserError("no weights to rescore with")
+    states = log.states()
+    goals = log_goals(log)
+    codes = goal_codes(states.tick, goals)
+    params = params if params is not None else log_metric_params(log)
+    metrics = compute_metrics(states.robot_xy[:, :5], states.robot_xy[:, 5:], states.ball_xy, params)
+    delayed = {side: delayed_reward(codes, side) for side in SIDES}
+    counted = {side: sum(1 for _, s in goals if s == side) for side in SIDES}
+    return Rescored(str(log.path), list(weights), states.tick, metrics, delayed, counted)
+
+
+def write_rescored_log(log: recorder.Log, rescored: Rescored, out: str | Path) -> None:
+    """A copy of `log` at `out` whose reward channels (and config weights) are the rescored ones.
+
+    Everything else (states, actions, metric channels, events, attachments) is copied as logged.
+    """
+    if len(rescored.weights) != 1:
+        raise UserError("a rescored log takes exactly one weight vector")
+    nw = rescored.weights[0]
+    config = dict(log.config)
+    config["weights"] = nw.weights.to_dict()
+    config["weights_source"] = nw.name
+    config["rescored_from"] = Path(log.path).name
+    with recorder.LogWriter(out, config=config, start_time_ns=log.start_time_ns, tick_ns=log.tick_ns) as writer:
+        writer.write_states(log.states())
+        if log.has(recorder.schema.TOPIC_ACTIONS):
+            writer.write_actions(log.actions())
+        for side in SIDES:
+            if log.has(recorder.schema.metrics_topic(side)):
+                writer.write_metrics(side, log.metrics(side))
+            immediate = rescored.immediate(side)[:, 0]
+            delayed = rescored.delayed[side]
+            writer.write_rewards(side, recorder.RewardArrays(rescored.tick, immediate, delayed, immediate + delayed))
+        for event in log.events:
+            writer.write_event(event)
+        for name, data in log.attachments.items():
+            writer.attach(name, data, "application/octet-stream")
