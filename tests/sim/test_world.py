@@ -36,7 +36,6 @@ def test_kicked_ball_decelerates_linearly_and_stops() -> None:
     assert w.can_kick(3)
     cmds = list(IDLE10)
     cmds[3] = Command(0.0, 0.0, kick=True)
-    w.place_robot(3, -0.06, 0.0, 0.0)
     w.step(cmds)
     w.place_robot(3, -1.0, -0.3, 0.0)  # get out of the way
     speeds = [math.hypot(w.ball_vx, w.ball_vy)]
@@ -48,7 +47,6 @@ def test_kicked_ball_decelerates_linearly_and_stops() -> None:
     drops = np.diff(speeds[:90])
     assert np.allclose(drops, -0.005)
     assert speeds[-1] == 0.0 and speeds.index(0.0) == 99
-    assert 0 <= math.atan2(w.ball_vy, w.ball_vx) or speeds[-1] == 0.0
 
 
 def test_kick_requires_can_kick() -> None:
