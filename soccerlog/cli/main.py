@@ -15,7 +15,7 @@ from soccerlog import __version__
 from soccerlog.errors import UserError
 
 # One entry per subcommand module in soccerlog/cli/, in the order `--help` lists them.
-COMMANDS: tuple[str, ...] = ("play", "record", "rescore", "tournament", "info", "export")
+COMMANDS: tuple[str, ...] = ("play", "record", "rescore", "tournament", "info", "export", "view")
 
 
 class _Parser(argparse.ArgumentParser):

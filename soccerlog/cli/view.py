@@ -1,0 +1,97 @@
+"""`soccerlog view LOG`: a game log as a Rerun recording laid out for soccer (see analysis/view.py)."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+import time
+import warnings
+from pathlib import Path
+
+from soccerlog.cli.info import print_warnings
+from soccerlog.errors import UserError
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "view",
+        help="show a game log in Rerun: field, players, metrics, rewards",
+        description=(
+            "Turn a soccerlog game log (MCAP) into a Rerun recording laid out for soccer: the field with the "
+            "robots (labelled with player number and action), the ball, both teams' convex hulls and the "
+            "vicinity circles; events and the score; the twelve metrics of both teams and both rewards as "
+            "time series; on a 'tick' and a 'sim_time' timeline. Without --save or --web it opens the Rerun "
+            "viewer; where there is no display it saves LOG.rrd next to the log instead. A damaged log is "
+            "shown up to the damage, with the reader's warnings."
+        ),
+    )
+    p.add_argument("log", metavar="LOG", help="the .mcap game log")
+    p.add_argument("--save", metavar="OUT.rrd", help="write the recording (with its layout) to OUT.rrd")
+    p.add_argument("--web", action="store_true", help="serve Rerun's web viewer on localhost and print its URL "
+                   "(runs until interrupted)")
+    p.add_argument("--web-port", type=int, default=9090, metavar="PORT", help="web viewer port (default 9090)")
+    p.add_argument("--grpc-port", type=int, default=9876, metavar="PORT",
+                   help="port of the data server the web viewer reads from (default 9876)")
+    p.set_defaults(func=run)
+
+
+def _rrd_path(value: str) -> Path:
+    out = Path(value)
+    if out.suffix != ".rrd":
+        raise UserError(f"--save {value}: the output must be an .rrd file")
+    if out.is_dir():
+        raise UserError(f"--save {value}: is a directory")
+    if not out.parent.is_dir():
+        raise UserError(f"--save {value}: folder {out.parent} does not exist")
+    return out
+
+
+def _port(name: str, value: int) -> int:
+    if not 0 < value < 65536:
+        raise UserError(f"{name} must be a port number 1..65535, got {value}")
+    return value
+
+
+def run(args: argparse.Namespace) -> int:
+    from analysis import view  # rerun is imported only by this command
+
+    out = _rrd_path(args.save) if args.save else None
+    if args.web:
+        _port("--web-port", args.web_port)
+        _port("--grpc-port", args.grpc_port)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        data = view.open_log(args.log)
+    print_warnings("view", caught)
+    n = len(data.states)
+    what = f"{data.title}, {n} ticks"
+
+    if out is None and not args.web:
+        if view.has_display():
+            view.spawn_viewer(data)
+            print(f"{args.log}: opened in the Rerun viewer ({what})")
+            return 0
+        out = Path(args.log).with_suffix(".rrd")
+        print(f"soccerlog view: no display here (DISPLAY is not set); saving {out} instead "
+              f"(open it with `rerun {out}`)", file=sys.stderr)
+    if out is not None:
+        try:
+            view.save_rrd(data, out)
+        except OSError as exc:
+            raise UserError(f"cannot write {out}: {exc.strerror or exc}") from None
+        print(f"{out}: {what}, {out.stat().st_size / 1e6:.1f} MB")
+    if args.web:
+        try:
+            rec = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port,
+                                 on_ready=lambda url: print(f"serving {what} at {url}  (Ctrl-C to stop)",
+                                                            flush=True))
+        except Exception as exc:  # the bindings raise plain exceptions, e.g. for a port in use
+            raise UserError(f"cannot serve the web viewer: {exc}") from None
+        try:
+            while True:
+                time.sleep(3600)
+        except KeyboardInterrupt:
+            print("soccerlog view: stopped serving", file=sys.stderr)
+        finally:
+            rec.disconnect()
+    return 0
