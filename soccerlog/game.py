@@ -107,12 +107,12 @@ def play_game(
             commands = tuple(west.act(world.observations("west")) + east.act(world.observations("east")))
             tick_events = world.step(commands)
             events += tick_events
-            done = tick + 1
             if sinks:
                 score = (world.score_west, world.score_east)
                 record = TickRecord(tick, commands, world.snapshot(), score, tick_events)
                 for sink in sinks:
                     sink.tick(record)
+            done = tick + 1  # counted once every sink has it: an interrupted game reports what was kept
             if on_tick is not None and done % 100 == 0:
                 on_tick(done)
     finally:

@@ -40,15 +40,20 @@ def run(args: argparse.Namespace) -> int:
     if not out.parent.is_dir():
         raise UserError(f"output folder {out.parent} does not exist")
     sink = RecordingSink(out, weights=weights, weights_source=str(source))
-    with tqdm(
+    bar = tqdm(
         total=config.ticks,
         unit="tick",
         desc=f"{config.west} v {config.east}",
-        disable=True if args.quiet else None,
         file=sys.stderr,
+        disable=True if args.quiet else None,
         leave=False,
-    ) as bar:
-        result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n))
+    )
+    try:
+        with bar:
+            result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n))
+    except KeyboardInterrupt:
+        print(f"soccerlog record: interrupted; {out} holds the ticks played so far, finished cleanly", file=sys.stderr)
+        return 130
     print(
         f"{out}: {config.west} (west) {result.score_west} - {result.score_east} {config.east} (east), "
         f"{result.ticks} ticks, seed {config.seed}"

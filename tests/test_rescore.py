@@ -1,0 +1,74 @@
+"""Rescoring: golden sample logs and fresh games replayed through `rescore` reproduce the logged values."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import recorder
+from soccerlog.game import GameConfig, play_game
+from soccerlog.metrics import MetricParams
+from soccerlog.recording import RecordingSink
+from soccerlog.rescore import NamedWeights, log_metric_params, rescore_log
+from soccerlog.reward import PAPER_WEIGHTS, SIDES, Weights
+
+SAMPLES = sorted((Path(__file__).parent.parent / "sample_logs").glob("*.mcap"))
+
+
+def recorded_weights(log: recorder.Log) -> NamedWeights:
+    return NamedWeights("recorded", Weights.from_mapping(log.config["weights"]))
+
+
+def assert_reproduces(log: recorder.Log) -> None:
+    r = rescore_log(log, [recorded_weights(log)])
+    for side in SIDES:
+        logged_m, logged_r = log.metrics(side), log.rewards(side)
+        assert np.array_equal(r.tick, logged_m.tick)
+        assert np.array_equal(r.metrics.values(side), logged_m.values)  # recomputed from states, exactly
+        assert np.array_equal(r.metrics.possession(side), logged_m.possession)
+        assert np.array_equal(r.immediate(side)[:, 0], logged_r.immediate)
+        assert np.array_equal(r.delayed[side], logged_r.delayed)
+        assert np.array_equal(r.reward(side)[:, 0], logged_r.total)
+        assert r.returns(side)[0] == pytest.approx(logged_r.total.sum(), rel=1e-12, abs=1e-9)
+
+
+def test_samples_exist() -> None:
+    assert len(SAMPLES) >= 3
+
+
+@pytest.mark.parametrize("path", SAMPLES, ids=lambda p: p.name)
+def test_golden_sample_logs_rescore_to_their_logged_rewards(path: Path) -> None:
+    assert_reproduces(recorder.open(path))
+
+
+def test_fresh_game_rescores_exactly(tmp_path: Path) -> None:
+    path = tmp_path / "g.mcap"
+    sink = RecordingSink(path, weights=PAPER_WEIGHTS, weights_source="paper")
+    result = play_game(GameConfig("brian", "basic", seconds=40.0, seed=11), sinks=[sink])
+    log = recorder.open(path)
+    assert_reproduces(log)
+    r = rescore_log(log, [recorded_weights(log)])
+    assert r.goals == {"west": result.score_west, "east": result.score_east}
+
+
+def test_log_params_are_used_unless_overridden() -> None:
+    log = recorder.open(next(p for p in SAMPLES if "wide" in p.name))
+    assert log_metric_params(log).ball_vicinity_radius_m == 0.45
+    own = rescore_log(log, [recorded_weights(log)])
+    default = rescore_log(log, [recorded_weights(log)], params=MetricParams())
+    assert not np.array_equal(own.metrics.west[:, 0], default.metrics.west[:, 0])  # ball vicinity differs
+    assert np.array_equal(own.metrics.west[:, 1:], default.metrics.west[:, 1:])
+
+
+def test_many_weights_in_one_pass_equal_one_at_a_time() -> None:
+    log = recorder.open(SAMPLES[0])
+    rng = np.random.default_rng(5)
+    sets = [NamedWeights(f"w{k}", Weights(rng.normal(size=12))) for k in range(5)]
+    together = rescore_log(log, sets)
+    for k, nw in enumerate(sets):
+        alone = rescore_log(log, [nw])
+        for side in SIDES:
+            assert np.array_equal(together.reward(side)[:, k], alone.reward(side)[:, 0])
+            assert together.returns(side)[k] == pytest.approx(alone.reward(side)[:, 0].sum(), rel=1e-12, abs=1e-9)
