@@ -107,10 +107,11 @@ class ChannelCodec:
 
     # -- decoding ------------------------------------------------------------------------------------
 
-    def decode_records(self, rows: np.ndarray) -> tuple[Any, np.ndarray] | None:
+    def decode_records(self, rows: np.ndarray, *, checked: bool = False) -> tuple[Any, np.ndarray] | None:
         """Decode an (n, record_size) uint8 matrix of whole Message records of this channel, or None
-        if they do not have the fixed layout. Returns the batch and the log times."""
-        if not self.layout.matches(rows):
+        if they do not have the fixed layout (``checked``: the caller has seen ``layout.matches``).
+        Returns the batch and the log times."""
+        if not checked and not self.layout.matches(rows):
             return None
         batch = self._decode(self.layout, rows)
         if batch is None:

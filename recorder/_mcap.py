@@ -66,7 +66,8 @@ class Compressor:
             raise ValueError(f"compression must be 'zstd', 'lz4' or 'none', not {compression!r}")
         self.name = compression
         if compression == "zstd":
-            self._zstd = zstandard.ZstdCompressor(level=3 if level is None else level)
+            # level 1: about twice as fast as the default 3 on these chunks, files ~2 % larger
+            self._zstd = zstandard.ZstdCompressor(level=1 if level is None else level)
         self._level = level
 
     def __call__(self, data: bytes) -> bytes:

@@ -544,7 +544,7 @@ class Log:
                 pieces.append((batch, np.array(times, dtype=np.int64)))
         if fast:
             rows = fast[0] if len(fast) == 1 else np.concatenate(fast)
-            decoded = codec.decode_records(rows)
+            decoded = codec.decode_records(rows, checked=True)
             if decoded is None:  # fixed layout, but robots out of order: generic path
                 payloads = [bytes(r) for r in rows[:, codec.layout.payload_offset :]]
                 times = codec.layout.view(rows.reshape(-1), rows.shape[0], "@log_time").astype(np.int64)

@@ -19,9 +19,12 @@ Nothing in the file depends on the wall clock or the machine: the same calls giv
 
 from __future__ import annotations
 
+import atexit
+import contextlib
 import json
 import os
 import struct
+import weakref
 import zlib
 from collections.abc import Mapping
 from importlib.metadata import PackageNotFoundError, version
@@ -61,6 +64,18 @@ def _package_version(name: str) -> str:
 
 LIBRARY = f"soccerlog-recorder/{schema.FORMAT_VERSION} (mcap-python {_package_version('mcap')})"
 MAX_CHUNK_BYTES = 4 * 1024 * 1024  # uncompressed; larger buffers are split
+
+# Writers not closed yet: finished at interpreter exit (normal exit, sys.exit, an uncaught exception or
+# KeyboardInterrupt), so even a writer that was never closed leaves a complete file. A killed process
+# (SIGKILL, default SIGTERM) cannot run this; its file is recovered by the reader up to the last flush.
+_OPEN_WRITERS: weakref.WeakSet[LogWriter] = weakref.WeakSet()
+
+
+@atexit.register
+def _close_open_writers() -> None:
+    for writer in list(_OPEN_WRITERS):
+        with contextlib.suppress(Exception):  # best effort at exit; the reader recovers the file
+            writer.close()
 
 
 def _encode_config(config: Mapping[str, Any]) -> dict[str, str]:
@@ -163,6 +178,7 @@ class LogWriter:
         except BaseException:
             self._file.close()
             raise
+        _OPEN_WRITERS.add(self)
 
     # -- public API -------------------------------------------------------------------------------
 
@@ -233,6 +249,7 @@ class LogWriter:
         if self._closed:
             return
         self._closed = True
+        _OPEN_WRITERS.discard(self)
         try:
             if self._file.tell() != self._pos:
                 # an interrupted write left a partial record: drop it, keep the file well-formed
@@ -298,19 +315,21 @@ class LogWriter:
         self._last_tick[topic] = int(tick[-1])
         self._pending_max = max(self._pending_max, t1)
 
-    def _channel_preamble(self, spec: schema.ChannelSpec) -> bytes:
-        """Schema and Channel records of a channel the first time it gets a chunk."""
-        if spec.channel_id in self._channels_written:
+    def _channel_preamble(
+        self, spec: schema.ChannelSpec, schemas: dict[int, Schema], channels: dict[int, Channel]
+    ) -> bytes:
+        """Schema and Channel records of a channel the first time it gets a chunk (staged in the dicts)."""
+        if spec.channel_id in self._channels_written or spec.channel_id in channels:
             return b""
-        records = []
-        if spec.schema_id not in self._schemas_written:
+        records: list[Schema | Channel] = []
+        if spec.schema_id not in self._schemas_written and spec.schema_id not in schemas:
             sch = Schema(
                 id=spec.schema_id,
                 name=spec.full_type,
                 encoding=schema.SCHEMA_ENCODING,
                 data=schema.file_descriptor_set(),
             )
-            self._schemas_written[spec.schema_id] = sch
+            schemas[spec.schema_id] = sch
             records.append(sch)
         ch = Channel(
             id=spec.channel_id,
@@ -319,19 +338,33 @@ class LogWriter:
             metadata=spec.metadata,
             schema_id=spec.schema_id,
         )
-        self._channels_written[spec.channel_id] = ch
+        channels[spec.channel_id] = ch
         records.append(ch)
         return _mcap.record_bytes(*records)
 
     def _flush(self) -> None:
+        """Write the buffered messages: per channel, its chunks and their message indexes, all in one
+        write. The bookkeeping (summary indexes, counts) is committed only once the write returned, so
+        an interrupted flush loses its own data but never leaves the summary pointing at missing bytes."""
+        pending = self._pending
+        if not any(p.count for p in pending.values()):
+            self._file.flush()
+            return
+        self._pending = {spec.topic: _Pending() for spec in schema.CHANNELS}
+        flushed_until = max(self._flushed_until, self._pending_max)
+        self._pending_max = -1
+        self._flushed_until = flushed_until
         out: list[bytes] = []
         pos = self._pos
         new_indexes: list[ChunkIndex] = []
+        new_schemas: dict[int, Schema] = {}
+        new_channels: dict[int, Channel] = {}
+        counts: dict[int, int] = {}
         for spec in schema.CHANNELS:
-            p = self._pending[spec.topic]
+            p = pending[spec.topic]
             if not p.count:
                 continue
-            pre = self._channel_preamble(spec)
+            pre = self._channel_preamble(spec, new_schemas, new_channels)
             out.append(pre)
             pos += len(pre)
             data = b"".join(p.blobs)
@@ -368,21 +401,22 @@ class LogWriter:
                 )
                 out += (chunk, index)
                 pos += len(chunk) + len(index)
-                self._time_min = t_start if self._time_min is None else min(self._time_min, t_start)
-                self._time_max = t_end if self._time_max is None else max(self._time_max, t_end)
-            self._counts[spec.channel_id] = self._counts.get(spec.channel_id, 0) + p.count
-        if not out:
-            self._file.flush()
-            return
+            counts[spec.channel_id] = p.count
         self._emit(b"".join(out))
+        # committed: the bytes are written (an exception above drops this flush's data, nothing else)
+        self._schemas_written.update(new_schemas)
+        self._channels_written.update(new_channels)
+        self._chunk_indexes += new_indexes
+        self._chunk_count += len(new_indexes)
+        for cid, n in counts.items():
+            self._counts[cid] = self._counts.get(cid, 0) + n
+        for ci in new_indexes:
+            t0, t1 = ci.message_start_time, ci.message_end_time
+            self._time_min = t0 if self._time_min is None else min(self._time_min, t0)
+            self._time_max = t1 if self._time_max is None else max(self._time_max, t1)
         self._file.flush()
         if self._fsync:
             os.fsync(self._file.fileno())
-        self._chunk_indexes += new_indexes
-        self._chunk_count += len(new_indexes)
-        self._pending = {spec.topic: _Pending() for spec in schema.CHANNELS}
-        self._flushed_until = max(self._flushed_until, self._pending_max)
-        self._pending_max = -1
 
     def _finish(self) -> None:
         self._emit(_mcap.record_bytes(DataEnd(data_section_crc=self._crc)))

@@ -377,3 +377,57 @@ def test_os_error_is_a_log_error(tmp_path, good):
         pytest.skip("running as root")
     with pytest.raises(recorder.LogError, match="cannot read"):
         recorder.open(path)
+
+
+_UNCLOSED_WRITER = textwrap.dedent(
+    """
+    import sys
+    sys.path.insert(0, {root!r})
+    from tests.recorder.synth import synth_game
+    import recorder
+    game = synth_game(300, seed=9)
+    w = recorder.LogWriter({path!r}, config=game.config)
+    w.write_states(game.states)
+    {ending}
+    """
+)
+
+
+@pytest.mark.parametrize("ending", ["pass", "raise KeyboardInterrupt", "sys.exit(3)"])
+def test_writer_never_closed_is_finished_at_exit(tmp_path, ending):
+    path = tmp_path / "unclosed.mcap"
+    root = str(Path(__file__).resolve().parents[2])
+    code = _UNCLOSED_WRITER.format(root=root, path=str(path), ending=ending)
+    subprocess.run([sys.executable, "-c", code], capture_output=True, timeout=60)
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        log = recorder.open(path)
+    assert not log.recovered and log.n_ticks == 300
+
+
+def test_flush_interrupted_mid_write_leaves_a_consistent_file(tmp_path, game):
+    """Ctrl-C inside the write of a flush: that flush's ticks are lost, the file is still finished cleanly."""
+    path = tmp_path / "interrupted_flush.mcap"
+    w = recorder.LogWriter(path, config={})
+    w.write_states(game.states.select(slice(0, 200)))
+    w.flush()
+    real_write = w._file.write
+
+    def half_then_interrupt(data):
+        real_write(bytes(data)[: len(data) // 2])
+        raise KeyboardInterrupt
+
+    w.write_states(game.states.select(slice(200, 400)))
+    w._file.write = half_then_interrupt
+    with pytest.raises(KeyboardInterrupt):
+        w.flush()
+    w._file.write = real_write
+    w.write_states(game.states.select(slice(400, 500)))
+    w.close()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        log = recorder.open(path)
+        assert not log.recovered
+        with pytest.warns(recorder.RecoveryWarning, match="ticks 200..399 are missing"):
+            s = log.states()
+    assert s.equals(game.states.select(np.r_[0:200, 400:500]))
