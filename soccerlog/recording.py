@@ -1,8 +1,8 @@
 """Recording a game: a game sink that buffers ticks, scores each batch and writes it through the log layer.
 
-Every batch of ticks (5 s of simulated time by default) is turned into arrays, scored with
-`scoring.score_ticks` (the same function `rescore` calls on logged states) and written; the writer
-flushes a chunk at least every 10 s of simulated time, so a crash loses at most that much.
+Every batch of ticks (10 s of simulated time by default) is turned into arrays, scored with
+`scoring.score_ticks` (the same function `rescore` calls on logged states), written and flushed to the
+file as chunks, so a crash loses at most the batch being collected (10 s of game).
 """
 
 from __future__ import annotations
@@ -76,7 +76,7 @@ class RecordingSink:
     weights: Weights = field(default_factory=Weights.equal)
     weights_source: str = "equal"
     params: MetricParams = DEFAULT_PARAMS
-    batch_ticks: int = 100
+    batch_ticks: int = 200
     extra_config: dict[str, Any] = field(default_factory=dict)
     _writer: Any = None
     _rows: list[tuple[float, ...]] = field(default_factory=list)
@@ -172,4 +172,5 @@ class RecordingSink:
                     tick=ticks, immediate=scored.immediate[side], delayed=scored.delayed[side], total=scored.total(side)
                 ),
             )
+        self._writer.flush()
         self._ticks, self._rows, self._commands, self._scores = [], [], [], []
