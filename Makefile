@@ -11,8 +11,13 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
+# The main job on its defaults: record a full 10-minute game (sibhetero vs kechze, seed 0) to game.mcap,
+# then show what the log holds and rescore it under the paper's learned weights.
 demo: $(STAMP)
-	$(BIN)/soccerlog play --west brian --east basic --seconds 600 --seed 0
+	rm -f game.mcap
+	$(BIN)/soccerlog record
+	$(BIN)/soccerlog info game.mcap
+	$(BIN)/soccerlog rescore --weights sample_logs/weights/equal.json --weights sample_logs/weights/paper.json game.mcap
 
 test: $(STAMP)
 	$(BIN)/ruff check .
