@@ -189,11 +189,8 @@ class GameData:
 def open_log(path: str | os.PathLike[str]) -> GameData:
     """Read a soccerlog MCAP log for viewing. A log that cannot be read at all is a ``UserError``; a damaged
     one gives what the reader recovered, with the reader's own warning (it is not suppressed here)."""
-    p = Path(path)
-    if not p.is_file():
-        raise UserError(f"{p}: no such log file")
     try:
-        with recorder.open(p) as log:
+        with recorder.open(path) as log:
             return GameData.from_log(log)
     except recorder.LogError as exc:
         raise UserError(str(exc)) from None

@@ -1,0 +1,123 @@
+"""`soccerlog view`: --save, no display, display (viewer stubbed), --web, damaged logs, bad input."""
+
+from __future__ import annotations
+
+import os
+import socket
+import subprocess
+import sys
+import urllib.request
+from pathlib import Path
+
+import pytest
+
+from analysis import view
+from soccerlog.cli.main import main
+from tests.analysis.conftest import Rrd
+
+
+def one_line_error(err: str) -> str:
+    lines = [line for line in err.strip().splitlines() if line]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+def test_save_writes_an_rrd(game_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    out = tmp_path / "out.rrd"
+    assert main(["view", str(game_log), "--save", str(out)]) == 0
+    stdout = capsys.readouterr().out
+    assert stdout.startswith(f"{out}: brian v basic (seed 0), 600 ticks")
+    rrd = Rrd.read(out)
+    assert len(rrd.column("/field/ball", "Points2D:positions")[0]) == 600 and rrd.blueprint
+
+
+def test_without_display_saves_next_to_the_log(
+    game_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    log = tmp_path / "g.mcap"
+    log.write_bytes(game_log.read_bytes())
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    monkeypatch.setattr(view, "spawn_viewer", lambda data: pytest.fail("spawned a viewer without a display"))
+    assert main(["view", str(log)]) == 0
+    captured = capsys.readouterr()
+    note = one_line_error(captured.err)
+    assert "no display" in note and str(tmp_path / "g.rrd") in note
+    assert (tmp_path / "g.rrd").is_file() and captured.out.startswith(str(tmp_path / "g.rrd"))
+
+
+def test_with_display_spawns_the_viewer(
+    game_log: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
+) -> None:
+    spawned: list[view.GameData] = []
+    monkeypatch.setenv("DISPLAY", ":0")
+    monkeypatch.setattr(view, "spawn_viewer", spawned.append)
+    assert main(["view", str(game_log)]) == 0
+    assert len(spawned) == 1 and len(spawned[0].states) == 600
+    assert "opened in the Rerun viewer" in capsys.readouterr().out
+
+
+def test_damaged_log_warns_like_the_reader(
+    game_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    import recorder
+
+    cut = tmp_path / "cut.mcap"
+    data = game_log.read_bytes()
+    cut.write_bytes(data[: len(data) // 2])
+    with pytest.warns(recorder.RecoveryWarning) as caught:
+        log = recorder.open(cut)
+        log.states(), log.actions(), log.metrics("west"), log.metrics("east"), log.rewards("west"), log.rewards("east")
+    out = tmp_path / "cut.rrd"
+    assert main(["view", str(cut), "--save", str(out)]) == 0
+    err = capsys.readouterr().err.strip().splitlines()
+    assert err == [f"soccerlog view: warning: {w.message}" for w in caught]
+    assert len(Rrd.read(out).column("/field/ball", "Points2D:positions")[0]) == len(log.states())
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["view", "{tmp}/missing.mcap"], "no such file"),
+        (["view", "{junk}"], "not an MCAP file"),
+        (["view", "{log}", "--save", "{tmp}/out.png"], "must be an .rrd file"),
+        (["view", "{log}", "--save", "{tmp}/nodir/out.rrd"], "does not exist"),
+        (["view", "{log}", "--web", "--web-port", "70000"], "port number"),
+    ],
+)
+def test_bad_input_is_one_line_exit_2(
+    args: list[str], message: str, game_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    junk = tmp_path / "junk.mcap"
+    junk.write_bytes(b"hello")
+    argv = [a.format(tmp=tmp_path, junk=junk, log=game_log) for a in args]
+    assert main(argv) == 2
+    line = one_line_error(capsys.readouterr().err)
+    assert line.startswith("soccerlog view: error:") and message in line
+
+
+def _free_port() -> int:
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def test_web_serves_the_viewer_and_prints_its_url(game_log: Path) -> None:
+    web, grpc = _free_port(), _free_port()
+    env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
+    proc = subprocess.Popen(
+        [sys.executable, "-m", "soccerlog.cli.main", "view", str(game_log), "--web", "--web-port", str(web),
+         "--grpc-port", str(grpc)],
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+    )
+    try:
+        assert proc.stdout is not None
+        line = proc.stdout.readline()
+        assert line.startswith("serving brian v basic (seed 0), 600 ticks at http://localhost:"), line
+        url = line.split(" at ", 1)[1].split()[0]
+        assert url.startswith(f"http://localhost:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy")
+        with urllib.request.urlopen(url, timeout=20) as resp:
+            assert resp.status == 200 and b"<html" in resp.read(2000).lower()
+    finally:
+        proc.terminate()
+        proc.wait(timeout=20)
