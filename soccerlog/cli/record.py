@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 from pathlib import Path
 
@@ -48,12 +49,18 @@ def run(args: argparse.Namespace) -> int:
         disable=True if args.quiet else None,
         leave=False,
     )
+    def terminated(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt  # a SIGTERM finishes the log like Ctrl-C
+
+    previous = signal.signal(signal.SIGTERM, terminated)
     try:
         with bar:
             result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n))
     except KeyboardInterrupt:
         print(f"soccerlog record: interrupted; {out} holds the ticks played so far, finished cleanly", file=sys.stderr)
         return 130
+    finally:
+        signal.signal(signal.SIGTERM, previous)
     print(
         f"{out}: {config.west} (west) {result.score_west} - {result.score_east} {config.east} (east), "
         f"{result.ticks} ticks, seed {config.seed}"

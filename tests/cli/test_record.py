@@ -129,10 +129,11 @@ def record_full_prefix(out: Path, seconds: float) -> Path:
     return out
 
 
-def test_ctrl_c_finishes_the_log_cleanly(tmp_path: Path) -> None:
+@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
+def test_interrupt_finishes_the_log_cleanly(tmp_path: Path, sig: signal.Signals) -> None:
     out = tmp_path / "interrupted.mcap"
     proc = _start_recording(out)
-    proc.send_signal(signal.SIGINT)
+    proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and b"Traceback" not in err
     log = recorder.open(out)
