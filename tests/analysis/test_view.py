@@ -102,6 +102,12 @@ def test_metric_and_reward_series_equal_the_logged_ones(saved: tuple[recorder.Lo
     assert groups == {"occupancy": 3, "separation": 6, "hull": 2, "possession": 1}
 
 
+def _areas(vertices: np.ndarray, lengths: np.ndarray) -> np.ndarray:
+    bounds = np.concatenate([[0], np.cumsum(lengths)])
+    pairs = zip(bounds[:-1], bounds[1:], strict=True)
+    return np.array([_shoelace(vertices[a:b]) if b - a >= 3 else 0.0 for a, b in pairs])
+
+
 def _shoelace(poly: np.ndarray) -> float:
     x, y = poly[:, 0], poly[:, 1]
     return abs(float(np.dot(x[:-1], y[1:]) - np.dot(x[1:], y[:-1]))) / 2
@@ -118,7 +124,7 @@ def test_hull_strips_are_the_convex_hulls_of_the_metric(saved: tuple[recorder.Lo
         lengths = one.value_lengths().to_numpy()
         flat = one.flatten().flatten().to_numpy(zero_copy_only=False).reshape(-1, 2).astype(np.float64)
         bounds = np.concatenate([[0], np.cumsum(lengths)])
-        areas = np.array([_shoelace(flat[a:b]) if b - a >= 3 else 0.0 for a, b in zip(bounds[:-1], bounds[1:])])
+        areas = _areas(flat, lengths)
         expected = convex_hull_area_m2(st.robot_xy[:, TEAM[side]])
         np.testing.assert_allclose(areas, expected, atol=1e-6)
         metric = log.metrics(side).values[:, METRIC_NAMES.index("ownAreaOfConvexHull")]
@@ -154,8 +160,7 @@ def test_hull_strips_random_against_the_metric() -> None:
     p[:200, 3] = p[:200, 1]  # repeated points
     p[200:400, 2] = (p[200:400, 0] + p[200:400, 1]) / 2  # midpoints
     verts, lengths = view.hull_strips(p)
-    bounds = np.concatenate([[0], np.cumsum(lengths)])
-    areas = np.array([_shoelace(verts[a:b]) if b - a >= 3 else 0.0 for a, b in zip(bounds[:-1], bounds[1:])])
+    areas = _areas(verts, lengths)
     np.testing.assert_allclose(areas, convex_hull_area_m2(p), atol=1e-12)
 
 
@@ -181,7 +186,7 @@ def test_events_are_a_text_log(saved: tuple[recorder.Log, Rrd]) -> None:
     texts = [t[0] for t in texts.to_pylist()]
     goals = [e for e in log.events if e.kind == "goal"]
     assert goals and sum(t.startswith("GOAL") for t in texts) == len(goals)
-    assert any("GOAL brian (west), brian 1-0 basic" == t for t in texts)
+    assert any(t == "GOAL brian (west), brian 1-0 basic" for t in texts)
     assert any(t.startswith("kickoff") for t in texts) and any(t.startswith("game end") for t in texts)
 
 
@@ -299,7 +304,7 @@ def test_damaged_log_views_up_to_the_damage_with_the_readers_warning(game_log: P
     np.testing.assert_array_equal(scalars(values), metrics.values[:, 0])
     _, texts = rrd.column("/events", "TextLog:text")
     _, levels = rrd.column("/events", "TextLog:level")
-    damaged = [t[0] for t, lv in zip(texts.to_pylist(), levels.to_pylist()) if lv == ["ERROR"]]
+    damaged = [t[0] for t, lv in zip(texts.to_pylist(), levels.to_pylist(), strict=True) if lv == ["ERROR"]]
     assert damaged == [f"damaged log: {w.message}" for w in reader_warnings]
 
 
