@@ -38,6 +38,7 @@ import numpy as np
 import pyarrow as pa
 import rerun as rr
 import rerun.blueprint as rrb
+import rerun.blueprint.encodings as rrbe
 
 import recorder
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
@@ -176,6 +177,18 @@ class GameData:
     def params(self) -> MetricParams:
         raw = self.config.get("metric_params")
         return MetricParams.from_dict(raw) if raw else DEFAULT_PARAMS
+
+    def before(self, tick: int) -> GameData:
+        """The game up to (not including) ``tick``: every channel and event cut there."""
+
+        def cut(batch: Any) -> Any:
+            return batch.select(batch.tick < tick)
+
+        return GameData(
+            config=self.config, states=cut(self.states), actions=cut(self.actions),
+            metrics={s: cut(m) for s, m in self.metrics.items()}, rewards={s: cut(r) for s, r in self.rewards.items()},
+            events=[e for e in self.events if e.tick < tick], warnings=self.warnings, tick_ns=self.tick_ns,
+        )
 
     def team(self, side: str) -> str:
         return str(self.game.get(side, side))
@@ -546,14 +559,15 @@ def _take_rows(labels: pa.Array, n: int, width: int, sl: slice) -> pa.Array:
 
 
 def game_blueprint(
-    data: GameData | None = None, *, window_s: float = 30.0, play_state: str | None = None
+    data: GameData | None = None, *, window_s: float = 30.0, play_state: str | None = None, metrics_tab: int = 0
 ) -> rrb.Blueprint:
     """The layout: the field view large on the left (events below it); on the right the rewards, the score
     and the twelve metrics, one plot per metric with both teams, in tabs by group (:data:`METRIC_GROUPS`).
 
     The plots show the last ``window_s`` seconds of simulated time before the time cursor (pan or zoom out
     for the rest of the game); ``play_state`` ("paused", "playing", "following") sets the time panel's
-    initial state (default: the viewer's choice, which plays a file from the start)."""
+    initial state (default: the viewer's choice, which plays a file from the start); ``metrics_tab`` is the
+    metric group shown first (an index into :data:`METRIC_GROUPS`)."""
     g = data.geometry if data is not None else FieldGeometry()
     title = data.title if data is not None else "soccerlog"
     margin = 0.1
@@ -573,10 +587,22 @@ def game_blueprint(
             end=rr.TimeRangeBoundary.cursor_relative(seconds=window_s / 10),
         )
     )
-    events = rrb.TextLogView(name="Events", origin="/events")
+    events = rrb.TextLogView(
+        name="Events",
+        origin="/events",
+        columns=rrb.TextLogColumns(
+            timeline_columns=[rrbe.TimelineColumn(TIMELINE_TIME)],
+            text_log_columns=[rrbe.TextLogColumn("EntityPath", visible=False), rrbe.TextLogColumn("LogLevel"),
+                              rrbe.TextLogColumn("Body")],
+        ),
+    )
     rewards = rrb.TimeSeriesView(name="Rewards", origin="/rewards", axis_x=window,
                                  plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True))
-    score = rrb.TimeSeriesView(name="Score", origin="/score", plot_legend=rrb.PlotLegend(corner="LeftTop"))
+    so_far = rrb.TimeAxis(  # the score plot: the whole game up to the cursor
+        view_range=rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.cursor_relative())
+    )
+    score = rrb.TimeSeriesView(name="Score", origin="/score", axis_x=so_far,
+                               plot_legend=rrb.PlotLegend(corner="LeftTop"))
     tabs = []
     for group, group_title, names in METRIC_GROUPS:
         y_range = _GROUP_RANGE[group]
@@ -587,7 +613,7 @@ def game_blueprint(
             for name in names
         ]
         tabs.append(rrb.Grid(*views, grid_columns=2 if len(views) > 1 else 1, name=group_title))
-    metrics = rrb.Tabs(*tabs, name="Metrics", active_tab=0)
+    metrics = rrb.Tabs(*tabs, name="Metrics", active_tab=metrics_tab)
     return rrb.Blueprint(
         rrb.Horizontal(
             rrb.Vertical(field, events, row_shares=[5, 1]),

@@ -264,19 +264,10 @@ def test_logging_is_in_bulk_not_per_tick(game_log: Path) -> None:
         def send_columns(self, *args: object, **kwargs: object) -> None:
             self.calls["send_columns"] += 1
 
-    def cut(k: int) -> view.GameData:
-        sel = slice(0, k)
-        return view.GameData(
-            config=data.config, states=data.states.select(sel), actions=data.actions.select(sel),
-            metrics={s: m.select(sel) for s, m in data.metrics.items()},
-            rewards={s: r.select(sel) for s, r in data.rewards.items()},
-            events=[e for e in data.events if e.tick < k], tick_ns=data.tick_ns,
-        )
-
     counts = []
     for k in (100, 600):
         rec = Counting()
-        view.send_game(cut(k), rec)  # type: ignore[arg-type]
+        view.send_game(data.before(k), rec)  # type: ignore[arg-type]
         counts.append(rec.calls)
     assert counts[0] == counts[1]
     assert counts[1]["send_columns"] < 60
