@@ -19,6 +19,9 @@ Everything is on two timelines: ``tick`` (sequence, the tick record index k) and
 - ``score/{side}``; ``rewards/{side}/{immediate,delayed,total}``; ``metrics/{group}/{metric}/{side}`` for
   the twelve metrics of both teams, in four groups (:data:`METRIC_GROUPS`).
 
+Positions are stored as logged (Rerun keeps them as float32); Rerun's 2D views draw +y down and have no
+y-up setting, so a static ``Transform3D`` on ``field`` mirrors y for display only.
+
 This module reads logs through ``recorder`` and knows nothing of the simulator: the field geometry comes
 from the log's config (``config["sim"]``), with the SoccerBots defaults for keys a log does not have.
 """
@@ -48,6 +51,7 @@ from soccerlog.metrics import DEFAULT_PARAMS, EAST_GOAL_XY, METRIC_NAMES, WEST_G
 __all__ = [
     "APPLICATION_ID",
     "METRIC_GROUPS",
+    "REWARD_PARTS",
     "TIMELINE_TICK",
     "TIMELINE_TIME",
     "FieldGeometry",
@@ -59,6 +63,9 @@ __all__ = [
     "open_log",
     "save_rrd",
     "send_game",
+    "serve_web",
+    "spawn_viewer",
+    "viewer_executable",
 ]
 
 APPLICATION_ID = "soccerlog"
