@@ -1,0 +1,78 @@
+"""`soccerlog tournament`: every ordered pair of teams for each seed, in parallel, resumable."""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+from pathlib import Path
+
+from tqdm import tqdm
+
+from soccerlog.errors import UserError
+from soccerlog.teams import team_names
+from soccerlog.tournament import (
+    GAMES_PARQUET,
+    TABLE_MD,
+    default_workers,
+    parse_seeds,
+    parse_teams,
+    pending,
+    run_tournament,
+    schedule,
+)
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "tournament",
+        help="play every ordered pair of teams for each seed; write games.parquet and table.md",
+        description=(
+            "Play a round robin: every ordered pair of distinct teams (so each team plays both sides) for "
+            "each seed, in parallel processes. Each finished game is stored at once under DIR/games/; "
+            f"DIR/{GAMES_PARQUET} and DIR/{TABLE_MD} (the cross table) are rebuilt from all stored games. "
+            "Run the same command again to resume an interrupted tournament: stored games are not replayed."
+        ),
+    )
+    p.add_argument(
+        "--teams", required=True, metavar="A,B,...", help=f"comma-separated team names ({', '.join(team_names())})"
+    )
+    p.add_argument("--seeds", default="1-5", help="game seeds: a range 1-5 or a list 1,3,7 (default 1-5)")
+    p.add_argument("--seconds", type=float, default=600.0, help="simulated game length in s (default 600)")
+    p.add_argument(
+        "--workers", type=int, default=None, help=f"parallel game processes (default one per core: {default_workers()})"
+    )
+    p.add_argument("-o", "--out", required=True, type=Path, metavar="DIR", help="output directory")
+    p.set_defaults(func=run)
+
+
+def run(args: argparse.Namespace) -> int:
+    teams = parse_teams(args.teams)
+    seeds = parse_seeds(args.seeds)
+    if not math.isfinite(args.seconds) or args.seconds <= 0:
+        raise UserError(f"--seconds must be a positive number, got {args.seconds}")
+    if args.workers is not None and args.workers < 1:
+        raise UserError(f"--workers must be >= 1, got {args.workers}")
+    out: Path = args.out
+    if out.exists() and not out.is_dir():
+        raise UserError(f"-o {out} exists and is not a directory")
+    fixtures = schedule(teams, seeds)
+    todo, done = pending(fixtures, out, args.seconds)
+    bar = tqdm(total=len(fixtures), initial=done, unit="game", desc="tournament", file=sys.stderr, smoothing=0.1)
+    try:
+        report = run_tournament(teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1))
+    except KeyboardInterrupt:
+        bar.close()
+        stored = len(list((out / "games").glob("*.json")))
+        print(
+            f"soccerlog tournament: interrupted; {stored} games stored in {out}, tables rebuilt from them; "
+            "run the same command again to resume",
+            file=sys.stderr,
+        )
+        return 130
+    bar.close()
+    print(
+        f"{report.played} games played, {report.already_done} already in {out}; "
+        f"table: {out / TABLE_MD}, games: {out / GAMES_PARQUET}"
+    )
+    return 0

@@ -1,0 +1,364 @@
+"""A round-robin tournament of scripted teams: the schedule, games in a process pool, resume, the table.
+
+Every ordered pair of distinct teams plays once per seed, so each pairing is played with both side
+assignments. Each finished game is written at once as one small JSON file under DIR/games/ (written to a
+temporary name, then renamed, so a file is either whole or absent); `games.parquet` and `table.md` are
+rebuilt from every game file present. A run that is interrupted or killed therefore resumes by skipping
+the games already in DIR/games/.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import multiprocessing
+import os
+import signal
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import polars as pl
+
+from soccerlog.errors import UserError
+from soccerlog.game import GameConfig, play_game
+from soccerlog.teams import make_team
+
+GAMES_DIR = "games"
+GAMES_PARQUET = "games.parquet"
+TABLE_MD = "table.md"
+POINTS_WIN, POINTS_DRAW = 3, 1
+
+
+@dataclass(frozen=True)
+class Fixture:
+    """One game of the schedule."""
+
+    west: str
+    east: str
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.west}__{self.east}__{self.seed}"
+
+
+@dataclass(frozen=True)
+class GameRecord:
+    """The result of one game, as stored in DIR/games/<key>.json and as a row of games.parquet."""
+
+    west: str
+    east: str
+    seed: int
+    seconds: float
+    goals_west: int
+    goals_east: int
+    ticks: int
+    wall_s: float
+
+    @property
+    def fixture(self) -> Fixture:
+        return Fixture(self.west, self.east, self.seed)
+
+
+# ------------------------------------------------------------------------------------------ schedule
+def parse_seeds(text: str) -> list[int]:
+    """Seeds from "1-5" (inclusive range), "1,3,7" or a mix ("1-3,7"); sorted, without repeats.
+
+    >>> parse_seeds("1-3,7")
+    [1, 2, 3, 7]
+    """
+    seeds: set[int] = set()
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part:
+                lo_text, hi_text = part.split("-", 1)
+                lo, hi = int(lo_text), int(hi_text)
+                if lo > hi:
+                    raise UserError(f"--seeds range {part!r} runs backwards")
+                seeds.update(range(lo, hi + 1))
+            else:
+                seeds.add(int(part))
+        except ValueError:
+            raise UserError(f"--seeds takes ranges and lists such as 1-5 or 1,3,7; got {text!r}") from None
+    if any(s < 0 for s in seeds):
+        raise UserError(f"--seeds must be >= 0, got {text!r}")
+    return sorted(seeds)
+
+
+def parse_teams(text: str) -> list[str]:
+    """Team names from "a,b,c"; each must be known, at least two, no repeats."""
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    for name in names:
+        make_team(name)  # unknown names are UserErrors listing the known ones
+    if len(set(names)) != len(names):
+        raise UserError(f"--teams lists a team twice: {text!r}")
+    if len(names) < 2:
+        raise UserError(f"--teams needs at least two teams, got {text!r}")
+    return names
+
+
+def schedule(teams: Sequence[str], seeds: Sequence[int]) -> list[Fixture]:
+    """Every ordered pair of distinct teams for every seed (so each team plays both sides).
+
+    >>> [f.key for f in schedule(["a", "b"], [1])]
+    ['a__b__1', 'b__a__1']
+    """
+    return [Fixture(w, e, s) for s in seeds for w in teams for e in teams if w != e]
+
+
+# ------------------------------------------------------------------------------------------- playing
+def play_fixture(fixture: Fixture, seconds: float) -> GameRecord:
+    """Play one game of the schedule (this runs in a worker process)."""
+    start = time.perf_counter()
+    result = play_game(GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed))
+    return GameRecord(
+        fixture.west, fixture.east, fixture.seed, seconds, result.score_west, result.score_east, result.ticks,
+        time.perf_counter() - start,
+    )
+
+
+def _play_star(args: tuple[Fixture, float]) -> GameRecord:
+    return play_fixture(*args)
+
+
+def _ignore_sigint() -> None:
+    """Workers leave Ctrl-C to the parent, which stops them and keeps DIR consistent."""
+    signal.signal(signal.SIGINT, signal.SIG_IGN)
+
+
+def default_workers() -> int:
+    return os.cpu_count() or 1
+
+
+def run_fixtures(
+    fixtures: Sequence[Fixture], seconds: float, workers: int, on_result: Callable[[GameRecord], None]
+) -> None:
+    """Play `fixtures`, `workers` at a time (in this process when 1), calling `on_result` as each ends.
+
+    On KeyboardInterrupt the pool is terminated (games under way are dropped) and the interrupt re-raised.
+    """
+    if workers <= 1 or len(fixtures) <= 1:
+        for f in fixtures:
+            on_result(play_fixture(f, seconds))
+        return
+    # fork: workers start at once and need no re-import of the caller's main module (spawn would re-run it)
+    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
+    ctx = multiprocessing.get_context(method)
+    pool = ctx.Pool(min(workers, len(fixtures)), initializer=_ignore_sigint)
+    try:
+        for record in pool.imap_unordered(_play_star, [(f, seconds) for f in fixtures]):
+            on_result(record)
+        pool.close()
+    except BaseException:
+        pool.terminate()
+        raise
+    finally:
+        pool.join()
+
+
+# -------------------------------------------------------------------------------------------- storage
+def _write_atomic(path: Path, text: str | bytes) -> None:
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    if isinstance(text, str):
+        tmp.write_text(text, encoding="utf-8")
+    else:
+        tmp.write_bytes(text)
+    os.replace(tmp, path)
+
+
+def save_game(out_dir: Path, record: GameRecord) -> None:
+    games = out_dir / GAMES_DIR
+    games.mkdir(parents=True, exist_ok=True)
+    _write_atomic(games / f"{record.fixture.key}.json", json.dumps(asdict(record), sort_keys=True) + "\n")
+
+
+def load_games(out_dir: Path) -> list[GameRecord]:
+    """Every game stored under DIR/games/, sorted by (seed, west, east); damaged files are UserErrors."""
+    games = out_dir / GAMES_DIR
+    records = []
+    for path in sorted(games.glob("*.json")) if games.is_dir() else []:
+        try:
+            records.append(GameRecord(**json.loads(path.read_text(encoding="utf-8"))))
+        except (ValueError, TypeError) as exc:
+            raise UserError(f"{path} is not a game record ({exc}); delete it to replay that game") from None
+    return sorted(records, key=lambda r: (r.seed, r.west, r.east))
+
+
+def games_frame(records: Iterable[GameRecord]) -> pl.DataFrame:
+    rows = [asdict(r) for r in records]
+    schema = {
+        "west": pl.Utf8, "east": pl.Utf8, "seed": pl.Int64, "seconds": pl.Float64,
+        "goals_west": pl.Int64, "goals_east": pl.Int64, "ticks": pl.Int64, "wall_s": pl.Float64,
+    }
+    return pl.DataFrame(rows, schema=schema)
+
+
+# ---------------------------------------------------------------------------------------------- table
+@dataclass
+class PairStats:
+    """One team against one other, over all games between them (both sides, all seeds)."""
+
+    games: int = 0
+    goal_diff: int = 0
+    wins: int = 0
+    draws: int = 0
+    losses: int = 0
+
+    def add(self, own: int, other: int) -> None:
+        self.games += 1
+        self.goal_diff += own - other
+        self.wins += own > other
+        self.draws += own == other
+        self.losses += own < other
+
+    @property
+    def points(self) -> int:
+        return POINTS_WIN * self.wins + POINTS_DRAW * self.draws
+
+
+def cross_stats(records: Iterable[GameRecord]) -> dict[str, dict[str, PairStats]]:
+    """stats[a][b]: team a's record against team b."""
+    stats: dict[str, dict[str, PairStats]] = {}
+    for r in records:
+        stats.setdefault(r.west, {}).setdefault(r.east, PairStats()).add(r.goals_west, r.goals_east)
+        stats.setdefault(r.east, {}).setdefault(r.west, PairStats()).add(r.goals_east, r.goals_west)
+    return stats
+
+
+def standings(stats: dict[str, dict[str, PairStats]]) -> list[tuple[str, float, PairStats]]:
+    """(team, points per game, totals) best first; ties by goal difference per game, then name."""
+    rows = []
+    for team, against in stats.items():
+        total = PairStats()
+        for s in against.values():
+            total.games += s.games
+            total.goal_diff += s.goal_diff
+            total.wins += s.wins
+            total.draws += s.draws
+            total.losses += s.losses
+        ppg = total.points / total.games if total.games else 0.0
+        rows.append((team, ppg, total))
+    return sorted(rows, key=lambda r: (-r[1], -(r[2].goal_diff / max(r[2].games, 1)), r[0]))
+
+
+def render_table(records: Sequence[GameRecord]) -> str:
+    """The cross table as Markdown: per pair the mean goal difference (row minus column) over both side
+    assignments and all seeds, with wins-draws-losses of the row team; then points per game."""
+    stats = cross_stats(records)
+    order = [team for team, _, _ in standings(stats)]
+    seeds = sorted({r.seed for r in records})
+    seconds = sorted({r.seconds for r in records})
+    lines = [
+        "# Tournament cross table",
+        "",
+        f"{len(records)} games; seeds {', '.join(map(str, seeds)) or '-'}; "
+        f"game length {', '.join(f'{s:g}' for s in seconds) or '-'} s. "
+        "Each cell: the row team's mean goal difference against the column team over both side assignments "
+        "and all seeds, then its wins-draws-losses. Points per game: 3 for a win, 1 for a draw.",
+        "",
+        "| team | " + " | ".join(order) + " | points/game | W-D-L | goals/game for-against |",
+        "|---|" + "---|" * len(order) + "---|---|---|",
+    ]
+    for team, ppg, total in standings(stats):
+        cells = []
+        for other in order:
+            s = stats[team].get(other)
+            if other == team or s is None:
+                cells.append("")
+            else:
+                cells.append(f"{s.goal_diff / s.games:+.1f} ({s.wins}-{s.draws}-{s.losses})")
+        gf = sum(r.goals_west for r in records if r.west == team) + sum(r.goals_east for r in records if r.east == team)
+        ga = gf - total.goal_diff
+        per = max(total.games, 1)
+        lines.append(
+            f"| {team} | " + " | ".join(cells) + f" | {ppg:.2f} | {total.wins}-{total.draws}-{total.losses} "
+            f"| {gf / per:.1f}-{ga / per:.1f} |"
+        )
+    if records:
+        n = len(records)
+        west = sum(r.goals_west for r in records) / n
+        east = sum(r.goals_east for r in records) / n
+        lines += ["", f"Goals per game: {west + east:.2f} ({west:.2f} by the west side, {east:.2f} by the east side)."]
+    return "\n".join(lines) + "\n"
+
+
+def rebuild(out_dir: Path) -> list[GameRecord]:
+    """Rewrite games.parquet and table.md from every game stored in DIR; return the records."""
+    records = load_games(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    tmp = out_dir / f".{GAMES_PARQUET}.tmp{os.getpid()}"
+    games_frame(records).write_parquet(tmp)
+    os.replace(tmp, out_dir / GAMES_PARQUET)
+    _write_atomic(out_dir / TABLE_MD, render_table(records))
+    return records
+
+
+def _rebuild_uninterrupted(out_dir: Path) -> None:
+    """rebuild() with Ctrl-C held off (only possible in the main thread), so a second one cannot cut it."""
+    try:
+        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
+    except ValueError:  # not the main thread
+        rebuild(out_dir)
+        return
+    try:
+        rebuild(out_dir)
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
+# ----------------------------------------------------------------------------------------- tournament
+@dataclass(frozen=True)
+class TournamentReport:
+    scheduled: int
+    already_done: int
+    played: int
+    wall_s: float
+
+
+def pending(fixtures: Sequence[Fixture], out_dir: Path, seconds: float) -> tuple[list[Fixture], int]:
+    """The fixtures not yet stored in DIR, and how many were; games of another length are a UserError."""
+    done: set[Fixture] = set()
+    for r in load_games(out_dir):
+        if not math.isclose(r.seconds, seconds):
+            raise UserError(
+                f"{out_dir} already holds games of {r.seconds:g} s; use --seconds {r.seconds:g} or another -o"
+            )
+        done.add(r.fixture)
+    todo = [f for f in fixtures if f not in done]
+    return todo, len(fixtures) - len(todo)
+
+
+def run_tournament(
+    teams: Sequence[str],
+    seeds: Sequence[int],
+    seconds: float,
+    out_dir: Path,
+    workers: int | None = None,
+    on_result: Callable[[GameRecord], None] | None = None,
+) -> TournamentReport:
+    """Play every game of the schedule not yet in `out_dir`, store each as it ends, rebuild the outputs.
+
+    On KeyboardInterrupt the games finished so far stay stored, the outputs are rebuilt from them and the
+    interrupt is re-raised.
+    """
+    fixtures = schedule(teams, seeds)
+    todo, done_before = pending(fixtures, out_dir, seconds)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    played = 0
+
+    def store(record: GameRecord) -> None:
+        nonlocal played
+        save_game(out_dir, record)
+        played += 1
+        if on_result is not None:
+            on_result(record)
+
+    start = time.perf_counter()
+    try:
+        run_fixtures(todo, seconds, workers or default_workers(), store)
+    finally:
+        _rebuild_uninterrupted(out_dir)
+    return TournamentReport(len(fixtures), done_before, played, time.perf_counter() - start)
