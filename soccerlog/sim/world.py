@@ -228,25 +228,28 @@ class World:
         time_s = self.tick * c.tick_s
         just_scored = 0 if self.just_scored_by is None else 1 if self.just_scored_by == side else -1
         bx, by = self.ball_x, self.ball_y
+        ahead, zone2 = c.kick_point_ahead_m, c.kick_zone_radius_m * c.kick_zone_radius_m
+        cos, sin = math.cos, math.sin
         out: list[Observation] = []
         for i in own:
             me = self.robots[i]
-            x, y = me.x, me.y
+            x, y, h = me.x, me.y, me.heading_rad
             row = rims[i]
+            kx, ky = bx - (x + ahead * cos(h)), by - (y + ahead * sin(h))  # ball from the kick point
             out.append(
-                Observation(
-                    player=me.player,
-                    side=side,
-                    time_s=time_s,
-                    position=(x, y),
-                    heading_rad=me.heading_rad if me.just_placed else wrap_2pi(me.heading_rad),
-                    ball=(bx - x, by - y),
-                    own_goal=(gx - x, -y),
-                    opp_goal=(-gx - x, -y),
-                    mates=tuple([row[j] for j in own if j != i]),
-                    opponents=tuple([row[j] for j in opp]),
-                    just_scored=just_scored,
-                    can_kick=self.can_kick(i),
+                Observation(  # positional, in field order (player, side, time_s, position, heading_rad, ...)
+                    me.player,
+                    side,
+                    time_s,
+                    (x, y),
+                    h if me.just_placed else wrap_2pi(h),
+                    (bx - x, by - y),
+                    (gx - x, -y),
+                    (-gx - x, -y),
+                    tuple([row[j] for j in own if j != i]),
+                    tuple([row[j] for j in opp]),
+                    just_scored,
+                    kx * kx + ky * ky <= zone2,
                 )
             )
         return out
