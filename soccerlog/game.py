@@ -85,9 +85,11 @@ def play_game(
     sinks: Sequence[Sink] = (),
     teams: tuple[Team, Team] | None = None,
     on_tick: Callable[[int], None] | None = None,
+    stop: Callable[[], bool] | None = None,
 ) -> GameResult:
     """Play one headless game. `teams` overrides the registry lookup (for learners); `on_tick(n)` is
-    called every 100 ticks with the ticks done (for progress bars).
+    called every 100 ticks with the ticks done (for progress bars); when `stop()` turns true the game ends
+    after the current tick (a clean interruption: `result.ticks` says how far it got).
 
     >>> play_game(GameConfig("null", "null", seconds=1.0)).to_dict()["score"]
     {'west': 0, 'east': 0}
@@ -115,6 +117,8 @@ def play_game(
             done = tick + 1  # counted once every sink has it: an interrupted game reports what was kept
             if on_tick is not None and done % 100 == 0:
                 on_tick(done)
+            if stop is not None and stop():
+                break
     finally:
         result = GameResult(config, done, world.score_west, world.score_east, tuple(events))
         for sink in sinks:

@@ -130,8 +130,11 @@ class RecordingSink:
     def _flush(self) -> None:
         if not self._ticks:
             return
-        ticks = np.array(self._ticks, dtype=np.int64)
-        state = np.array(self._rows, dtype=np.float64)
+        # Take the buffers first: a flush cut short (an exception, Ctrl-C) loses its own batch only.
+        rows, commands, scores, tick_list = self._rows, self._commands, self._scores, self._ticks
+        self._ticks, self._rows, self._commands, self._scores = [], [], [], []
+        ticks = np.array(tick_list, dtype=np.int64)
+        state = np.array(rows, dtype=np.float64)
         robots = state[:, 4:].reshape(len(ticks), 10, 5)
         self._writer.write_states(
             StateArrays(
@@ -141,10 +144,10 @@ class RecordingSink:
                 robot_xy=robots[:, :, 0:2],
                 robot_heading_rad=robots[:, :, 2],
                 robot_vxy=robots[:, :, 3:5],
-                score=np.array(self._scores, dtype=np.int64),
+                score=np.array(scores, dtype=np.int64),
             )
         )
-        cmds = np.array(self._commands, dtype=np.float64)  # (N, 10, 5): heading, speed, kick, action, state
+        cmds = np.array(commands, dtype=np.float64)  # (N, 10, 5): heading, speed, kick, action, state
         self._writer.write_actions(
             ActionArrays(
                 tick=ticks,
@@ -173,4 +176,3 @@ class RecordingSink:
                 ),
             )
         self._writer.flush()
-        self._ticks, self._rows, self._commands, self._scores = [], [], [], []

@@ -47,14 +47,6 @@ def load_weight_sets(paths: Sequence[str | Path]) -> list[NamedWeights]:
     return out
 
 
-def open_log(path: str | Path) -> recorder.Log:
-    """recorder.open with its errors as UserErrors (one line, exit code 2 in the CLI)."""
-    try:
-        return recorder.open(path)
-    except recorder.LogError as exc:
-        raise UserError(str(exc)) from None
-
-
 def log_metric_params(log: recorder.Log) -> MetricParams:
     """The metric parameters a log was recorded with (the defaults if it does not say)."""
     stored = log.config.get("metric_params")

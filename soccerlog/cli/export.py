@@ -3,10 +3,9 @@
 from __future__ import annotations
 
 import argparse
-import warnings
 from pathlib import Path
 
-from soccerlog.cli.info import open_log, print_warnings
+from soccerlog.cli.logs import open_log, warnings_reported
 from soccerlog.errors import UserError
 
 FORMATS = {".parquet": "parquet", ".pq": "parquet", ".csv": "csv"}
@@ -38,11 +37,8 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"output directory {out.parent} does not exist")
     if out.exists() and out.resolve() == Path(args.log).resolve():
         raise UserError("the output would overwrite the log itself")
-    log, caught = open_log(args.log)
-    with warnings.catch_warnings(record=True) as more:
-        warnings.simplefilter("always")
-        frame = log.steps_frame()
-    print_warnings("export", caught + more)
+    with warnings_reported("export"):
+        frame = open_log(args.log).steps_frame()
     try:
         if fmt == "parquet":
             frame.write_parquet(out)

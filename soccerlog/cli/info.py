@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
-import warnings
 from collections import Counter
 from typing import Any
 
 import recorder
-from soccerlog.errors import UserError
+from soccerlog.cli.logs import open_log, warnings_reported
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -27,28 +25,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("log", metavar="LOG", help="the .mcap game log")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
     p.set_defaults(func=run)
-
-
-def open_log(path: str) -> tuple[recorder.Log, list[warnings.WarningMessage]]:
-    """Open a log for a CLI command: LogError -> UserError, warnings collected (not printed)."""
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        try:
-            log = recorder.open(path)
-        except recorder.LogError as exc:
-            raise UserError(str(exc)) from exc
-    return log, list(caught)
-
-
-def print_warnings(command: str, caught: list[warnings.WarningMessage]) -> None:
-    """One line per distinct warning on stderr: "note" for absent channels, "warning" for damage."""
-    seen = set()
-    for w in caught:
-        message = str(w.message)
-        if message not in seen:
-            seen.add(message)
-            kind = "note" if issubclass(w.category, recorder.MissingChannelWarning) else "warning"
-            print(f"soccerlog {command}: {kind}: {message}", file=sys.stderr)
 
 
 def _teams(config: dict[str, Any]) -> dict[str, Any]:
@@ -103,11 +79,8 @@ def describe(log: recorder.Log) -> dict[str, Any]:
 
 
 def run(args: argparse.Namespace) -> int:
-    log, caught = open_log(args.log)
-    with warnings.catch_warnings(record=True) as more:
-        warnings.simplefilter("always")
-        info = describe(log)
-    print_warnings("info", caught + more)
+    with warnings_reported("info"):
+        info = describe(open_log(args.log))
     if args.json:
         print(json.dumps(info, indent=2))
         return 0

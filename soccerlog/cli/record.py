@@ -32,6 +32,34 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+class StopRequest:
+    """Set by Ctrl-C (SIGINT) or SIGTERM: the game stops after the current tick and the log is finished.
+    A second Ctrl-C interrupts at once (the log is still closed, possibly without its last batch)."""
+
+    def __init__(self) -> None:
+        self.requested = False
+        self._previous: dict[int, object] = {}
+
+    def __call__(self) -> bool:
+        return self.requested
+
+    def handle(self, signum: int, frame: object) -> None:
+        if self.requested and signum == signal.SIGINT:
+            raise KeyboardInterrupt
+        self.requested = True
+
+    @classmethod
+    def install(cls) -> StopRequest:
+        stop = cls()
+        for signum in (signal.SIGINT, signal.SIGTERM):
+            stop._previous[signum] = signal.signal(signum, stop.handle)
+        return stop
+
+    def restore(self) -> None:
+        for signum, handler in self._previous.items():
+            signal.signal(signum, handler)  # type: ignore[arg-type]
+
+
 def run(args: argparse.Namespace) -> int:
     config = game_config_from(args)
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
@@ -49,18 +77,18 @@ def run(args: argparse.Namespace) -> int:
         disable=True if args.quiet else None,
         leave=False,
     )
-    def terminated(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt  # a SIGTERM finishes the log like Ctrl-C
-
-    previous = signal.signal(signal.SIGTERM, terminated)
+    stop = StopRequest.install()
     try:
         with bar:
-            result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n))
-    except KeyboardInterrupt:
-        print(f"soccerlog record: interrupted; {out} holds the ticks played so far, finished cleanly", file=sys.stderr)
-        return 130
+            result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n), stop=stop)
     finally:
-        signal.signal(signal.SIGTERM, previous)
+        stop.restore()
+    if stop.requested:
+        print(
+            f"soccerlog record: interrupted after {result.ticks} ticks; {out} holds them, finished cleanly",
+            file=sys.stderr,
+        )
+        return 130
     print(
         f"{out}: {config.west} (west) {result.score_west} - {result.score_east} {config.east} (east), "
         f"{result.ticks} ticks, seed {config.seed}"

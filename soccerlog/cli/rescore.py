@@ -4,15 +4,14 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
-import warnings
 from pathlib import Path
 
 import polars as pl
 
+from soccerlog.cli.logs import open_log, warnings_reported
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams
-from soccerlog.rescore import Rescored, load_weight_sets, open_log, rescore_log, write_rescored_log
+from soccerlog.rescore import Rescored, load_weight_sets, rescore_log, write_rescored_log
 from soccerlog.reward import SIDES
 
 
@@ -62,12 +61,9 @@ def run(args: argparse.Namespace) -> int:
     params = MetricParams() if args.default_params else None
     results: list[Rescored] = []
     for path in args.logs:
-        with warnings.catch_warnings(record=True) as caught:
-            warnings.simplefilter("always")
+        with warnings_reported("rescore"):
             log = open_log(path)
             results.append(rescore_log(log, weights, params))
-        for w in caught:
-            print(f"warning: {w.message}", file=sys.stderr)
         if out is not None and out.suffix == ".mcap":
             write_rescored_log(log, results[-1], out)
     rows = [row for r in results for row in r.summary()]

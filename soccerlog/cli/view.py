@@ -5,10 +5,9 @@ from __future__ import annotations
 import argparse
 import sys
 import time
-import warnings
 from pathlib import Path
 
-from soccerlog.cli.info import print_warnings
+from soccerlog.cli.logs import warnings_reported
 from soccerlog.errors import UserError
 
 
@@ -59,10 +58,8 @@ def run(args: argparse.Namespace) -> int:
     if args.web:
         _port("--web-port", args.web_port)
         _port("--grpc-port", args.grpc_port)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
+    with warnings_reported("view"):
         data = view.open_log(args.log)
-    print_warnings("view", caught)
     n = len(data.states)
     what = f"{data.title}, {n} ticks"
 

@@ -135,7 +135,7 @@ def test_interrupt_finishes_the_log_cleanly(tmp_path: Path, sig: signal.Signals)
     proc = _start_recording(out)
     proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
-    assert proc.returncode == 130 and b"Traceback" not in err
+    assert proc.returncode == 130 and b"Traceback" not in err, err.decode()[-2000:]
     log = recorder.open(out)
     assert not log.recovered and log.warnings == []
     end = log.events[-1]
