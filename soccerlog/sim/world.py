@@ -3,7 +3,7 @@
 SoccerBots' rules are kinematic (cancelled moves, pushes that place the ball, reflections), so the
 world applies them around pymunk rather than leaving them to pymunk's impulse solver: pymunk holds the
 bodies and shapes (walls, corner discs, robots, ball) and answers the contact questions
-(`Space.point_query` for robot moves, `Space.segment_query` for the ball's path); the world never calls
+(`Space.point_query` for robot moves and for the ball's new position); the world never calls
 `Space.step`.
 
 Where pymunk's contacts differ from the original's rules, and what the port does:
@@ -17,9 +17,13 @@ Where pymunk's contacts differ from the original's rules, and what the port does
   pushing. The port asks `point_query(attempted, 0.06)` for robot and corner shapes and cancels.
 - A wall never stops a pymunk body by halves; the original drops the whole x or y component of a step
   that would put the rim past a wall. The port does that with plain arithmetic before the query.
-- A ball contact found by the segment query only counts when the ball moves *into* the disc (its
-  velocity against the contact normal); a ball resting on a robot's rim and moving away is free. On a
-  contact the ball does not move that tick and its velocity is reflected about the normal.
+- The ball's contact with robots and corner discs is the original's test at the ball's *new* position:
+  if the point the ball would move to lies inside or on a disc (`Space.point_query` at that point), the
+  ball does not move that tick and its velocity is reflected about the normal through that point (from
+  the disc's centre), whichever way it was moving. A ball resting on a robot's rim and moving away is
+  free; a ball a push left inside another robot's disc stays pinned there (it cannot roll out) until a
+  push moves it, as in the original (the swept segment test this replaces let it roll on inward).
+  When the new point lies in two discs, the deeper one gives the normal.
 - The spec says a standing robot "stops a ball rolled into it"; with the point-contact reflection
   above, a ball rolled into a standing robot is reflected instead (the push rule only fires when the
   ball centre is inside a robot's attempted disc, which the reflection prevents). The port keeps the
@@ -357,24 +361,25 @@ class World:
     def _ball_contact(
         self, x0: float, y0: float, x1: float, y1: float, vx: float, vy: float
     ) -> tuple[float, float] | None:
-        """The normal of the first robot or corner disc the ball's centre would enter on its path.
+        """The normal of the robot or corner disc that the ball's new centre (x1, y1) lies in or on, if any.
 
-        A path that starts on or inside a disc gets pymunk's zero normal; then the normal is the
-        direction from the disc's centre to the ball, and only a ball moving inward is in contact.
+        The original tests only the new position: a ball ending inside or on a disc does not move and is
+        reflected, also when it started inside (pinned by a push) and was moving outward.
         """
         best: tuple[float, float] | None = None
-        best_alpha = 2.0
-        for hit in self.space.segment_query((x0, y0), (x1, y1), 0.0, _FILTER_OBSTACLES):
-            nx, ny = hit.normal
-            if nx == 0.0 and ny == 0.0:
-                shape = hit.shape
-                cx, cy = shape.body.position + shape.offset  # type: ignore[attr-defined]
-                d = math.hypot(x0 - cx, y0 - cy)
-                if d == 0.0:
-                    continue
-                nx, ny = (x0 - cx) / d, (y0 - cy) / d
-            if vx * nx + vy * ny < 0.0 and hit.alpha < best_alpha:
-                best, best_alpha = (nx, ny), hit.alpha
+        best_depth = 1.0
+        for hit in self.space.point_query((x1, y1), 0.0, _FILTER_OBSTACLES):
+            if hit.distance > 0.0 or hit.distance >= best_depth:
+                continue
+            shape = hit.shape
+            cx, cy = shape.body.position + shape.offset  # type: ignore[attr-defined]
+            d = math.hypot(x1 - cx, y1 - cy)
+            if d > 0.0:
+                best = ((x1 - cx) / d, (y1 - cy) / d)
+            else:  # at the very centre: straight back
+                v = math.hypot(vx, vy)
+                best = (-vx / v, -vy / v)
+            best_depth = hit.distance
         return best
 
     def _wall_bounce(self, x: float, vx: float, y: float, vy: float) -> tuple[float, float, float, float]:
