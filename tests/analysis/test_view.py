@@ -202,7 +202,7 @@ def test_blueprint_is_embedded(saved: tuple[recorder.Log, Rrd]) -> None:
                 names.update(row or [])
     # the field, the events, rewards + score + one plot per metric
     assert classes == {"2D": 1, "TextLog": 1, "TimeSeries": 2 + len(METRIC_NAMES)}
-    assert set(METRIC_NAMES) <= names and {"Rewards", "Score", "Events", "brian v basic (seed 0)"} <= names
+    assert set(METRIC_NAMES) <= names and {"Rewards", "Score", "Events", "brian v basic (seed 3)"} <= names
 
 
 def _small_log(path: Path, n: int = 40) -> recorder.Log:
