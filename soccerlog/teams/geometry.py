@@ -118,8 +118,13 @@ def kickspot(obs: Observation, distance_m: float = ROBOT_RADIUS_M) -> Vec:
 
 
 def closest_rim(vectors: Sequence[Vec]) -> Vec | None:
-    """The shortest of a list of rim vectors, or None for an empty list."""
-    return min(vectors, key=norm, default=None)
+    """The shortest of a list of rim vectors, or None for an empty list (the first one on a tie)."""
+    best, best_d2 = None, math.inf
+    for v in vectors:
+        d2 = v[0] * v[0] + v[1] * v[1]
+        if d2 < best_d2:
+            best, best_d2 = v, d2
+    return best
 
 
 def closest_index(vectors: Sequence[Vec], point: Vec = (0.0, 0.0)) -> int | None:
@@ -143,9 +148,10 @@ def i_am_closest_to(obs: Observation, target: Vec, margin_m: float = 0.0, tie_is
     A mate's point is its rim vector (p + mate_rim). With `margin_m`, a mate must be closer than
     (my distance - margin_m) to take it from me; a tie goes to me unless `tie_is_mine` is false.
     """
-    mine = norm(target) - margin_m
-    for m in obs.mates:
-        d = norm(sub(target, m))
+    tx, ty = target
+    mine = math.hypot(tx, ty) - margin_m
+    for mx, my in obs.mates:
+        d = math.hypot(tx - mx, ty - my)
         if d < mine or (d == mine and not tie_is_mine):
             return False
     return True
