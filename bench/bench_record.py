@@ -1,6 +1,6 @@
 """Recording overhead: a recorded 10-minute game vs the same game unrecorded (must <= 1.3x, goal 1.1x).
 
-    .venv/bin/python bench/bench_record.py [--west sibhetero --east kechze] [--repeats 3]
+    .venv/bin/python bench/bench_record.py [--west sibhetero --east kechze] [--repeats 5]
 
 Both runs play the same seeded game; the recorded one also scores every batch (metrics and rewards of
 both teams) and writes the MCAP log. Best of `--repeats`, interleaved so machine load hits both alike.
@@ -22,7 +22,7 @@ def main() -> None:
     ap.add_argument("--west", default="sibhetero")
     ap.add_argument("--east", default="kechze")
     ap.add_argument("--seconds", type=float, default=600.0)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
     config = GameConfig(args.west, args.east, seconds=args.seconds, seed=0)
     plain, recorded = [], []
