@@ -58,7 +58,6 @@ class SimConfig:
     shot_clock_s: float = 60.0
     stuck_decay: float = 0.9
     stuck_threshold_m: float = 0.01
-    stuck_initial_m: float = 1.0  # the stuck measure after every ball restart (not given by the original)
     # Quirk of the original: the ball bounces off the east end wall at x = +1.35 but off the west one only at
     # x = -1.39 (a sign slip); when off, both end walls bounce at +-(half_length_m - ball_radius_m).
     quirk_west_wall_slip: bool = True

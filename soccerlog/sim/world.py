@@ -28,11 +28,17 @@ Where pymunk's contacts differ from the original's rules, and what the port does
   above, a ball rolled into a standing robot is reflected instead (the push rule only fires when the
   ball centre is inside a robot's attempted disc, which the reflection prevents). The port keeps the
   explicit rules and lets this follow from them.
-- Straight-wall bounces mirror the overshoot back into the field (elastic); the end walls do not
-  bounce inside the goal mouth (abs(y) < 0.25), where the goal test takes over.
-- The stuck measure starts at `stuck_initial_m` (1.0) after every ball restart; the original does not
-  say, and 1.0 keeps a ball at rest at kick-off from being "re-centred" before anyone can touch it
-  (about 2.2 s of decay).
+- Straight walls are the original's (`GolfBallSim.takeStep`): when the step would end with the ball's
+  disc touching or past a wall (outside the goal mouth for the end walls), the velocity component toward
+  that wall is turned away and the step is taken with it from where the ball was; the robot and corner
+  disc test then runs at that bounced position.
+- The stuck measure is the original's running sum: it starts at 0 at the start of the game and is never
+  restored. The ball's own update includes a goal's or an expired shot clock's re-centring, so that jump
+  counts as movement (about 2.3 s before a resting ball can be re-centred again); a stuck reset happens
+  after the measure is updated, so after one the measure stays below the threshold and a ball that is
+  stopped again (pinned, or stopped by a standing robot) is re-centred at once. A ball resting at the
+  centre is therefore "re-centred" every tick (its shot clock restarts); only resets that move or stop
+  the ball are reported as `stuck_reset` events.
 - Noise is drawn for every push, also of a standing robot (speed 0), so the draw sequence depends only
   on which contacts happen.
 """
@@ -194,7 +200,6 @@ class World:
     def _restart_ball(self) -> None:
         self.ball_x = self.ball_y = self.ball_vx = self.ball_vy = 0.0
         self.shot_clock_ticks = 0
-        self.stuck_m = self.config.stuck_initial_m
         self._ball_body.position = (0.0, 0.0)
 
     def place_robot(self, index: int, x_m: float, y_m: float, heading_rad: float) -> None:
@@ -203,9 +208,13 @@ class World:
         r.x, r.y, r.heading_rad, r.vx, r.vy = x_m, y_m, heading_rad, 0.0, 0.0
         self._sync(r)
 
-    def place_ball(self, x_m: float, y_m: float, vx_m_per_s: float = 0.0, vy_m_per_s: float = 0.0) -> None:
-        """Put the ball at a position and velocity (for tests and scenario set-ups)."""
+    def place_ball(
+        self, x_m: float, y_m: float, vx_m_per_s: float = 0.0, vy_m_per_s: float = 0.0, stuck_m: float = 1.0
+    ) -> None:
+        """Put the ball at a position and velocity (for tests and scenario set-ups), with a stuck measure
+        of a ball that has been rolling (1.0: about 2 s before the stuck rule can fire) unless told."""
         self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = x_m, y_m, vx_m_per_s, vy_m_per_s
+        self.stuck_m = stuck_m
         self._ball_body.position = (x_m, y_m)
 
     def _sync(self, r: _Robot) -> None:
@@ -323,12 +332,12 @@ class World:
         self.ball_vx, self.ball_vy = speed * ux, speed * uy
 
     def _move_ball(self, events: list[TickEvent]) -> Side | None:
-        """The ball's own update; returns the side that scored, if any."""
+        """The ball's own update (the original's order); returns the side that scored, if any."""
         c = self.config
         dt = c.tick_s
         x0, y0, vx, vy = self.ball_x, self.ball_y, self.ball_vx, self.ball_vy
-        moved_m = 0.0
         if vx != 0.0 or vy != 0.0:
+            vx, vy = self._wall_bounce(x0 + vx * dt, vx, y0 + vy * dt, vy)
             x1, y1 = x0 + vx * dt, y0 + vy * dt
             contact = self._ball_contact(x0, y0, x1, y1, vx, vy)
             if contact is not None:
@@ -336,27 +345,29 @@ class World:
                 dot = vx * nx + vy * ny
                 vx, vy = vx - 2.0 * dot * nx, vy - 2.0 * dot * ny
                 x1, y1 = x0, y0
-            else:
-                x1, vx, y1, vy = self._wall_bounce(x1, vx, y1, vy)
-            moved_m = math.hypot(x1 - x0, y1 - y0)
             speed = math.hypot(vx, vy)
             slower = max(0.0, speed - c.ball_deceleration_m_per_s2 * dt)
             scale = slower / speed if speed > 0.0 else 0.0
             self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = x1, y1, vx * scale, vy * scale
+        scorer: Side | None = None
         if abs(self.ball_y) < c.goal_half_width_m:
             if self.ball_x > c.half_length_m:
-                return "west"
-            if self.ball_x < -c.half_length_m:
-                return "east"
-        self.shot_clock_ticks += 1
-        self.stuck_m = c.stuck_decay * self.stuck_m + moved_m
-        if self.shot_clock_ticks >= c.shot_clock_ticks:
-            events.append(TickEvent(self.tick, "shot_clock_reset", {"x": self.ball_x, "y": self.ball_y}))
+                scorer = "west"
+            elif self.ball_x < -c.half_length_m:
+                scorer = "east"
+        if scorer is not None:
+            self._restart_ball()  # re-centred in the ball's own update: the jump counts as movement
+        else:
+            self.shot_clock_ticks += 1
+            if self.shot_clock_ticks >= c.shot_clock_ticks:
+                events.append(TickEvent(self.tick, "shot_clock_reset", {"x": self.ball_x, "y": self.ball_y}))
+                self._restart_ball()
+        self.stuck_m = c.stuck_decay * self.stuck_m + math.hypot(self.ball_x - x0, self.ball_y - y0)
+        if scorer is None and self.stuck_m < c.stuck_threshold_m:
+            if self.ball_x != 0.0 or self.ball_y != 0.0 or self.ball_vx != 0.0 or self.ball_vy != 0.0:
+                events.append(TickEvent(self.tick, "stuck_reset", {"x": self.ball_x, "y": self.ball_y}))
             self._restart_ball()
-        elif self.stuck_m < c.stuck_threshold_m:
-            events.append(TickEvent(self.tick, "stuck_reset", {"x": self.ball_x, "y": self.ball_y}))
-            self._restart_ball()
-        return None
+        return scorer
 
     def _ball_contact(
         self, x0: float, y0: float, x1: float, y1: float, vx: float, vy: float
@@ -382,21 +393,22 @@ class World:
             best_depth = hit.distance
         return best
 
-    def _wall_bounce(self, x: float, vx: float, y: float, vy: float) -> tuple[float, float, float, float]:
+    def _wall_bounce(self, x: float, vx: float, y: float, vy: float) -> tuple[float, float]:
+        """The velocity after the straight walls, given the step's end (x, y): the original turns the
+        component toward a wall the ball's disc would touch or cross away from it (the step is then
+        taken from where the ball was). End walls only outside the goal mouth (abs(y) > 0.25)."""
         c = self.config
-        y_max = c.half_width_m - c.ball_radius_m
-        if y > y_max:
-            y, vy = 2.0 * y_max - y, -vy
-        elif y < -y_max:
-            y, vy = -2.0 * y_max - y, -vy
-        if abs(y) >= c.goal_half_width_m:
-            x_east = c.half_length_m - c.ball_radius_m
-            x_west = -(c.half_length_m + c.ball_radius_m) if c.quirk_west_wall_slip else -x_east
-            if x > x_east:
-                x, vx = 2.0 * x_east - x, -vx
-            elif x < x_west:
-                x, vx = 2.0 * x_west - x, -vx
-        return x, vx, y, vy
+        r = c.ball_radius_m
+        if abs(y) > c.goal_half_width_m:
+            if x + r >= c.half_length_m:
+                vx = -abs(vx)
+            elif (x + r if c.quirk_west_wall_slip else x - r) <= -c.half_length_m:
+                vx = abs(vx)
+        if y + r >= c.half_width_m:
+            vy = -abs(vy)
+        elif y - r <= -c.half_width_m:
+            vy = abs(vy)
+        return vx, vy
 
     def _move_robot(self, r: _Robot, cmd: Command) -> None:
         c = self.config

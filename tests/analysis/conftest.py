@@ -71,7 +71,7 @@ def scalars(values: pa.Array) -> np.ndarray:
 
 @pytest.fixture(scope="session")
 def game_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A real 30 s game (brian v basic, seed 3: goals, resets), recorded through the recorder."""
+    """A real 30 s game (brian v basic, seed 1: goals of both sides, resets), recorded through the recorder."""
     path = tmp_path_factory.mktemp("view") / "game.mcap"
-    play_game(GameConfig("brian", "basic", seconds=30.0, seed=3), sinks=[RecordingSink(path)])
+    play_game(GameConfig("brian", "basic", seconds=30.0, seed=1), sinks=[RecordingSink(path)])
     return path

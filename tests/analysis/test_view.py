@@ -186,7 +186,9 @@ def test_events_are_a_text_log(saved: tuple[recorder.Log, Rrd]) -> None:
     texts = [t[0] for t in texts.to_pylist()]
     goals = [e for e in log.events if e.kind == "goal"]
     assert goals and sum(t.startswith("GOAL") for t in texts) == len(goals)
-    assert any(t == "GOAL brian (west), brian 1-0 basic" for t in texts)
+    first = goals[0].detail
+    scorer = "brian" if first["side"] == "west" else "basic"
+    assert f"GOAL {scorer} ({first['side']}), brian {first['west']}-{first['east']} basic" in texts
     assert any(t.startswith("kickoff") for t in texts) and any(t.startswith("game end") for t in texts)
 
 
@@ -202,7 +204,7 @@ def test_blueprint_is_embedded(saved: tuple[recorder.Log, Rrd]) -> None:
                 names.update(row or [])
     # the field, the events, rewards + score + one plot per metric
     assert classes == {"2D": 1, "TextLog": 1, "TimeSeries": 2 + len(METRIC_NAMES)}
-    assert set(METRIC_NAMES) <= names and {"Rewards", "Score", "Events", "brian v basic (seed 3)"} <= names
+    assert set(METRIC_NAMES) <= names and {"Rewards", "Score", "Events", "brian v basic (seed 1)"} <= names
 
 
 def _small_log(path: Path, n: int = 40) -> recorder.Log:

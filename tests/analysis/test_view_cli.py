@@ -26,7 +26,7 @@ def test_save_writes_an_rrd(game_log: Path, tmp_path: Path, capsys: pytest.Captu
     out = tmp_path / "out.rrd"
     assert main(["view", str(game_log), "--save", str(out)]) == 0
     stdout = capsys.readouterr().out
-    assert stdout.startswith(f"{out}: brian v basic (seed 3), 600 ticks")
+    assert stdout.startswith(f"{out}: brian v basic (seed 1), 600 ticks")
     rrd = Rrd.read(out)
     assert len(rrd.column("/field/ball", "Points2D:positions")[0]) == 600 and rrd.blueprint
 
@@ -113,7 +113,7 @@ def test_web_serves_the_viewer_and_prints_its_url(game_log: Path) -> None:
     try:
         assert proc.stdout is not None
         line = proc.stdout.readline()
-        assert line.startswith("serving brian v basic (seed 3), 600 ticks at http://localhost:"), line
+        assert line.startswith("serving brian v basic (seed 1), 600 ticks at http://localhost:"), line
         url = line.split(" at ", 1)[1].split()[0]
         assert url.startswith(f"http://localhost:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy")
         with urllib.request.urlopen(url, timeout=20) as resp:

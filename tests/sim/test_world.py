@@ -106,12 +106,14 @@ def test_shot_clock_recentres_only_the_ball() -> None:
     config = SimConfig(ball_deceleration_m_per_s2=0.0)
     w = far_world(config)
     w.place_ball(0.5, 0.2, 0.0, 0.3)  # bounces between the side walls forever, away from robots
+    assert w.shot_clock_ticks == 0  # restarted by far_world's tick: a ball at rest in the centre
+    start = w.tick
     poses = [(r.x, r.y) for r in w.robots]
     events = []
     for _ in range(config.shot_clock_ticks):
         events += w.step([Command(0.0, 0.0)] * 10)
     resets = [e for e in events if e.kind == "shot_clock_reset"]
-    assert [e.tick for e in resets] == [config.shot_clock_ticks - 1]
+    assert [e.tick for e in resets] == [start + config.shot_clock_ticks - 1]
     assert (w.ball_x, w.ball_y, w.ball_vx, w.ball_vy) == (0.0, 0.0, 0.0, 0.0)
     assert [(r.x, r.y) for r in w.robots] == poses
 
@@ -127,6 +129,41 @@ def test_stuck_ball_recentred_within_two_seconds() -> None:
     assert resets and resets[0].tick * CFG.tick_s <= 2.5
     assert (w.ball_x, w.ball_y) == (0.0, 0.0)
     assert [(r.x, r.y) for r in w.robots] == poses
+
+
+def test_stuck_measure_is_the_originals_running_sum() -> None:
+    """GolfBallSim: the measure starts at 0 and is never restored; goal re-centring counts as movement."""
+    w = World(CFG, np.random.default_rng(0))
+    events = []
+    for _ in range(50):  # a ball resting at the centre is "re-centred" every tick: a no-op, not reported
+        events += w.step(IDLE10)
+    assert not [e for e in events if e.kind == "stuck_reset"]
+    assert w.shot_clock_ticks == 0 and w.stuck_m == 0.0
+
+    w = far_world()
+    w.place_ball(0.5, 0.3, stuck_m=0.0)
+    assert [e.kind for e in w.step(IDLE10)] == ["stuck_reset"]
+    w.ball_x, w.ball_y = 0.4, 0.3  # the stuck reset did not restore the measure: at rest again, re-centred at once
+    assert [e.kind for e in w.step(IDLE10)] == ["stuck_reset"]
+
+    w.place_ball(1.36, 0.0, 0.5, 0.0)
+    assert "goal" in [e.kind for e in w.step(IDLE10)]
+    assert w.stuck_m >= 1.36  # the jump from the goal line to the centre counted
+    before = w.stuck_m
+    for _ in range(10):
+        w.step(IDLE10)
+    assert w.stuck_m == pytest.approx(before * CFG.stuck_decay**10)
+
+
+def test_wall_turns_the_step_away_from_the_old_position() -> None:
+    """GolfBallSim's bounce: the component toward the wall is turned, the step taken from where the ball was."""
+    w = far_world(SimConfig(ball_deceleration_m_per_s2=0.0))
+    w.place_ball(1.34, 0.5, 0.5, 0.0)  # the step would end at 1.365: its disc would reach the wall at 1.37
+    w.step(IDLE10)
+    assert (w.ball_x, w.ball_vx) == (pytest.approx(1.34 - 0.025), -0.5)
+    w.place_ball(0.3, 0.73, 0.0, 0.4)
+    w.step(IDLE10)
+    assert (w.ball_y, w.ball_vy) == (pytest.approx(0.73 - 0.02), -0.4)
 
 
 def test_standing_robot_pushes_nothing_and_ball_reflects_off_robot() -> None:
