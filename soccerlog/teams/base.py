@@ -22,3 +22,21 @@ class Team(Protocol):
     def reset(self, side: Side, rng: np.random.Generator) -> None: ...
 
     def act(self, observations: Sequence[Observation]) -> list[Command]: ...
+
+
+class Memoryless:
+    """A team whose robots each decide from their own observation alone, keeping nothing between ticks.
+
+    Subclasses set `name` and define `decide(observation) -> Command`.
+    """
+
+    name: str = ""
+
+    def reset(self, side: Side, rng: np.random.Generator) -> None:
+        """Nothing to clear."""
+
+    def act(self, observations: Sequence[Observation]) -> list[Command]:
+        return [self.decide(o) for o in observations]
+
+    def decide(self, o: Observation) -> Command:
+        raise NotImplementedError

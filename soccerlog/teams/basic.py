@@ -2,11 +2,8 @@
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
-import numpy as np
-
-from soccerlog.sim.types import Command, Observation, Side
+from soccerlog.sim.types import Command, Observation
+from soccerlog.teams.base import Memoryless
 from soccerlog.teams.geometry import add, angle, closest_rim, kickspot, norm, scale
 
 BACKSPOT_M = 0.30
@@ -14,18 +11,12 @@ SPOT_OFFSET_Y_M = 0.70
 AVOID_M = 0.30
 
 
-class BasicTeam:
+class BasicTeam(Memoryless):
     """teams.md, BasicTeam: #0 keeper, #1 back, #2/#4 north/south wings, #3 lead forward."""
 
     name = "basic"
 
-    def reset(self, side: Side, rng: np.random.Generator) -> None:
-        pass
-
-    def act(self, observations: Sequence[Observation]) -> list[Command]:
-        return [self._decide(o) for o in observations]
-
-    def _decide(self, o: Observation) -> Command:
+    def decide(self, o: Observation) -> Command:
         b = o.ball
         dist_b = norm(b)
         backspot = kickspot(o, BACKSPOT_M)

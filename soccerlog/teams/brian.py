@@ -3,11 +3,9 @@
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
-import numpy as np
-
-from soccerlog.sim.types import Command, Observation, Side, Vec
+from soccerlog.sim.types import Command, Observation, Vec
+from soccerlog.teams.base import Memoryless
 from soccerlog.teams.geometry import add, angle, closest_rim, i_am_closest_to, norm, scale, sub, wrap_pi
 
 POST_Y_M = 0.21
@@ -24,18 +22,12 @@ def _in_sector(direction: Vec, a: Vec, b: Vec) -> bool:
     return min(da, db) <= 0.0 <= max(da, db)
 
 
-class BrianTeam:
+class BrianTeam(Memoryless):
     """teams.md, BrianTeam; every robot runs the same decision."""
 
     name = "brian"
 
-    def reset(self, side: Side, rng: np.random.Generator) -> None:
-        self._east = side == "east"
-
-    def act(self, observations: Sequence[Observation]) -> list[Command]:
-        return [self._decide(o) for o in observations]
-
-    def _decide(self, o: Observation) -> Command:
+    def decide(self, o: Observation) -> Command:
         b, g, (px, py) = o.ball, o.opp_goal, o.position
         east = o.side == "east"
         top, bottom = add(g, (0.0, POST_Y_M)), add(g, (0.0, -POST_Y_M))

@@ -12,11 +12,9 @@ length) has its angle in [0, 2pi) too. The ball and the other points keep atan2'
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
-import numpy as np
-
-from soccerlog.sim.types import Command, Observation, Side, Vec
+from soccerlog.sim.types import Command, Observation, Vec
+from soccerlog.teams.base import Memoryless
 from soccerlog.teams.geometry import (
     ROBOT_RADIUS_M,
     add,
@@ -43,16 +41,13 @@ GOALIE_STILL_Y_M = 0.15 * ROBOT_RADIUS_M  # 0.009
 GOALIE_SLIDE_Y = 7.0
 
 
-class DTeam:
+class DTeam(Memoryless):
     """teams.md, DTeam; each robot's move is a heading with a speed, plus a kick flag."""
 
     name = "dteam"
 
-    def reset(self, side: Side, rng: np.random.Generator) -> None:
-        pass
-
-    def act(self, observations: Sequence[Observation]) -> list[Command]:
-        return [_Robot(o).decide() for o in observations]
+    def decide(self, o: Observation) -> Command:
+        return _Robot(o).decide()
 
 
 class _Robot:

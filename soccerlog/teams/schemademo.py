@@ -7,11 +7,9 @@ teams.md, SchemaDemo. Each robot sums a few vectors, heads along the sum at a sp
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
 
-import numpy as np
-
-from soccerlog.sim.types import Command, Observation, Side, Vec
+from soccerlog.sim.types import Command, Observation, Vec
+from soccerlog.teams.base import Memoryless
 from soccerlog.teams.geometry import add, angle, kickspot, norm, rotate, scale, unit, with_length, wrap_pi
 
 BEHIND_MIN_X_M = 0.03
@@ -30,16 +28,13 @@ W_GOALIE_BACK = 1.2
 W_SWEET_SPOT = 1.0
 
 
-class SchemaDemo:
+class SchemaDemo(Memoryless):
     """#0 falls back toward its goal when behind the ball; #1..#4 go for the ball's sweet spot."""
 
     name = "schemademo"
 
-    def reset(self, side: Side, rng: np.random.Generator) -> None:
-        pass
-
-    def act(self, observations: Sequence[Observation]) -> list[Command]:
-        return [decide(o) for o in observations]
+    def decide(self, o: Observation) -> Command:
+        return decide(o)
 
 
 def behind_ball(o: Observation) -> bool:

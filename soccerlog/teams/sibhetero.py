@@ -7,11 +7,8 @@ ball. Only the goalie may kick deep in its own half.
 
 from __future__ import annotations
 
-from collections.abc import Sequence
-
-import numpy as np
-
-from soccerlog.sim.types import Command, Observation, Side, Vec
+from soccerlog.sim.types import Command, Observation, Vec
+from soccerlog.teams.base import Memoryless
 from soccerlog.teams.geometry import ROBOT_RADIUS_M, add, angle, closest_rim, kickspot, norm, scale, sub
 
 FAR_M = 0.30  # RADIUS * 5
@@ -25,16 +22,13 @@ AVOID_M = 2 * ROBOT_RADIUS_M  # 0.12
 NO_KICK_X_M = 2.74 / 4  # 0.685: field robots never kick beyond this into their own half
 
 
-class SibHeteroG:
+class SibHeteroG(Memoryless):
     """#0 goalie, #1 cherry picker, #2/#4 north/south wings, #3 lead forward."""
 
     name = "sibhetero"
 
-    def reset(self, side: Side, rng: np.random.Generator) -> None:
-        pass
-
-    def act(self, observations: Sequence[Observation]) -> list[Command]:
-        return [decide(o) for o in observations]
+    def decide(self, o: Observation) -> Command:
+        return decide(o)
 
 
 def target(o: Observation) -> Vec:
