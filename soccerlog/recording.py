@@ -2,14 +2,21 @@
 
 Every batch of ticks (10 s of simulated time by default) is turned into arrays, scored with
 `scoring.score_ticks` (the same function `rescore` calls on logged states), written and flushed to the
-file as chunks, so a crash loses at most the batch being collected (10 s of game).
+file as chunks, so a crash loses at most the batch being collected (10 s of game). Where processes can
+fork, the scoring and writing run in a child process fed through a pipe (the game loop only collects
+rows); the bytes of the log do not depend on where they were written.
 """
 
 from __future__ import annotations
 
+import contextlib
 import importlib.metadata
+import multiprocessing
+import os
+import signal
 from dataclasses import dataclass, field
 from itertools import chain
+from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
 
@@ -61,9 +68,193 @@ def game_log_config(
     }
 
 
+@dataclass(frozen=True, eq=False)
+class _Batch:
+    """One batch of ticks as arrays, with the events of its ticks: what the scorer and writer get."""
+
+    ticks: np.ndarray  # (N,) int64
+    state: np.ndarray  # (N, 54) float64: World.snapshot rows
+    commands: np.ndarray  # (N, 10, 5) float64: heading, speed, kick, action, state
+    scores: np.ndarray  # (N, 2) int64
+    events: list[Event]
+    goals: list[tuple[int, str]]  # every goal of the game so far: (tick, scoring side)
+
+
+class _BatchWriter:
+    """Scores each batch (`scoring.score_ticks`, the function `rescore` calls) and writes it to the log."""
+
+    def __init__(
+        self, path: str | Path, log_config: dict[str, Any], tick_ns: int, weights: Weights, params: MetricParams
+    ) -> None:
+        self._writer = recorder.LogWriter(path, config=log_config, tick_ns=tick_ns)
+        self._weights, self._params = weights, params
+        self._prev_has = (False, False)
+
+    def write(self, b: _Batch) -> None:
+        w = self._writer
+        for e in b.events:
+            w.write_event(e)
+        n = len(b.ticks)
+        if n:
+            robots = b.state[:, 4:].reshape(n, 10, 5)
+            w.write_states(
+                StateArrays(
+                    tick=b.ticks,
+                    ball_xy=b.state[:, 0:2],
+                    ball_vxy=b.state[:, 2:4],
+                    robot_xy=robots[:, :, 0:2],
+                    robot_heading_rad=robots[:, :, 2],
+                    robot_vxy=robots[:, :, 3:5],
+                    score=b.scores,
+                )
+            )
+            c = b.commands
+            w.write_actions(
+                ActionArrays(
+                    tick=b.ticks,
+                    heading_rad=c[:, :, 0],
+                    speed=c[:, :, 1],
+                    kick=c[:, :, 2] != 0.0,
+                    action=c[:, :, 3].astype(np.int32),
+                    state=c[:, :, 4].astype(np.int64),
+                )
+            )
+            goal_by = goal_codes(b.ticks, b.goals)
+            scored = score_ticks(
+                robots[:, :, 0:2], b.state[:, 0:2], goal_by, self._weights, self._params, self._prev_has
+            )
+            self._prev_has = scored.metrics.last_has
+            for side in SIDES:
+                values, possession = scored.metrics.values(side), scored.metrics.possession(side)
+                w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
+                immediate, delayed = scored.immediate[side], scored.delayed[side]
+                w.write_rewards(
+                    side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=scored.total(side))
+                )
+        w.flush()
+
+    def close(self, end_event: Event | None) -> None:
+        try:
+            if end_event is not None:
+                self._writer.write_event(end_event)
+        finally:
+            self._writer.close()
+
+
+def _writer_process(conn: Connection, parent_end: Connection, args: tuple[Any, ...]) -> None:
+    """A forked writer: batches in, the log out. It answers "ready" (or an error) once the file is open,
+    and "closed" (or an error) when told to close; after an error it finishes the file as far as it got.
+    When the game process dies without closing, the pipe ends and the file is left as a crash leaves it:
+    unfinished, readable up to the last batch. It leaves by `os._exit`: nothing inherited from the game
+    process (atexit handlers, standard streams, other threads' locks) is run or touched."""
+    parent_end.close()  # our copy of the game's end: the pipe must end when the game process does
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the game
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # process stops cooperatively and then closes us
+    code = 1
+    try:
+        code = _serve(conn, args)
+    finally:
+        os._exit(code)
+
+
+def _serve(conn: Connection, args: tuple[Any, ...]) -> int:
+    try:
+        bw = _BatchWriter(*args)
+    except Exception as exc:  # noqa: BLE001 - reported to the game process, which raises it
+        conn.send(("error", exc))
+        return 1
+    conn.send(("ready", None))
+    try:
+        while True:
+            try:
+                kind, payload = conn.recv()
+            except EOFError:
+                return 1  # the game process is gone: leave the log unfinished, as after a crash
+            if kind == "batch":
+                bw.write(payload)
+            else:
+                bw.close(payload)
+                conn.send(("closed", None))
+                return 0
+    except Exception as exc:  # noqa: BLE001
+        with contextlib.suppress(Exception):
+            bw.close(None)
+        conn.send(("error", exc))
+        return 1
+
+
+class _BackgroundWriter:
+    """A `_BatchWriter` in a forked process, so scoring, encoding and compressing run on another core.
+
+    The first error the writer reports is raised in the game process (at the next batch or at close);
+    after it, batches are dropped and closing only reaps the process, so the error is not masked.
+    """
+
+    def __init__(self, *args: Any) -> None:
+        ctx = multiprocessing.get_context("fork")
+        self._conn, child = ctx.Pipe()
+        self._failed = False
+        self._process = ctx.Process(
+            target=_writer_process, args=(child, self._conn, args), name="soccerlog-writer"
+        )
+        self._process.start()
+        child.close()
+        try:
+            self._reply("ready")
+        except BaseException:
+            self._end()
+            raise
+
+    def _reply(self, expected: str) -> None:
+        try:
+            kind, payload = self._conn.recv()
+        except EOFError:
+            kind, payload = "error", RecordingError("the log writer process ended unexpectedly")
+        if kind == "error":
+            self._failed = True
+            raise payload
+        assert kind == expected, kind
+
+    def write(self, batch: _Batch) -> None:
+        if self._failed:
+            return
+        if self._conn.poll():  # only an error (or the pipe's end) can be waiting
+            self._reply("none")
+        try:
+            self._conn.send(("batch", batch))
+        except OSError:  # a broken pipe: the writer is gone; say why if it did
+            self._reply("none")
+
+    def close(self, end_event: Event | None) -> None:
+        try:
+            if not self._failed:
+                with contextlib.suppress(OSError):  # a broken pipe: the reply says what ended the writer
+                    self._conn.send(("close", end_event))
+                self._reply("closed")
+        finally:
+            self._end()
+
+    def _end(self) -> None:
+        self._conn.close()
+        self._process.join()
+
+
+class RecordingError(RuntimeError):
+    """The log could not be written (the writer process failed)."""
+
+
+def background_writing_available() -> bool:
+    """Whether batches can be written in a forked process (POSIX); elsewhere they are written in-process."""
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
 @dataclass
 class RecordingSink:
     """A `game.Sink` that writes the game to an MCAP log at `path`.
+
+    Each batch of `batch_ticks` ticks (10 s of game) is scored, written and flushed; a crash loses at
+    most the batch being collected. With `background` (the default where processes can fork) the scoring
+    and writing run in a separate process, off the game loop; the log is byte for byte the same.
 
     >>> from soccerlog.game import play_game
     >>> import tempfile, os
@@ -79,20 +270,20 @@ class RecordingSink:
     params: MetricParams = DEFAULT_PARAMS
     batch_ticks: int = 200
     extra_config: dict[str, Any] = field(default_factory=dict)
-    _writer: Any = None
+    background: bool = field(default_factory=background_writing_available)
+    _writer: _BatchWriter | _BackgroundWriter | None = None
     _rows: list[tuple[float, ...]] = field(default_factory=list)
     _commands: list[tuple[Any, ...]] = field(default_factory=list)
     _ticks: list[int] = field(default_factory=list)
     _scores: list[tuple[int, int]] = field(default_factory=list)
+    _events: list[Event] = field(default_factory=list)
     _goals: list[tuple[int, str]] = field(default_factory=list)
-    _prev_has: tuple[bool, bool] = (False, False)
 
     def start(self, config: GameConfig, world: World) -> None:
         self._config = config
         log_config = game_log_config(config, self.weights, self.weights_source, self.params, self.extra_config)
-        self._writer = recorder.LogWriter(
-            self.path, config=log_config, tick_ns=round(config.sim.tick_s * 1e9)
-        ).__enter__()
+        args = (self.path, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params)
+        self._writer = _BackgroundWriter(*args) if self.background else _BatchWriter(*args)
 
     def tick(self, record: TickRecord) -> None:
         self._ticks.append(record.tick)
@@ -100,7 +291,7 @@ class RecordingSink:
         self._commands.append(record.commands)
         self._scores.append(record.score)
         for e in record.events:
-            self._writer.write_event(Event(e.tick, e.kind, dict(e.detail)))
+            self._events.append(Event(e.tick, e.kind, dict(e.detail)))
             if e.kind == "goal":
                 self._goals.append((e.tick, str(e.detail["side"])))
         if len(self._ticks) >= self.batch_ticks:
@@ -109,74 +300,41 @@ class RecordingSink:
     def end(self, result: GameResult) -> None:
         if self._writer is None:
             return
+        writer, self._writer = self._writer, None
+        end_event = None
         try:
-            self._flush()
+            self._flush(writer)
             complete = result.ticks == self._config.ticks
-            self._writer.write_event(
-                Event(
-                    max(result.ticks - 1, 0),
-                    "game_end",
-                    {
-                        "reason": "complete" if complete else "interrupted",
-                        "ticks": result.ticks,
-                        "west": result.score_west,
-                        "east": result.score_east,
-                    },
-                )
-            )
+            detail = {
+                "reason": "complete" if complete else "interrupted",
+                "ticks": result.ticks,
+                "west": result.score_west,
+                "east": result.score_east,
+            }
+            end_event = Event(max(result.ticks - 1, 0), "game_end", detail)
         finally:
-            self._writer.close()
-            self._writer = None
+            writer.close(end_event)
 
-    def _flush(self) -> None:
-        if not self._ticks:
+    def _flush(self, writer: _BatchWriter | _BackgroundWriter | None = None) -> None:
+        writer = writer or self._writer
+        if writer is None or not (self._ticks or self._events):
             return
         # Take the buffers first: a flush cut short (an exception, Ctrl-C) loses its own batch only.
-        rows, commands, scores, tick_list = self._rows, self._commands, self._scores, self._ticks
-        self._ticks, self._rows, self._commands, self._scores = [], [], [], []
-        ticks = np.array(tick_list, dtype=np.int64)
+        rows, commands, scores, tick_list, events = self._rows, self._commands, self._scores, self._ticks, self._events
+        self._ticks, self._rows, self._commands, self._scores, self._events = [], [], [], [], []
         n = len(tick_list)
-        state = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=n * len(rows[0])).reshape(n, -1)
-        robots = state[:, 4:].reshape(n, 10, 5)
-        self._writer.write_states(
-            StateArrays(
-                tick=ticks,
-                ball_xy=state[:, 0:2],
-                ball_vxy=state[:, 2:4],
-                robot_xy=robots[:, :, 0:2],
-                robot_heading_rad=robots[:, :, 2],
-                robot_vxy=robots[:, :, 3:5],
-                score=np.array(scores, dtype=np.int64),
-            )
-        )
-        # (N, 10, 5): heading, speed, kick, action, state (fromiter: 5x faster than np.array on nested tuples)
+        width = len(rows[0]) if rows else 4 + 5 * 10
+        # fromiter: 5x faster than np.array on (nested) tuples
+        state = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=n * width).reshape(n, width)
         flat = chain.from_iterable(chain.from_iterable(commands))
         cmds = np.fromiter(flat, dtype=np.float64, count=n * 10 * 5).reshape(n, 10, 5)
-        self._writer.write_actions(
-            ActionArrays(
-                tick=ticks,
-                heading_rad=cmds[:, :, 0],
-                speed=cmds[:, :, 1],
-                kick=cmds[:, :, 2] != 0.0,
-                action=cmds[:, :, 3].astype(np.int32),
-                state=cmds[:, :, 4].astype(np.int64),
+        writer.write(
+            _Batch(
+                ticks=np.array(tick_list, dtype=np.int64),
+                state=state,
+                commands=cmds,
+                scores=np.array(scores, dtype=np.int64).reshape(n, 2),
+                events=events,
+                goals=list(self._goals),
             )
         )
-        scored = score_ticks(
-            robots[:, :, 0:2], state[:, 0:2], goal_codes(ticks, self._goals), self.weights, self.params, self._prev_has
-        )
-        self._prev_has = scored.metrics.last_has
-        for side in SIDES:
-            self._writer.write_metrics(
-                side,
-                MetricArrays(
-                    tick=ticks, values=scored.metrics.values(side), possession=scored.metrics.possession(side)
-                ),
-            )
-            self._writer.write_rewards(
-                side,
-                RewardArrays(
-                    tick=ticks, immediate=scored.immediate[side], delayed=scored.delayed[side], total=scored.total(side)
-                ),
-            )
-        self._writer.flush()

@@ -1,7 +1,9 @@
-"""The recording sink: the log format agrees with the metrics module, and batching changes nothing."""
+"""The recording sink: the log format agrees with the metrics module; batching and the writer process
+change nothing; a failing writer is an error, not a hang."""
 
 from __future__ import annotations
 
+import multiprocessing
 from pathlib import Path
 
 import polars as pl
@@ -13,7 +15,7 @@ from recorder import schema
 from soccerlog.cli.main import main
 from soccerlog.game import GameConfig, play_game
 from soccerlog.metrics import METRIC_NAMES, Possession
-from soccerlog.recording import RecordingSink
+from soccerlog.recording import RecordingSink, _BatchWriter, background_writing_available
 from soccerlog.reward import SIDES
 
 
@@ -46,3 +48,35 @@ def test_export_of_a_recorded_game_equals_the_readers_frame(tmp_path: Path, suff
     exported = pl.read_parquet(out) if suffix == ".parquet" else pl.read_csv(out, schema=frame.schema)
     assert_frame_equal(exported, frame)
     assert exported.height == 300 and "west.ballPossessionState" in exported.columns
+
+
+needs_fork = pytest.mark.skipif(not background_writing_available(), reason="no fork on this platform")
+
+
+@needs_fork
+def test_writer_process_writes_the_same_bytes(tmp_path: Path) -> None:
+    config = GameConfig("kechze", "aik", seconds=25.0, seed=5)
+    paths = [tmp_path / "in-process.mcap", tmp_path / "background.mcap"]
+    for path, background in zip(paths, (False, True), strict=True):
+        play_game(config, sinks=[RecordingSink(path, background=background)])
+    assert paths[0].read_bytes() == paths[1].read_bytes()
+    assert multiprocessing.active_children() == []  # the writer process was joined
+
+
+@needs_fork
+def test_writer_process_that_cannot_open_the_file_fails_at_start(tmp_path: Path) -> None:
+    sink = RecordingSink(tmp_path / "missing-folder" / "g.mcap")
+    with pytest.raises(OSError):
+        play_game(GameConfig("brian", "null", seconds=2.0), sinks=[sink])
+    assert multiprocessing.active_children() == []
+
+
+@needs_fork
+def test_writer_process_error_reaches_the_game(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    def broken(self: _BatchWriter, batch: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(_BatchWriter, "write", broken)  # the forked writer inherits the patch
+    with pytest.raises(OSError, match="No space left"):
+        play_game(GameConfig("brian", "null", seconds=30.0), sinks=[RecordingSink(tmp_path / "g.mcap")])
+    assert multiprocessing.active_children() == []

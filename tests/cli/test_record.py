@@ -16,6 +16,7 @@ import pytest
 import recorder
 from soccerlog.cli.main import main
 from soccerlog.game import GameConfig, TickRecord, play_game
+from soccerlog.recording import background_writing_available
 from soccerlog.reward import PAPER_WEIGHTS, SIDES, Weights
 
 ROOT = Path(__file__).parent.parent.parent
@@ -102,11 +103,32 @@ def _start_recording(out: Path) -> subprocess.Popen[bytes]:
     return proc
 
 
+def _children(pid: int) -> list[int]:
+    """The child processes of `pid` (Linux /proc), e.g. the recording's writer process."""
+    path = Path(f"/proc/{pid}/task/{pid}/children")
+    return [int(p) for p in path.read_text().split()] if path.exists() else []
+
+
+def _ended(pid: int) -> bool:
+    status = Path(f"/proc/{pid}/status")
+    try:
+        return "\nState:\tZ" in status.read_text()
+    except FileNotFoundError:
+        return True
+
+
 def test_killed_recording_is_read_up_to_the_damage(tmp_path: Path) -> None:
     out = tmp_path / "killed.mcap"
     proc = _start_recording(out)
+    writers = _children(proc.pid)
+    assert len(writers) == (1 if background_writing_available() else 0)
     os.kill(proc.pid, signal.SIGKILL)
     proc.wait()
+    # A writer process, if any, sees the game process gone and ends too (no orphan left writing).
+    deadline = time.monotonic() + 20
+    while not all(_ended(pid) for pid in writers) and time.monotonic() < deadline:
+        time.sleep(0.05)
+    assert all(_ended(pid) for pid in writers)
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         log = recorder.open(out)
