@@ -239,8 +239,8 @@ class _BackgroundWriter:
         self._process.join()
 
 
-class RecordingError(RuntimeError):
-    """The log could not be written (the writer process failed)."""
+class RecordingError(OSError):
+    """The log could not be written: the writer process ended without saying why."""
 
 
 def background_writing_available() -> bool:

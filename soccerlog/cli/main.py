@@ -49,6 +49,9 @@ def main(argv: Sequence[str] | None = None) -> int:
     except UserError as exc:
         print(f"soccerlog {args.command}: error: {exc}", file=sys.stderr)
         return 2
+    except OSError as exc:  # the machine's side: a full disk, a vanished folder, a failed writer process
+        print(f"soccerlog {args.command}: error: {exc}", file=sys.stderr)
+        return 1
     except KeyboardInterrupt:
         print(f"soccerlog {args.command}: interrupted", file=sys.stderr)
         return 130

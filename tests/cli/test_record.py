@@ -163,3 +163,20 @@ def test_interrupt_finishes_the_log_cleanly(tmp_path: Path, sig: signal.Signals)
     end = log.events[-1]
     assert end.kind == "game_end" and end.detail["reason"] == "interrupted"
     assert end.detail["ticks"] == log.n_ticks > 0
+
+
+def test_a_failing_disk_is_a_one_line_error(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    from soccerlog.recording import _BatchWriter
+
+    def full_disk(self: _BatchWriter, batch: object) -> None:
+        raise OSError(28, "No space left on device")
+
+    monkeypatch.setattr(_BatchWriter, "write", full_disk)
+    out = tmp_path / "g.mcap"
+    assert main(["record", "--seconds", "30", "--quiet", "-o", str(out)]) == 1
+    err = capsys.readouterr().err
+    assert err.strip() == "soccerlog record: error: [Errno 28] No space left on device"
+    log = recorder.open(out)  # the writer finished the file it had begun
+    assert log.n_ticks == 0 and not log.recovered
