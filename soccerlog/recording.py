@@ -9,7 +9,9 @@ rows); the bytes of the log do not depend on where they were written.
 
 from __future__ import annotations
 
+import atexit
 import contextlib
+import functools
 import importlib.metadata
 import multiprocessing
 import os
@@ -19,6 +21,7 @@ from itertools import chain
 from multiprocessing.connection import Connection
 from pathlib import Path
 from typing import Any
+from weakref import WeakSet
 
 import numpy as np
 
@@ -248,7 +251,22 @@ def background_writing_available() -> bool:
     return "fork" in multiprocessing.get_all_start_methods()
 
 
-@dataclass
+_OPEN_SINKS: WeakSet[RecordingSink] = WeakSet()
+
+
+def _finish_open_sinks() -> None:
+    """At interpreter exit: write and finish the logs of sinks whose game never ended (no game_end)."""
+    for sink in list(_OPEN_SINKS):
+        with contextlib.suppress(Exception):
+            sink.abandon()
+
+
+@functools.cache
+def _register_exit_hook() -> None:
+    atexit.register(_finish_open_sinks)
+
+
+@dataclass(eq=False)
 class RecordingSink:
     """A `game.Sink` that writes the game to an MCAP log at `path`.
 
@@ -284,6 +302,8 @@ class RecordingSink:
         log_config = game_log_config(config, self.weights, self.weights_source, self.params, self.extra_config)
         args = (self.path, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params)
         self._writer = _BackgroundWriter(*args) if self.background else _BatchWriter(*args)
+        _register_exit_hook()  # after the writer process started, so it runs before multiprocessing's own
+        _OPEN_SINKS.add(self)
 
     def tick(self, record: TickRecord) -> None:
         self._ticks.append(record.tick)
@@ -301,6 +321,7 @@ class RecordingSink:
         if self._writer is None:
             return
         writer, self._writer = self._writer, None
+        _OPEN_SINKS.discard(self)
         end_event = None
         try:
             self._flush(writer)
@@ -314,6 +335,16 @@ class RecordingSink:
             end_event = Event(max(result.ticks - 1, 0), "game_end", detail)
         finally:
             writer.close(end_event)
+
+    def abandon(self) -> None:
+        """Write what is buffered and finish the log without a game end (a game that was never ended)."""
+        writer, self._writer = self._writer, None
+        _OPEN_SINKS.discard(self)
+        if writer is not None:
+            try:
+                self._flush(writer)
+            finally:
+                writer.close(None)
 
     def _flush(self, writer: _BatchWriter | _BackgroundWriter | None = None) -> None:
         writer = writer or self._writer

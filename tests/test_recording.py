@@ -4,6 +4,8 @@ change nothing; a failing writer is an error, not a hang."""
 from __future__ import annotations
 
 import multiprocessing
+import subprocess
+import sys
 from pathlib import Path
 
 import polars as pl
@@ -80,3 +82,36 @@ def test_writer_process_error_reaches_the_game(tmp_path: Path, monkeypatch: pyte
     with pytest.raises(OSError, match="No space left"):
         play_game(GameConfig("brian", "null", seconds=30.0), sinks=[RecordingSink(tmp_path / "g.mcap")])
     assert multiprocessing.active_children() == []
+
+
+ABANDON = """
+import sys
+from soccerlog.game import GameConfig, play_game
+from soccerlog.recording import RecordingSink
+
+records = []
+class Keep:
+    def start(self, config, world): self.world = world
+    def tick(self, record): records.append(record)
+    def end(self, result): pass
+
+config = GameConfig("brian", "basic", seconds=15.0, seed=2)
+keep = Keep()
+play_game(config, sinks=[keep])
+sink = RecordingSink(sys.argv[1], background=sys.argv[2] == "1")
+sink.start(config, keep.world)
+for record in records[:250]:
+    sink.tick(record)
+# no sink.end: the interpreter exits with the game never ended
+"""
+
+
+@pytest.mark.parametrize("background", [False, True], ids=["in-process", "writer-process"])
+def test_a_game_never_ended_is_written_and_finished_at_exit(tmp_path: Path, background: bool) -> None:
+    if background and not background_writing_available():
+        pytest.skip("no fork on this platform")
+    path = tmp_path / "abandoned.mcap"
+    subprocess.run([sys.executable, "-c", ABANDON, str(path), "1" if background else "0"], check=True, timeout=120)
+    log = recorder.open(path)
+    assert not log.recovered and log.warnings == []
+    assert log.n_ticks == 250 and log.events[-1].kind != "game_end"
