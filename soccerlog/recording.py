@@ -315,46 +315,41 @@ class RecordingSink:
             if e.kind == "goal":
                 self._goals.append((e.tick, str(e.detail["side"])))
         if len(self._ticks) >= self.batch_ticks:
-            self._flush()
+            self._flush(self._writer)
 
     def end(self, result: GameResult) -> None:
-        if self._writer is None:
-            return
+        self._finish(result)
+
+    def abandon(self) -> None:
+        """Write what is buffered and finish the log without a game end (a game that was never ended)."""
+        self._finish(None)
+
+    def _finish(self, result: GameResult | None) -> None:
         writer, self._writer = self._writer, None
+        if writer is None:
+            return
         _OPEN_SINKS.discard(self)
         end_event = None
         try:
             self._flush(writer)
-            complete = result.ticks == self._config.ticks
-            detail = {
-                "reason": "complete" if complete else "interrupted",
-                "ticks": result.ticks,
-                "west": result.score_west,
-                "east": result.score_east,
-            }
-            end_event = Event(max(result.ticks - 1, 0), "game_end", detail)
+            if result is not None:
+                detail = {
+                    "reason": "complete" if result.ticks == self._config.ticks else "interrupted",
+                    "ticks": result.ticks,
+                    "west": result.score_west,
+                    "east": result.score_east,
+                }
+                end_event = Event(max(result.ticks - 1, 0), "game_end", detail)
         finally:
             writer.close(end_event)
 
-    def abandon(self) -> None:
-        """Write what is buffered and finish the log without a game end (a game that was never ended)."""
-        writer, self._writer = self._writer, None
-        _OPEN_SINKS.discard(self)
-        if writer is not None:
-            try:
-                self._flush(writer)
-            finally:
-                writer.close(None)
-
-    def _flush(self, writer: _BatchWriter | _BackgroundWriter | None = None) -> None:
-        writer = writer or self._writer
-        if writer is None or not (self._ticks or self._events):
+    def _flush(self, writer: _BatchWriter | _BackgroundWriter | None) -> None:
+        if writer is None or not self._ticks:
             return
         # Take the buffers first: a flush cut short (an exception, Ctrl-C) loses its own batch only.
         rows, commands, scores, tick_list, events = self._rows, self._commands, self._scores, self._ticks, self._events
         self._ticks, self._rows, self._commands, self._scores, self._events = [], [], [], [], []
-        n = len(tick_list)
-        width = len(rows[0]) if rows else 4 + 5 * 10
+        n, width = len(tick_list), len(rows[0])
         # fromiter: 5x faster than np.array on (nested) tuples
         state = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=n * width).reshape(n, width)
         flat = chain.from_iterable(chain.from_iterable(commands))
