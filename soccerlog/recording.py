@@ -79,8 +79,7 @@ class _Batch:
     state: np.ndarray  # (N, 54) float64: World.snapshot rows
     commands: np.ndarray  # (N, 10, 5) float64: heading, speed, kick, action, state
     scores: np.ndarray  # (N, 2) int64
-    events: list[Event]
-    goals: list[tuple[int, str]]  # every goal of the game so far: (tick, scoring side)
+    events: list[Event]  # the events of these ticks (goals included)
 
 
 class _BatchWriter:
@@ -97,43 +96,41 @@ class _BatchWriter:
         w = self._writer
         for e in b.events:
             w.write_event(e)
-        n = len(b.ticks)
-        if n:
-            robots = b.state[:, 4:].reshape(n, 10, 5)
-            w.write_states(
-                StateArrays(
-                    tick=b.ticks,
-                    ball_xy=b.state[:, 0:2],
-                    ball_vxy=b.state[:, 2:4],
-                    robot_xy=robots[:, :, 0:2],
-                    robot_heading_rad=robots[:, :, 2],
-                    robot_vxy=robots[:, :, 3:5],
-                    score=b.scores,
-                )
+        robots = b.state[:, 4:].reshape(len(b.ticks), 10, 5)
+        w.write_states(
+            StateArrays(
+                tick=b.ticks,
+                ball_xy=b.state[:, 0:2],
+                ball_vxy=b.state[:, 2:4],
+                robot_xy=robots[:, :, 0:2],
+                robot_heading_rad=robots[:, :, 2],
+                robot_vxy=robots[:, :, 3:5],
+                score=b.scores,
             )
-            c = b.commands
-            w.write_actions(
-                ActionArrays(
-                    tick=b.ticks,
-                    heading_rad=c[:, :, 0],
-                    speed=c[:, :, 1],
-                    kick=c[:, :, 2] != 0.0,
-                    action=c[:, :, 3].astype(np.int32),
-                    state=c[:, :, 4].astype(np.int64),
-                )
+        )
+        c = b.commands
+        w.write_actions(
+            ActionArrays(
+                tick=b.ticks,
+                heading_rad=c[:, :, 0],
+                speed=c[:, :, 1],
+                kick=c[:, :, 2] != 0.0,
+                action=c[:, :, 3].astype(np.int32),
+                state=c[:, :, 4].astype(np.int64),
             )
-            goal_by = goal_codes(b.ticks, b.goals)
-            scored = score_ticks(
-                robots[:, :, 0:2], b.state[:, 0:2], goal_by, self._weights, self._params, self._prev_has
+        )
+        goals = [(e.tick, str(e.detail["side"])) for e in b.events if e.kind == "goal"]
+        scored = score_ticks(
+            robots[:, :, 0:2], b.state[:, 0:2], goal_codes(b.ticks, goals), self._weights, self._params, self._prev_has
+        )
+        self._prev_has = scored.metrics.last_has
+        for side in SIDES:
+            values, possession = scored.metrics.values(side), scored.metrics.possession(side)
+            w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
+            immediate, delayed = scored.immediate[side], scored.delayed[side]
+            w.write_rewards(
+                side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=scored.total(side))
             )
-            self._prev_has = scored.metrics.last_has
-            for side in SIDES:
-                values, possession = scored.metrics.values(side), scored.metrics.possession(side)
-                w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
-                immediate, delayed = scored.immediate[side], scored.delayed[side]
-                w.write_rewards(
-                    side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=scored.total(side))
-                )
         w.flush()
 
     def close(self, end_event: Event | None) -> None:
@@ -208,7 +205,8 @@ class _BackgroundWriter:
             self._end()
             raise
 
-    def _reply(self, expected: str) -> None:
+    def _reply(self, expected: str | None) -> None:
+        """Take the writer's next message: `expected`, or an error, which is raised (None: only an error)."""
         try:
             kind, payload = self._conn.recv()
         except EOFError:
@@ -216,17 +214,17 @@ class _BackgroundWriter:
         if kind == "error":
             self._failed = True
             raise payload
-        assert kind == expected, kind
+        assert expected is not None and kind == expected, kind
 
     def write(self, batch: _Batch) -> None:
         if self._failed:
             return
         if self._conn.poll():  # only an error (or the pipe's end) can be waiting
-            self._reply("none")
+            self._reply(None)
         try:
             self._conn.send(("batch", batch))
         except OSError:  # a broken pipe: the writer is gone; say why if it did
-            self._reply("none")
+            self._reply(None)
 
     def close(self, end_event: Event | None) -> None:
         try:
@@ -295,7 +293,6 @@ class RecordingSink:
     _ticks: list[int] = field(default_factory=list)
     _scores: list[tuple[int, int]] = field(default_factory=list)
     _events: list[Event] = field(default_factory=list)
-    _goals: list[tuple[int, str]] = field(default_factory=list)
 
     def start(self, config: GameConfig, world: World) -> None:
         self._config = config
@@ -312,8 +309,6 @@ class RecordingSink:
         self._scores.append(record.score)
         for e in record.events:
             self._events.append(Event(e.tick, e.kind, dict(e.detail)))
-            if e.kind == "goal":
-                self._goals.append((e.tick, str(e.detail["side"])))
         if len(self._ticks) >= self.batch_ticks:
             self._flush(self._writer)
 
@@ -361,6 +356,5 @@ class RecordingSink:
                 commands=cmds,
                 scores=np.array(scores, dtype=np.int64).reshape(n, 2),
                 events=events,
-                goals=list(self._goals),
             )
         )
