@@ -7,13 +7,14 @@
 """
 
 from recorder import schema
-from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open
 from recorder.writer import LogWriter
 
 __all__ = [
     "ActionArrays",
     "ChannelInfo",
+    "DecisionArrays",
     "Event",
     "Log",
     "LogError",

@@ -15,19 +15,21 @@ import numpy as np
 
 from recorder import schema
 from recorder._wire import RecordLayout
-from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 
 _REPEAT = {"robots": schema.N_ROBOTS, "commands": schema.N_ROBOTS}
 TEAM_OF_ROBOT = np.repeat(np.arange(2, dtype=np.uint8), schema.N_PLAYERS)
 PLAYER_OF_ROBOT = np.tile(np.arange(schema.N_PLAYERS, dtype=np.uint32), 2)
 
-BatchT = StateArrays | ActionArrays | MetricArrays | RewardArrays
+BatchT = StateArrays | ActionArrays | MetricArrays | RewardArrays | DecisionArrays
 BATCH_TYPES: dict[str, type] = {
     "state": StateArrays,
     "actions": ActionArrays,
     "metrics": MetricArrays,
     "reward": RewardArrays,
+    "decisions": DecisionArrays,
 }
+_DECISION_FIELDS = ("robot", "state", "action", "reward", "epsilon", "x", "y")
 
 
 class ChannelCodec:
@@ -53,7 +55,7 @@ class ChannelCodec:
             prefix = "robots" if kind == "state" else "commands"
             L.view(template, 1, f"{prefix}.team")[0] = TEAM_OF_ROBOT
             L.view(template, 1, f"{prefix}.player")[0] = PLAYER_OF_ROBOT
-        else:
+        elif kind in ("metrics", "reward"):
             L.view(template, 1, "team")[0] = schema.TEAM_CODES[self.spec.side]  # type: ignore[index]
 
     # -- encoding ------------------------------------------------------------------------------------
@@ -99,6 +101,9 @@ class ChannelCodec:
             for i, name in enumerate(schema.METRIC_NAMES):
                 v(name)[:] = batch.values[:, i]
             v("possession_state")[:] = batch.possession
+        elif kind == "decisions":
+            for name in _DECISION_FIELDS:
+                v(name)[:] = getattr(batch, name)
         else:
             v("immediate")[:] = batch.immediate
             v("delayed")[:] = batch.delayed
@@ -168,6 +173,20 @@ class ChannelCodec:
             if (possession >= len(schema.POSSESSION_STATES)).any():
                 return None
             return MetricArrays(tick=tick, values=values, possession=possession)
+        if kind == "decisions":
+            robot = v("robot", np.int64)
+            if (robot >= schema.N_ROBOTS).any():
+                return None
+            return DecisionArrays(
+                tick=tick,
+                robot=robot,
+                state=v("state", np.int64),
+                action=v("action", np.int32),
+                reward=v("reward"),
+                epsilon=v("epsilon"),
+                x=v("x"),
+                y=v("y"),
+            )
         return RewardArrays(tick=tick, immediate=v("immediate"), delayed=v("delayed"), total=v("total"))
 
 
@@ -223,6 +242,9 @@ def decode_generic(kind: str, cls: type, payloads: list[bytes]) -> Any:
             values=values.reshape(n, schema.N_METRICS),
             possession=np.array([m.possession_state for m in msgs], dtype=np.int8),
         )
+    if kind == "decisions":
+        cols = {name: np.array([getattr(m, name) for m in msgs]) for name in _DECISION_FIELDS}
+        return DecisionArrays(tick=tick, **cols)
     if kind == "reward":
         return RewardArrays(
             tick=tick,

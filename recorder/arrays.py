@@ -15,7 +15,7 @@ import numpy as np
 
 from recorder.schema import N_METRICS, N_ROBOTS, POSSESSION_STATES
 
-__all__ = ["ActionArrays", "Event", "MetricArrays", "RewardArrays", "StateArrays"]
+__all__ = ["ActionArrays", "DecisionArrays", "Event", "MetricArrays", "RewardArrays", "StateArrays"]
 
 
 def _coerce(obj: Any, name: str, dtype: Any, tail: tuple[int, ...], n: int | None) -> int:
@@ -159,6 +159,40 @@ class RewardArrays(_Batch):
         "delayed": (np.float64, ()),
         "total": (np.float64, ()),
     }
+
+
+@dataclass(frozen=True, eq=False)
+class DecisionArrays(_Batch):
+    """A learner's decisions, one row each, in (tick, robot) order; several rows may share a tick.
+
+    ``reward`` is the decision's discounted reward (under the log's weights and the learner's credit
+    setting); ``x``, ``y`` the robot's position when it decided.
+    """
+
+    tick: np.ndarray  # (N,) int64, the tick the decision was taken in
+    robot: np.ndarray  # (N,) int64, robot index 0..9
+    state: np.ndarray  # (N,) int64
+    action: np.ndarray  # (N,) int32
+    reward: np.ndarray  # (N,) float64
+    epsilon: np.ndarray  # (N,) float64
+    x: np.ndarray  # (N,) float64, metres
+    y: np.ndarray  # (N,) float64, metres
+
+    _spec = {
+        "tick": (np.int64, ()),
+        "robot": (np.int64, ()),
+        "state": (np.int64, ()),
+        "action": (np.int32, ()),
+        "reward": (np.float64, ()),
+        "epsilon": (np.float64, ()),
+        "x": (np.float64, ()),
+        "y": (np.float64, ()),
+    }
+
+    def __post_init__(self) -> None:
+        super().__post_init__()
+        if ((self.robot < 0) | (self.robot >= N_ROBOTS)).any():
+            raise ValueError(f"DecisionArrays.robot: robot indices must be 0..{N_ROBOTS - 1}")
 
 
 @dataclass(frozen=True)

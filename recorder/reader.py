@@ -51,7 +51,7 @@ from mcap.records import (
 
 from recorder import _mcap, schema
 from recorder._codec import ChannelCodec, decode_event, decode_generic
-from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 
 __all__ = ["ChannelInfo", "Log", "LogError", "MissingChannelWarning", "RecoveryWarning", "open"]
 
@@ -561,7 +561,8 @@ class Log:
             keep = (times >= t_range_ns[0]) & (times < t_range_ns[1])
             if not keep.all():
                 batch = batch.select(keep)
-        self._check_gaps(topic, batch.tick, full=t_range_ns is None)
+        if spec.one_per_tick:
+            self._check_gaps(topic, batch.tick, full=t_range_ns is None)
         return batch
 
     def _decode_payloads(self, codec: ChannelCodec, cid: int, payloads: list[bytes]) -> Any:
@@ -601,6 +602,10 @@ class Log:
 
     def rewards(self, side: str, t_range_ns: tuple[int, int] | None = None) -> RewardArrays:
         return self._read_ticks(schema.reward_topic(side), t_range_ns)
+
+    def decisions(self, t_range_ns: tuple[int, int] | None = None) -> DecisionArrays:
+        """A learner's decisions (``/learner/decisions``), in (tick, robot) order; empty if the log has none."""
+        return self._read_ticks(schema.TOPIC_DECISIONS, t_range_ns)
 
     def t_range_of_ticks(self, first: int, stop: int) -> tuple[int, int]:
         """The ``t_range_ns`` selecting ticks first..stop-1."""

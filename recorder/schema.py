@@ -32,6 +32,15 @@ show ``robots[3].x``:
   ``delayed``, ``total``.
 - ``GameEvent`` on ``/game/events``: ``tick``, ``t``, ``kind`` (a plain string, so new kinds need no
   schema change), ``detail[] {key, text | integer | number}``.
+- ``LearnerDecision`` on ``/learner/decisions`` (learning teams only): ``tick`` (the tick the decision was
+  taken in), ``t``, ``robot`` (0..9, the robot order), ``state``, ``action``, ``reward`` (the decision's
+  discounted reward, under the log's weights and the learner's credit setting), ``epsilon``, ``x``, ``y``
+  (the robot's position when it decided). One message per decision, in (tick, robot) order; several
+  share a tick. Written when the decision's reward is known (up to one batch after the decision).
+
+Messages live in proto files of their own concern: ``soccerlog/v1/log.proto`` (the game channels) and
+``soccerlog/v1/learner.proto`` (the learner's), each embedded as its own ``FileDescriptorSet``, so that
+adding a learner channel leaves the bytes of every scripted game's log unchanged.
 
 File-level records:
 
@@ -39,7 +48,9 @@ File-level records:
   metric and possession names.
 - MCAP metadata ``soccerlog.config``: the game's config, one entry per top-level key, each value
   JSON-encoded.
-- Attachments: larger artefacts (Q-tables, config files), by name.
+- Attachments: larger artefacts (Q-tables, config files), by name. A learner's policy is
+  ``learner/<side>/policy.npz`` at the end of the game, with snapshots ``learner/<side>/policy@<s>s.npz``
+  every simulated minute (see ``soccerlog/learn/policy.py``).
 """
 
 from __future__ import annotations
@@ -54,6 +65,7 @@ FORMAT_NAME = "soccerlog"
 FORMAT_VERSION = 1
 PACKAGE = "soccerlog.v1"
 PROTO_FILE_NAME = "soccerlog/v1/log.proto"
+LEARNER_PROTO_FILE_NAME = "soccerlog/v1/learner.proto"
 MESSAGE_ENCODING = "protobuf"
 SCHEMA_ENCODING = "protobuf"
 
@@ -99,6 +111,7 @@ GOAL_TEAM_KEY = "side"
 TOPIC_STATE = "/game/state"
 TOPIC_ACTIONS = "/game/actions"
 TOPIC_EVENTS = "/game/events"
+TOPIC_DECISIONS = "/learner/decisions"
 
 
 def metrics_topic(side: str) -> str:
@@ -123,8 +136,17 @@ class ChannelSpec:
     message_type: str  # message name inside PACKAGE
     schema_version: int
     channel_id: int
-    kind: str  # "state" | "actions" | "metrics" | "reward" | "events"
+    kind: str  # "state" | "actions" | "metrics" | "reward" | "events" | "decisions"
     side: str | None = None
+
+    @property
+    def one_per_tick(self) -> bool:
+        """Whether the channel has exactly one message per tick (state, actions, metrics, reward)."""
+        return self.kind in ("state", "actions", "metrics", "reward")
+
+    @property
+    def proto_file(self) -> str:
+        return MESSAGE_FILES[self.message_type]
 
     @property
     def full_type(self) -> str:
@@ -145,7 +167,11 @@ class ChannelSpec:
 
 
 # Top-level message types that have a channel, in schema-id order.
-MESSAGE_TYPES: tuple[str, ...] = ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent")
+MESSAGE_TYPES: tuple[str, ...] = ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent", "LearnerDecision")
+# The proto file each message type is defined in.
+MESSAGE_FILES: dict[str, str] = {name: PROTO_FILE_NAME for name in MESSAGE_TYPES[:5]} | {
+    "LearnerDecision": LEARNER_PROTO_FILE_NAME
+}
 
 CHANNELS: tuple[ChannelSpec, ...] = (
     ChannelSpec(TOPIC_STATE, "GameState", 1, 1, "state"),
@@ -155,9 +181,10 @@ CHANNELS: tuple[ChannelSpec, ...] = (
     ChannelSpec("/reward/west", "TeamReward", 1, 5, "reward", "west"),
     ChannelSpec("/reward/east", "TeamReward", 1, 6, "reward", "east"),
     ChannelSpec(TOPIC_EVENTS, "GameEvent", 1, 7, "events"),
+    ChannelSpec(TOPIC_DECISIONS, "LearnerDecision", 1, 8, "decisions"),
 )
 CHANNELS_BY_TOPIC: dict[str, ChannelSpec] = {c.topic: c for c in CHANNELS}
-TICK_TOPICS: tuple[str, ...] = tuple(c.topic for c in CHANNELS if c.kind != "events")
+TICK_TOPICS: tuple[str, ...] = tuple(c.topic for c in CHANNELS if c.one_per_tick)
 
 
 def log_time_ns(tick: Any, start_time_ns: int, tick_ns: int) -> Any:
@@ -315,17 +342,47 @@ def file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
 
 
 @cache
-def file_descriptor_set() -> bytes:
-    """The serialized ``FileDescriptorSet`` stored in every Schema record (deterministic bytes)."""
+def learner_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
+    """The schema of the learner's messages, a proto3 file of its own (no dependencies)."""
+    fd = descriptor_pb2.FileDescriptorProto()
+    fd.name = LEARNER_PROTO_FILE_NAME
+    fd.package = PACKAGE
+    fd.syntax = "proto3"
+    _message(
+        fd,
+        "LearnerDecision",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("robot", "fixed32"),
+            ("state", "sfixed64"),
+            ("action", "sfixed32"),
+            ("reward", "double"),
+            ("epsilon", "double"),
+            ("x", "double"),
+            ("y", "double"),
+        ],
+    )
+    return fd
+
+
+_PROTO_FILES = {PROTO_FILE_NAME: file_descriptor_proto, LEARNER_PROTO_FILE_NAME: learner_file_descriptor_proto}
+
+
+@cache
+def file_descriptor_set(proto_file: str = PROTO_FILE_NAME) -> bytes:
+    """The serialized ``FileDescriptorSet`` of one proto file, stored in the Schema records of the channels
+    whose messages it defines (deterministic bytes)."""
     fds = descriptor_pb2.FileDescriptorSet()
-    fds.file.append(file_descriptor_proto())
+    fds.file.append(_PROTO_FILES[proto_file]())
     return fds.SerializeToString(deterministic=True)
 
 
 @cache
 def _pool() -> descriptor_pool.DescriptorPool:
     pool = descriptor_pool.DescriptorPool()
-    pool.Add(file_descriptor_proto())
+    for build in _PROTO_FILES.values():
+        pool.Add(build())
     return pool
 
 

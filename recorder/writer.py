@@ -50,7 +50,7 @@ from mcap.records import (
 
 from recorder import _mcap, schema
 from recorder._codec import ChannelCodec, encode_event
-from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 
 __all__ = ["LogWriter", "LIBRARY"]
 
@@ -198,6 +198,10 @@ class LogWriter:
     def write_rewards(self, side: str, rewards: RewardArrays) -> None:
         self._write_ticks(schema.reward_topic(side), rewards, RewardArrays)
 
+    def write_decisions(self, decisions: DecisionArrays) -> None:
+        """A learner's decisions, in (tick, robot) order; ticks never decrease (several share a tick)."""
+        self._write_ticks(schema.TOPIC_DECISIONS, decisions, DecisionArrays)
+
     def write_event(self, event: Event) -> None:
         self._check_open()
         if not isinstance(event, Event):
@@ -292,9 +296,15 @@ class LogWriter:
         if n == 0:
             return
         tick = batch.tick
-        if tick[0] <= self._last_tick[topic] or (n > 1 and (np.diff(tick) <= 0).any()):
+        if schema.CHANNELS_BY_TOPIC[topic].one_per_tick:
+            if tick[0] <= self._last_tick[topic] or (n > 1 and (np.diff(tick) <= 0).any()):
+                raise ValueError(
+                    f"{topic}: ticks must increase across and within batches "
+                    f"(last written {self._last_tick[topic]}, batch {tick[0]}..{tick[-1]})"
+                )
+        elif tick[0] < self._last_tick[topic] or (n > 1 and (np.diff(tick) < 0).any()):
             raise ValueError(
-                f"{topic}: ticks must increase across and within batches "
+                f"{topic}: ticks must not decrease across and within batches "
                 f"(last written {self._last_tick[topic]}, batch {tick[0]}..{tick[-1]})"
             )
         if tick[0] < 0:
@@ -327,7 +337,7 @@ class LogWriter:
                 id=spec.schema_id,
                 name=spec.full_type,
                 encoding=schema.SCHEMA_ENCODING,
-                data=schema.file_descriptor_set(),
+                data=schema.file_descriptor_set(spec.proto_file),
             )
             schemas[spec.schema_id] = sch
             records.append(sch)

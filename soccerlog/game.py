@@ -87,7 +87,8 @@ def play_game(
     on_tick: Callable[[int], None] | None = None,
     stop: Callable[[], bool] | None = None,
 ) -> GameResult:
-    """Play one headless game. `teams` overrides the registry lookup (for learners); `on_tick(n)` is
+    """Play one headless game. `teams` overrides the registry lookup (for learners); a team that is also a
+    `Sink` (it has `tick`, as a learning team) gets every tick before the other sinks; `on_tick(n)` is
     called every 100 ticks with the ticks done (for progress bars); when `stop()` turns true the game ends
     after the current tick (a clean interruption: `result.ticks` says how far it got).
 
@@ -98,6 +99,7 @@ def play_game(
     west, east = teams if teams is not None else (make_team(config.west), make_team(config.east))
     west.reset("west", west_rng)
     east.reset("east", east_rng)
+    sinks = [t for t in (west, east) if hasattr(t, "tick")] + list(sinks)  # type: ignore[list-item]
     world = World(config.sim, world_rng)
     for sink in sinks:
         sink.start(config, world)

@@ -26,7 +26,7 @@ from weakref import WeakSet
 import numpy as np
 
 import recorder
-from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 from soccerlog import __version__
 from soccerlog.game import GameConfig, GameResult, TickRecord
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
@@ -80,6 +80,8 @@ class _Batch:
     commands: np.ndarray  # (N, 10, 5) float64: heading, speed, kick, action, state
     scores: np.ndarray  # (N, 2) int64
     events: list[Event]  # the events of these ticks (goals included)
+    decisions: DecisionArrays | None = None  # learners' decisions completed since the last batch
+    attachments: tuple[tuple[str, bytes, str], ...] = ()  # (name, data, media type), e.g. policy snapshots
 
 
 class _BatchWriter:
@@ -93,6 +95,16 @@ class _BatchWriter:
         self._prev_has = (False, False)
 
     def write(self, b: _Batch) -> None:
+        w = self._writer
+        if len(b.ticks):
+            self._write_ticks(b)
+        if b.decisions is not None:
+            w.write_decisions(b.decisions)
+        for name, data, media_type in b.attachments:
+            w.attach(name, data, media_type)
+        w.flush()
+
+    def _write_ticks(self, b: _Batch) -> None:
         w = self._writer
         for e in b.events:
             w.write_event(e)
@@ -131,7 +143,6 @@ class _BatchWriter:
             w.write_rewards(
                 side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=scored.total(side))
             )
-        w.flush()
 
     def close(self, end_event: Event | None) -> None:
         try:
@@ -293,6 +304,16 @@ class RecordingSink:
     _ticks: list[int] = field(default_factory=list)
     _scores: list[tuple[int, int]] = field(default_factory=list)
     _events: list[Event] = field(default_factory=list)
+    _decisions: list[DecisionArrays] = field(default_factory=list)
+    _attachments: list[tuple[str, bytes, str]] = field(default_factory=list)
+
+    def write_decisions(self, decisions: DecisionArrays) -> None:
+        """Queue a learner's completed decisions for the next batch (a learner team calls this)."""
+        self._decisions.append(decisions)
+
+    def attach(self, name: str, data: bytes, media_type: str) -> None:
+        """Queue an attachment (a policy snapshot) for the next batch."""
+        self._attachments.append((name, bytes(data), media_type))
 
     def start(self, config: GameConfig, world: World) -> None:
         self._config = config
@@ -339,11 +360,22 @@ class RecordingSink:
             writer.close(end_event)
 
     def _flush(self, writer: _BatchWriter | _BackgroundWriter | None) -> None:
-        if writer is None or not self._ticks:
+        if writer is None or not (self._ticks or self._decisions or self._attachments):
             return
         # Take the buffers first: a flush cut short (an exception, Ctrl-C) loses its own batch only.
         rows, commands, scores, tick_list, events = self._rows, self._commands, self._scores, self._ticks, self._events
         self._ticks, self._rows, self._commands, self._scores, self._events = [], [], [], [], []
+        decisions, self._decisions = self._decisions, []
+        attachments, self._attachments = tuple(self._attachments), []
+        merged = None
+        if decisions:
+            merged = DecisionArrays.concat(decisions)
+            merged = merged.select(np.lexsort((merged.robot, merged.tick)))
+        if not tick_list:  # only decisions or attachments (a learner's last ones, at the end)
+            none = np.zeros(0, dtype=np.int64)
+            state, commands_0 = np.zeros((0, 54)), np.zeros((0, 10, 5))
+            writer.write(_Batch(none, state, commands_0, np.zeros((0, 2), np.int64), [], merged, attachments))
+            return
         n, width = len(tick_list), len(rows[0])
         # fromiter: 5x faster than np.array on (nested) tuples
         state = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=n * width).reshape(n, width)
@@ -356,5 +388,7 @@ class RecordingSink:
                 commands=cmds,
                 scores=np.array(scores, dtype=np.int64).reshape(n, 2),
                 events=events,
+                decisions=merged,
+                attachments=attachments,
             )
         )

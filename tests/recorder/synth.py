@@ -9,7 +9,7 @@ from typing import Any
 import numpy as np
 
 import recorder
-from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 
 SIDES = ("west", "east")
 
@@ -22,6 +22,7 @@ class Game:
     rewards: dict[str, RewardArrays]
     events: list[Event]
     config: dict[str, Any]
+    decisions: DecisionArrays
 
     @property
     def n(self) -> int:
@@ -84,7 +85,19 @@ def synth_game(n_ticks: int = 1000, seed: int = 0) -> Game:
         "weights": {"ballPossession": 1.0},
         "versions": {"numpy": np.__version__},
     }
-    return Game(states, actions, metrics, rewards, events, config)
+    rounds = np.arange(0, n_ticks, 10)
+    k = len(rounds) * 4
+    decisions = DecisionArrays(
+        tick=np.repeat(rounds, 4),
+        robot=np.tile(np.arange(1, 5), len(rounds)),
+        state=rng.integers(0, 1296, k),
+        action=rng.integers(0, 5, k).astype(np.int32),
+        reward=np.where(rng.random(k) < 0.1, 0.0, rng.normal(0, 5, k)),
+        epsilon=np.full(k, 0.1),
+        x=rng.uniform(-1.3, 1.3, k),
+        y=rng.uniform(-0.7, 0.7, k),
+    )
+    return Game(states, actions, metrics, rewards, events, config, decisions)
 
 
 def write_game(
@@ -102,6 +115,7 @@ def write_game(
         for e in game.events:
             if sl.start <= e.tick < sl.stop:
                 w.write_event(e)
+        w.write_decisions(game.decisions.select((game.decisions.tick >= sl.start) & (game.decisions.tick < sl.stop)))
     if attachments:
         w.attach("qtable.bin", bytes(range(256)) * 4, "application/octet-stream")
         w.attach("config.json", b'{"seed": 0}', "application/json")

@@ -78,6 +78,8 @@ def _assert_prefix(log: recorder.Log, game) -> None:
         assert m.equals(game.metrics[side].select(slice(0, len(m))))
         r = log.rewards(side)
         assert r.equals(game.rewards[side].select(slice(0, len(r))))
+    d = log.decisions()
+    assert d.equals(game.decisions.select(slice(0, len(d))))
 
 
 def _truncation_points(path: Path) -> dict[str, int]:
@@ -86,6 +88,7 @@ def _truncation_points(path: Path) -> dict[str, int]:
     state_chunks = [c for c in chunks if c[0] == schema.TOPIC_STATE]
     second = state_chunks[1]
     last = max(chunks, key=lambda c: c[1])
+    last_events = max((c for c in chunks if c[0] == schema.TOPIC_EVENTS), key=lambda c: c[1])
     data_end = last[1] + last[2]  # (message index follows, then DataEnd)
     return {
         "after_metadata": chunks[0][1] - 1,
@@ -93,7 +96,7 @@ def _truncation_points(path: Path) -> dict[str, int]:
         "at_a_chunk_boundary": second[1],
         "inside_second_state_chunk": second[1] + 100,
         "inside_last_state_chunk": state_chunks[-1][1] + state_chunks[-1][2] // 3,
-        "inside_last_chunk": last[1] + last[2] // 3,
+        "inside_last_chunk": last_events[1] + last_events[2] // 3,
         "inside_summary": data_end + (size - data_end) // 2,
         "inside_footer": size - 20,
         "closing_magic_cut": size - 3,
@@ -129,13 +132,14 @@ def test_truncated_log_reads_up_to_the_damage(tmp_path, good, game, where):
         "at_a_chunk_boundary": 200,  # whole 10-s chunks
         "inside_second_state_chunk": 200,
         "inside_last_state_chunk": N - 200,
-        "inside_last_chunk": N,  # the events chunk, written last at close
+        "inside_last_chunk": N,  # the last events chunk (then the decisions'), written at close
     }
     assert log.n_ticks == expected_ticks.get(where, N)  # a cut summary loses no data
     if where in ("inside_summary", "inside_footer", "closing_magic_cut"):
         assert log.events == game.events
     if where == "inside_last_chunk":
         assert log.events == [e for e in game.events if e.tick < 1000]  # events of the last 10 s are lost
+        assert len(log.decisions()) == (game.decisions.tick < 1000).sum()
 
 
 def test_unfinished_file_of_a_live_writer(tmp_path, game):

@@ -66,6 +66,9 @@ def test_rerun_mcap_convert_decodes_every_channel(tmp_path):
             assert set(schema.METRIC_NAMES) <= leaves and "possession_state.name" in leaves
         elif spec.kind == "events":
             assert {"kind", "detail.key", "detail.value.text", "detail.value.integer"} <= leaves
-        assert rows.get(spec.topic, 0) == (60 if spec.kind != "events" else len(game.events))
+        elif spec.kind == "decisions":
+            assert {"robot", "state", "action", "reward", "epsilon", "x", "y"} <= leaves
+        expected = {"events": len(game.events), "decisions": len(game.decisions)}.get(spec.kind, 60)
+        assert rows.get(spec.topic, 0) == expected
     assert "/__mcap_metadata" in columns and schema.METADATA_CONFIG in columns["/__mcap_metadata"]
     assert "/__mcap_attachments" in columns

@@ -39,6 +39,7 @@ def test_round_trip_every_channel(log_path, game):
             assert log.metrics(side).equals(game.metrics[side])
             assert log.rewards(side).equals(game.rewards[side])
     assert log.events == game.events
+    assert log.decisions().equals(game.decisions)
     assert log.config == game.config
     assert log.attachments == {"qtable.bin": bytes(range(256)) * 4, "config.json": b'{"seed": 0}'}
     assert log.attachment("config.json") == b'{"seed": 0}'
@@ -51,7 +52,8 @@ def test_channels_and_counts(log_path, game):
     for topic, info in log.channels.items():
         spec = schema.CHANNELS_BY_TOPIC[topic]
         assert info.message_type == spec.full_type and info.schema_version == 1
-        assert info.message_count == (len(game.events) if topic == schema.TOPIC_EVENTS else game.n)
+        expected = {schema.TOPIC_EVENTS: len(game.events), schema.TOPIC_DECISIONS: len(game.decisions)}
+        assert info.message_count == expected.get(topic, game.n)
 
 
 def test_log_times_follow_the_contract(tmp_path, game):

@@ -24,6 +24,7 @@ def test_channel_table():
         "/reward/west",
         "/reward/east",
         "/game/events",
+        "/learner/decisions",
     ]
     assert len({c.channel_id for c in schema.CHANNELS}) == len(schema.CHANNELS)
     assert schema.metrics_topic("east") == "/metrics/east" and schema.reward_topic("west") == "/reward/west"
@@ -41,12 +42,20 @@ def test_names_and_codes():
 
 
 def test_descriptor_set_is_deterministic_and_self_contained():
-    data = schema.file_descriptor_set()
-    fds = descriptor_pb2.FileDescriptorSet.FromString(data)
-    assert [f.name for f in fds.file] == [schema.PROTO_FILE_NAME] and not fds.file[0].dependency
-    classes = schema.message_classes_from_schema(data)
-    for name in schema.MESSAGE_TYPES:
-        assert f"{schema.PACKAGE}.{name}" in classes
+    for proto_file in (schema.PROTO_FILE_NAME, schema.LEARNER_PROTO_FILE_NAME):
+        data = schema.file_descriptor_set(proto_file)
+        assert data == schema.file_descriptor_set.__wrapped__(proto_file)
+        fds = descriptor_pb2.FileDescriptorSet.FromString(data)
+        assert [f.name for f in fds.file] == [proto_file] and not fds.file[0].dependency
+        classes = schema.message_classes_from_schema(data)
+        for name in schema.MESSAGE_TYPES:
+            assert (f"{schema.PACKAGE}.{name}" in classes) == (schema.MESSAGE_FILES[name] == proto_file)
+
+
+def test_game_log_schemas_do_not_change_with_the_learner_file():
+    """The game channels' embedded schema is log.proto alone, so scripted games' logs keep their bytes."""
+    fds = descriptor_pb2.FileDescriptorSet.FromString(schema.file_descriptor_set())
+    assert [m.name for m in fds.file[0].message_type][-1] == "GameEvent"
 
 
 @pytest.mark.parametrize("spec", [c for c in schema.CHANNELS if c.kind != "events"], ids=lambda c: c.topic)
@@ -58,6 +67,7 @@ def test_fixed_layout_is_plain_protobuf(spec):
         "actions": game.actions,
         "metrics": game.metrics.get(spec.side or "west"),
         "reward": game.rewards.get(spec.side or "west"),
+        "decisions": synth_game(20, seed=3).decisions.select(slice(2, 7)),  # rounds of ticks 0 and 10
     }[spec.kind]
     codec = ChannelCodec(spec)
     data, times = codec.encode(batch, sequence0=0, start_time_ns=0, tick_ns=50_000_000)
@@ -65,8 +75,13 @@ def test_fixed_layout_is_plain_protobuf(spec):
     cls = schema.message_class(spec.message_type)
     for k in range(5):
         msg = cls.FromString(bytes(rows[k, _wire.MESSAGE_HEADER_SIZE :]))
-        assert msg.tick == k and msg.t == (k + 1) * 50_000_000 / 1e9
-        if spec.kind == "state":
+        tick = int(batch.tick[k])
+        assert msg.tick == tick and msg.t == (tick + 1) * 50_000_000 / 1e9
+        if spec.kind == "decisions":
+            assert (msg.robot, msg.state, msg.action) == (batch.robot[k], batch.state[k], batch.action[k])
+            expected = (batch.reward[k], batch.epsilon[k], batch.x[k], batch.y[k])
+            assert (msg.reward, msg.epsilon, msg.x, msg.y) == expected
+        elif spec.kind == "state":
             assert [r.team for r in msg.robots] == [0] * 5 + [1] * 5
             assert [r.player for r in msg.robots] == list(range(5)) * 2
             assert msg.robots[7].heading_rad == batch.robot_heading_rad[k, 7]
@@ -82,7 +97,7 @@ def test_fixed_layout_is_plain_protobuf(spec):
         else:
             assert (msg.immediate, msg.delayed, msg.total) == (batch.immediate[k], batch.delayed[k], batch.total[k])
     assert codec.decode_records(rows)[0].equals(batch)
-    np.testing.assert_array_equal(times, (np.arange(5) + 1) * 50_000_000)
+    np.testing.assert_array_equal(times, (batch.tick + 1) * 50_000_000)
 
 
 def test_log_written_by_a_standard_encoder_is_read(tmp_path):
@@ -101,7 +116,7 @@ def test_log_written_by_a_standard_encoder_is_read(tmp_path):
         w.add_metadata(schema.METADATA_CONFIG, {"seed": "5"})
         ids = {}
         for spec in schema.CHANNELS:
-            sid = w.register_schema(spec.full_type, "protobuf", schema.file_descriptor_set())
+            sid = w.register_schema(spec.full_type, "protobuf", schema.file_descriptor_set(spec.proto_file))
             ids[spec.topic] = w.register_channel(spec.topic, MessageEncoding.Protobuf, sid)
         batches = {"/game/state": game.states, "/game/actions": game.actions}
         for side in SIDES:
@@ -115,6 +130,13 @@ def test_log_written_by_a_standard_encoder_is_read(tmp_path):
                 cls = schema.message_class(codec.spec.message_type)
                 payload = cls.FromString(raw[_wire.MESSAGE_HEADER_SIZE :]).SerializeToString()
                 w.add_message(ids[topic], int(times[0]), payload, int(times[0]), k)
+        codec = codecs[schema.TOPIC_DECISIONS]
+        cls = schema.message_class(codec.spec.message_type)
+        for i in range(len(game.decisions)):
+            one = game.decisions.select(slice(i, i + 1))
+            raw, times = codec.encode(one, sequence0=i, start_time_ns=0, tick_ns=50_000_000)
+            payload = cls.FromString(raw[_wire.MESSAGE_HEADER_SIZE :]).SerializeToString()
+            w.add_message(ids[schema.TOPIC_DECISIONS], int(times[0]), payload, int(times[0]), i)
         w.finish()
     with warnings.catch_warnings():
         warnings.simplefilter("error")
@@ -128,6 +150,7 @@ def test_log_written_by_a_standard_encoder_is_read(tmp_path):
         t = log.t_range_of_ticks(100, 120)
         assert log.states(t).equals(game.states.select(slice(100, 120)))
         assert log.n_ticks == 250
+        assert log.decisions().equals(game.decisions)
 
     # the same file cut in half: no summary, channels declared only inside chunks
     cut = tmp_path / "foreign_cut.mcap"

@@ -58,7 +58,7 @@ def test_chunks_hold_one_channel_and_at_most_the_flush_interval(tmp_path):
         summary = make_reader(f, validate_crcs=True).get_summary()
         f.seek(0)
         n = sum(1 for _ in make_reader(f, validate_crcs=True).iter_messages())  # CRCs checked by mcap
-    assert n == 6 * 1000 + len(g.events)
+    assert n == 6 * 1000 + len(g.events) + len(g.decisions)
     assert summary.statistics.channel_message_counts[1] == 1000
     for ci in summary.chunk_indexes:
         assert len(ci.message_index_offsets) == 1 and ci.compression == "zstd"

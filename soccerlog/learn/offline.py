@@ -1,0 +1,150 @@
+"""Offline learning: Q-learning replayed from logged decisions, with rewards rescored from logged states.
+
+``learn_offline(logs, weights)`` reads each log's ``/learner/decisions`` and states, scores the states
+under `weights` with the learner's credit setting (``learn/credit.py``, the same ``scoring`` functions
+the recorder uses), rebuilds every decision's reward and successor, and applies the same updates in the
+same order as the learning team did (``qlearning.apply_updates``).
+
+- Under the training log's own weights it reproduces the online tables bit for bit: the same decisions,
+  the same per-tick rewards (metrics are computed per tick, so one call over the game equals one call
+  per batch), the same arithmetic.
+- Under other weights it is *off-policy* learning from logged data: the actions were chosen by the
+  training policy (under its weights and epsilon), not by the policy being learned. Q-learning's
+  target (the max over next actions) makes that valid in principle, but the data cover only what the
+  behaviour policy tried, so the result depends on how much it explored.
+
+Logs are replayed in the order given, continuing the same tables: the logs of several training games
+played one after the other give the tables of that sequence.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Sequence
+from pathlib import Path
+
+import numpy as np
+
+import recorder
+from recorder import schema
+from soccerlog.errors import UserError
+from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots
+from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name, policy_sides
+from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, QTables, apply_updates, decision_return
+from soccerlog.metrics import MetricParams
+from soccerlog.reward import Weights
+from soccerlog.scoring import goal_codes
+
+
+def learner_side(log: recorder.Log) -> str:
+    """The side of the log's learning team (the one whose decisions it carries)."""
+    sides = policy_sides(log)
+    if not sides:
+        raise UserError(f"{log.path.name} has no learning team (its config names no learner)")
+    if len(sides) > 1:
+        raise UserError(f"{log.path.name} has learners on both sides; offline learning takes one")
+    return sides[0]
+
+
+def log_settings(log: recorder.Log, side: str) -> LearnerSettings:
+    """The learner settings a log was played with."""
+    try:
+        return LearnerSettings.from_dict(log.config["learner"][side]["settings"])
+    except (KeyError, TypeError):
+        raise UserError(f"{log.path.name}: its config has no learner settings") from None
+
+
+def replay_updates(
+    log: recorder.Log, tables: QTables, settings: LearnerSettings, weights: Weights, side: str | None = None
+) -> int:
+    """Apply the updates of one log's decisions to `tables` (in place); returns the number of decisions."""
+    side = side or learner_side(log)
+    decisions = log.decisions()
+    robots = learner_robots(side)
+    mine = np.isin(decisions.robot, robots)
+    decisions = decisions.select(mine)
+    if len(decisions) == 0:
+        raise UserError(f"{log.path.name} carries no learner decisions (a game without a learning team?)")
+    states = log.states()
+    if len(states) == 0:
+        raise UserError(f"{log.path.name} holds no ticks to score its decisions with")
+    ticks = states.tick
+    if ticks[0] != 0 or (np.diff(ticks) != 1).any():
+        raise UserError(f"{log.path.name}: ticks are missing (a damaged log); its decisions cannot be rescored")
+    goals = [(e.tick, str(e.detail.get(schema.GOAL_TEAM_KEY))) for e in log.events if e.kind == "goal"]
+    learner = decisions.robot - robots[0]
+    hold = np.full((len(ticks), N_LEARNERS, 2), np.nan)
+    for j in range(N_LEARNERS):
+        sel = learner == j
+        hold[:, j] = hold_positions(ticks, decisions.tick[sel], np.stack([decisions.x[sel], decisions.y[sel]], 1))
+    params = MetricParams.from_dict(log.config["metric_params"]) if "metric_params" in log.config else MetricParams()
+    scorer = TickRewards(side, weights, settings.credit, params)
+    rewards = scorer.add(states.robot_xy, states.ball_xy, goal_codes(ticks, goals), hold)
+    last = int(ticks[-1])
+    d = settings.decision_ticks
+    disc = settings.discounts(d)
+    n = len(decisions)
+    reward = np.empty(n)
+    length = np.empty(n, dtype=np.int64)
+    next_state = np.full(n, -1, dtype=np.int64)
+    for j in range(N_LEARNERS):
+        idx = np.flatnonzero(learner == j)
+        k = decisions.tick[idx]
+        stops = np.append(k[1:], last + 1)
+        next_state[idx[:-1]] = decisions.state[idx[1:]]
+        for i, (start, stop) in zip(idx, zip(k, stops, strict=True), strict=True):
+            if stop > last + 1:
+                raise UserError(f"{log.path.name}: a decision at tick {start} lies past the last tick")
+            reward[i] = decision_return(rewards[start:stop, j], disc)
+            length[i] = stop - start
+    order = np.lexsort((learner, decisions.tick))
+    apply_updates(
+        tables, settings, learner[order], decisions.state[order], decisions.action[order], reward[order],
+        length[order], next_state[order],
+    )
+    return n
+
+
+def learn_offline(
+    logs: Sequence[str | os.PathLike[str]],
+    weights: Weights,
+    *,
+    settings: LearnerSettings | None = None,
+    start: Policy | None = None,
+) -> Policy:
+    """A policy learned from the decisions of `logs` (in order) with rewards under `weights`.
+
+    `settings` default to the first log's learner settings (a different ``credit`` or rates may be
+    given: the decisions and states are what the logs hold); `start` continues an existing policy.
+    """
+    if not logs:
+        raise UserError("offline learning needs at least one log")
+    opened = []
+    for path in logs:
+        try:
+            opened.append(recorder.open(path))
+        except recorder.LogError as exc:
+            raise UserError(str(exc)) from None
+    first = opened[0]
+    if start is not None:
+        settings = settings or start.settings
+        tables = start.tables.copy()
+        policy = Policy(settings, tables, weights, start.decisions, list(start.sources), start.trained_ticks)
+    else:
+        settings = settings or log_settings(first, learner_side(first))
+        policy = Policy(settings, QTables.zeros(settings), weights)
+    if policy.tables.q.shape[0] != settings.n_tables:
+        raise UserError("the start policy's tables do not fit the settings (shared_table differs)")
+    for log in opened:
+        policy.decisions += replay_updates(log, policy.tables, settings, weights)
+        policy.sources.append(Path(log.path).name)
+        policy.trained_ticks += log.n_ticks
+    return policy
+
+
+def write_policy_log(path: str | os.PathLike[str], policy: Policy, side: str = "west", **config: object) -> None:
+    """A log that carries only a policy (no ticks): what ``soccerlog learn`` writes."""
+    entry = {"mode": "offline", "settings": policy.settings.to_dict(), "credit": policy.settings.credit,
+             "weights": policy.weights.to_dict(), "policy": policy.meta()}
+    with recorder.LogWriter(path, config={"kind": "policy", "learner": {side: entry}, **config}) as w:
+        w.attach(attachment_name(side), policy.to_bytes(), MEDIA_TYPE)

@@ -1,0 +1,188 @@
+"""Tabular Q-learning over decisions: the settings, the tables, the epsilon-greedy choice and the update.
+
+A *decision* is one learner choosing an action in a state at a tick; it lasts until that learner's next
+decision (``n`` ticks, ``n <= decision_ticks``). Its reward is the discounted sum of the per-tick rewards
+over those ticks, ``R = sum_j gamma**(j / D) * r(k + j)`` (``D = decision_ticks``, ``gamma`` = ``discount``
+per decision), and its update bootstraps from the next decision's state with ``gamma**(n / D)``:
+
+    Q[s, a] += alpha * (R - b + gamma**(n / D) * max_a' Q[s', a'] - Q[s, a])
+
+where ``b`` is the learner's running mean of its decision rewards when ``centre_rewards`` is on (rewards
+centred on it, so that an action tried once does not lock in because every reward is positive; a
+feasibility prototype found that, and the mean's update ``b += baseline_rate * (R - b)`` follows the
+update). The last decision of a game has no successor: no bootstrap.
+
+``apply_updates`` is the one update function: the learning team calls it when a batch of ticks closes,
+``learn_offline`` calls it on decisions read from logs; the same decisions in the same order give the
+same tables bit for bit.
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import asdict, dataclass, fields
+from typing import Any, Literal
+
+import numpy as np
+
+from soccerlog.errors import UserError
+from soccerlog.learn.actions import N_ACTIONS
+from soccerlog.learn.state import N_STATES
+
+Credit = Literal["team", "difference"]
+CREDITS: tuple[str, ...] = ("team", "difference")
+N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
+
+
+@dataclass(frozen=True)
+class LearnerSettings:
+    """Every setting of the learner, stored in the config of every log it plays in.
+
+    >>> LearnerSettings().epsilon_at(0), LearnerSettings().epsilon_at(12000)
+    (0.3, 0.05)
+    """
+
+    decision_ticks: int = 10  # a decision every 0.5 s (and at once after a goal's kick-off placement)
+    learning_rate: float = 0.1  # alpha
+    discount: float = 0.9  # gamma, per decision_ticks ticks
+    epsilon_start: float = 0.3  # exploration at the start of training ...
+    epsilon_end: float = 0.05  # ... falling linearly to this ...
+    epsilon_decay_s: float = 600.0  # ... over this much simulated training time, then constant
+    centre_rewards: bool = True  # subtract the learner's running mean decision reward
+    baseline_rate: float = 0.01  # step of that running mean
+    shared_table: bool = False  # one table for the four learners instead of one each
+    credit: Credit = "team"  # "team": the paper's team reward; "difference": see learn/credit.py
+    initial_q: float = 0.0
+
+    def __post_init__(self) -> None:
+        def bad(name: str, why: str) -> UserError:
+            return UserError(f"learner setting {name}: {why}, got {getattr(self, name)!r}")
+
+        if isinstance(self.decision_ticks, bool) or not isinstance(self.decision_ticks, int) or self.decision_ticks < 1:
+            raise bad("decision_ticks", "must be an integer >= 1")
+        for name in ("learning_rate", "discount", "epsilon_start", "epsilon_end", "baseline_rate"):
+            value = getattr(self, name)
+            if not (isinstance(value, int | float) and math.isfinite(value) and 0.0 <= value <= 1.0):
+                raise bad(name, "must be a number in [0, 1]")
+        if not (isinstance(self.epsilon_decay_s, int | float) and math.isfinite(self.epsilon_decay_s)):
+            raise bad("epsilon_decay_s", "must be a finite number")
+        if self.epsilon_decay_s < 0:
+            raise bad("epsilon_decay_s", "must be >= 0")
+        if self.credit not in CREDITS:
+            raise bad("credit", f"must be one of {', '.join(CREDITS)}")
+        if not (isinstance(self.initial_q, int | float) and math.isfinite(self.initial_q)):
+            raise bad("initial_q", "must be a finite number")
+
+    @property
+    def n_tables(self) -> int:
+        return 1 if self.shared_table else N_LEARNERS
+
+    def epsilon_at(self, tick: int, tick_s: float = 0.05) -> float:
+        """Exploration rate of a decision at `tick` of training (linear decay, then constant)."""
+        decay_ticks = self.epsilon_decay_s / tick_s
+        if decay_ticks <= 0:
+            return self.epsilon_end
+        f = min(1.0, tick / decay_ticks)
+        return self.epsilon_start + (self.epsilon_end - self.epsilon_start) * f
+
+    def discounts(self, n: int) -> np.ndarray:
+        """``gamma**(j / D)`` for j = 0..n: the weights of a decision's n ticks and, last, its bootstrap."""
+        return self.discount ** (np.arange(n + 1) / self.decision_ticks)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self)
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> LearnerSettings:
+        """Settings from ``to_dict`` output; unknown keys are a UserError naming them, missing keys default."""
+        known = {f.name for f in fields(cls)}
+        unknown = sorted(set(d) - known)
+        if unknown:
+            raise UserError(f"learner settings: unknown key {unknown[0]!r}; known: {', '.join(sorted(known))}")
+        return cls(**d)
+
+
+@dataclass(eq=False)
+class QTables:
+    """Q-values ``(n_tables, N_STATES, N_ACTIONS)``, visit counts of the same shape and each table's
+    running mean reward. Learner ``i`` (player ``i + 1``) uses table ``i`` (or 0 when shared)."""
+
+    q: np.ndarray
+    visits: np.ndarray
+    baseline: np.ndarray
+
+    @classmethod
+    def zeros(cls, settings: LearnerSettings) -> QTables:
+        shape = (settings.n_tables, N_STATES, N_ACTIONS)
+        return cls(
+            np.full(shape, float(settings.initial_q)),
+            np.zeros(shape, dtype=np.int64),
+            np.zeros(settings.n_tables),
+        )
+
+    def copy(self) -> QTables:
+        return QTables(self.q.copy(), self.visits.copy(), self.baseline.copy())
+
+    def table_of(self, learner: int) -> int:
+        return 0 if self.q.shape[0] == 1 else learner
+
+    def equals(self, other: QTables) -> bool:
+        return (
+            np.array_equal(self.q, other.q)
+            and np.array_equal(self.visits, other.visits)
+            and np.array_equal(self.baseline, other.baseline)
+        )
+
+    def greedy(self) -> np.ndarray:
+        """``(n_tables, N_STATES)`` the greedy action per state (the first on a tie; -1 where never visited)."""
+        best = self.q.argmax(axis=-1)
+        return np.where(self.visits.sum(axis=-1) > 0, best, -1)
+
+
+def choose(row: np.ndarray, epsilon: float, rng: np.random.Generator) -> int:
+    """Epsilon-greedy over one state's Q-values; ties among the best broken by `rng` too.
+
+    >>> choose(np.array([0.0, 2.0, 1.0, 2.0, 0.0]), 0.0, np.random.default_rng(0)) in (1, 3)
+    True
+    """
+    if epsilon > 0.0 and rng.random() < epsilon:
+        return int(rng.integers(N_ACTIONS))
+    best = np.flatnonzero(row == row.max())
+    return int(best[0]) if best.size == 1 else int(best[rng.integers(best.size)])
+
+
+def decision_return(rewards: np.ndarray, weights: np.ndarray) -> float:
+    """``sum_j weights[j] * rewards[j]``, the same arithmetic online and offline (numpy's sum)."""
+    return float((rewards * weights[: rewards.shape[0]]).sum())
+
+
+def apply_updates(
+    tables: QTables,
+    settings: LearnerSettings,
+    learner: np.ndarray,
+    state: np.ndarray,
+    action: np.ndarray,
+    reward: np.ndarray,
+    length: np.ndarray,
+    next_state: np.ndarray,
+) -> None:
+    """Q-updates of decisions in the given order (in place).
+
+    learner: 0..3 per decision; length: its ticks n; next_state: the learner's next state, -1 for none
+    (the game ended). reward: the decision's discounted reward R.
+    """
+    q, visits, base = tables.q, tables.visits, tables.baseline
+    alpha, gamma, d = settings.learning_rate, settings.discount, settings.decision_ticks
+    rate = settings.baseline_rate if settings.centre_rewards else 0.0
+    shared = q.shape[0] == 1
+    for i in range(len(state)):
+        t = 0 if shared else int(learner[i])
+        s, a, r = int(state[i]), int(action[i]), float(reward[i])
+        target = r - base[t] if settings.centre_rewards else r
+        s2 = int(next_state[i])
+        if s2 >= 0:
+            target += gamma ** (int(length[i]) / d) * q[t, s2].max()
+        q[t, s, a] += alpha * (target - q[t, s, a])
+        visits[t, s, a] += 1
+        if rate:
+            base[t] += rate * (r - base[t])

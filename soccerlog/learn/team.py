@@ -1,0 +1,303 @@
+"""The learning team: a hand-coded goalie and four Q-learners, which learn through the log layer.
+
+Player 0 is SibHeteroG's goalie (teams.md): it hugs its goal line at the ball's height and clears
+the ball when it comes within 0.5 m. It is the goalie of a strong team, needs no memory, and leaves the
+field to the learners. Players 1..4 decide every ``decision_ticks`` ticks (and at once on the tick after
+a goal, when everyone has been placed for the kick-off), all four at the same tick: each reads its
+discrete state (``learn/state.py``) and picks one of the five actions (``learn/actions.py``), which it
+then plays tick by tick until its next decision.
+
+The team is also a game *sink*: it sees every tick's true state (``play_game(..., sinks=[team, ...])``;
+``learn/games.py`` wires it). Rewards come from those states through ``scoring.score_ticks``, a batch at
+a time: when a batch of ``batch_ticks`` ticks closes (200 ticks, 10 s of game, the recording batch), the
+team scores the batch's ticks vectorised (``learn/credit.py``), completes every decision whose successor
+is known, and applies their Q-updates in decision order (``qlearning.apply_updates``). So the policy acts
+on tables at most one batch (10 s) old. Completed decisions, with their rewards, go to the log's
+``/learner/decisions`` channel; the tables go to the log as attachments every simulated minute and at
+the end (``learn/policy.py``).
+
+Modes: ``learn`` (epsilon-greedy, updating), ``greedy`` (frozen tables, epsilon 0; ties broken by the
+team's generator, so all-zero tables act uniformly at random), ``fixed`` (every learner always plays one
+action) and ``random`` (a uniformly random action at every decision).
+
+Two team rules keep the actions from gridlock: only one robot plays the ball (``actions.py``), and a
+learner that commands speed but has not moved for ``STUCK_TICKS`` ticks drives off in a random
+direction (from the team's generator) for ``ESCAPE_TICKS`` ticks.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+from dataclasses import dataclass
+from typing import Literal, Protocol
+
+import numpy as np
+
+from recorder.arrays import DecisionArrays
+from soccerlog.game import GameConfig, GameResult, TickRecord
+from soccerlog.learn.actions import BALL_ACTIONS, N_ACTIONS, act
+from soccerlog.learn.credit import TickRewards, learner_robots
+from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name
+from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, apply_updates, choose, decision_return
+from soccerlog.learn.state import state_of
+from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.reward import Weights
+from soccerlog.scoring import goal_codes
+from soccerlog.sim.types import Command, Observation, Side
+from soccerlog.sim.world import World
+from soccerlog.teams import sibhetero
+
+Mode = Literal["learn", "greedy", "fixed", "random"]
+MODES: tuple[str, ...] = ("learn", "greedy", "fixed", "random")
+
+STUCK_SPEED = 0.2  # commanding at least this fraction of top speed ...
+STUCK_MOVE_M = 0.001  # ... while moving less than this per tick ...
+STUCK_TICKS = 10  # ... for this many ticks: stuck
+ESCAPE_TICKS = 5  # then drive off in a random direction for this many ticks
+SNAPSHOT_S = 60.0
+
+
+class DecisionLog(Protocol):
+    """Where the team writes its decisions and tables (the recording sink implements it)."""
+
+    def write_decisions(self, decisions: DecisionArrays) -> None: ...
+
+    def attach(self, name: str, data: bytes, media_type: str) -> None: ...
+
+
+@dataclass
+class _Round:
+    """The four learners' decisions taken at one tick."""
+
+    tick: int
+    states: list[int]
+    actions: list[int]
+    epsilon: float
+    xy: np.ndarray  # (4, 2) where each learner was
+
+
+class LearnerTeam:
+    """Goalie + four learners. Pass it as a team *and* as a sink (before the recording sink)."""
+
+    name = "learner"
+
+    def __init__(
+        self,
+        policy: Policy | None = None,
+        *,
+        mode: Mode = "learn",
+        fixed_action: int | None = None,
+        weights: Weights | None = None,
+        params: MetricParams = DEFAULT_PARAMS,
+        log: DecisionLog | None = None,
+        batch_ticks: int = 200,
+        snapshot_s: float = SNAPSHOT_S,
+    ) -> None:
+        if mode not in MODES:
+            raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
+        if mode == "fixed" and (fixed_action is None or not 0 <= fixed_action < N_ACTIONS):
+            raise ValueError("mode 'fixed' needs fixed_action in 0..4")
+        self.policy = policy or Policy.untrained(weights=weights)
+        self.settings: LearnerSettings = self.policy.settings
+        self.tables = self.policy.tables if mode == "learn" else self.policy.tables.copy()
+        self.weights = weights if weights is not None else self.policy.weights
+        self.mode: Mode = mode
+        self.fixed_action = fixed_action
+        self.params = params
+        self.log = log
+        self.batch_ticks = batch_ticks
+        self.snapshot_s = snapshot_s
+
+    # ------------------------------------------------------------------------------------- team API
+    def reset(self, side: Side, rng: np.random.Generator) -> None:
+        self.side: Side = side
+        self.rng = rng
+        self.robots = learner_robots(side)
+        self._tick = 0
+        self._started = False
+        self._last_decision = -(10**9)
+        self._current: _Round | None = None
+        self._hold = np.full((N_LEARNERS, 2), np.nan)
+        self._last_xy: list[tuple[float, float] | None] = [None] * N_LEARNERS
+        self._stuck = [0] * N_LEARNERS
+        self._escape_left = [0] * N_LEARNERS
+        self._escape_heading = [0.0] * N_LEARNERS
+        self._last_speed = [0.0] * N_LEARNERS
+        # batch buffers (sink side)
+        self._rounds: list[_Round] = []
+        self._buf_xy: list[tuple[float, ...]] = []
+        self._buf_hold: list[np.ndarray] = []
+        self._buf_ticks: list[int] = []
+        self._buf_goals: list[tuple[int, str]] = []
+        self._rewards = np.zeros((0, N_LEARNERS))
+        self._rewards_tick0 = 0
+        self._scorer = TickRewards(side, self.weights, self.settings.credit, self.params)
+        self._trained_before = self.policy.trained_ticks  # the epsilon schedule goes on over training games
+
+    def act(self, observations: Sequence[Observation]) -> list[Command]:
+        if not self._started:
+            raise RuntimeError("LearnerTeam must also be passed to play_game as a sink (it learns from the states)")
+        tick = self._tick
+        self._tick += 1
+        field = observations[1:]
+        if tick - self._last_decision >= self.settings.decision_ticks or field[0].just_scored != 0:
+            self._decide(tick, field)
+        assert self._current is not None
+        actions = self._current.actions
+        ball_player = self._ball_player(field, actions)
+        goalie = sibhetero.decide(observations[0])
+        out = [goalie]
+        for j, o in enumerate(field):
+            cmd = self._unstick(j, o, act(actions[j], o, ball_player == j))
+            out.append(cmd._replace(action=actions[j], state=self._current.states[j]))
+        self._buf_hold.append(self._hold.copy())
+        return out
+
+    def _decide(self, tick: int, field: Sequence[Observation]) -> None:
+        states = [state_of(o, self.params) for o in field]
+        epsilon = self._epsilon(tick)
+        actions = []
+        for j, s in enumerate(states):
+            if self.mode == "fixed":
+                a = int(self.fixed_action)  # type: ignore[arg-type]
+            elif self.mode == "random":
+                a = int(self.rng.integers(N_ACTIONS))
+            else:
+                a = choose(self.tables.q[self.tables.table_of(j), s], epsilon, self.rng)
+            actions.append(a)
+        xy = np.array([o.position for o in field], dtype=np.float64)
+        self._current = _Round(tick, states, actions, epsilon, xy)
+        self._rounds.append(self._current)
+        self._hold = xy
+        self._last_decision = tick
+
+    def _epsilon(self, tick: int) -> float:
+        if self.mode == "learn":
+            return self.settings.epsilon_at(self._trained_before + tick, self._tick_s)
+        return 1.0 if self.mode == "random" else 0.0
+
+    @staticmethod
+    def _ball_player(field: Sequence[Observation], actions: list[int]) -> int:
+        """The learner on a ball action closest to the ball (the lowest player on a tie), or -1."""
+        best, best_d2 = -1, math.inf
+        for j, (o, a) in enumerate(zip(field, actions, strict=True)):
+            if a in BALL_ACTIONS:
+                d2 = o.ball[0] * o.ball[0] + o.ball[1] * o.ball[1]
+                if d2 < best_d2:
+                    best, best_d2 = j, d2
+        return best
+
+    def _unstick(self, j: int, o: Observation, cmd: Command) -> Command:
+        """The command after the unstick rule (see the module docs): an escaping robot does not kick."""
+        last = self._last_xy[j]
+        self._last_xy[j] = o.position
+        if last is not None and self._last_speed[j] >= STUCK_SPEED and self._escape_left[j] == 0:
+            moved = math.hypot(o.position[0] - last[0], o.position[1] - last[1])
+            self._stuck[j] = self._stuck[j] + 1 if moved < STUCK_MOVE_M else 0
+        else:
+            self._stuck[j] = 0
+        if self._stuck[j] >= STUCK_TICKS:
+            self._stuck[j] = 0
+            self._escape_left[j] = ESCAPE_TICKS
+            self._escape_heading[j] = float(self.rng.uniform(0.0, 2.0 * math.pi))
+        if self._escape_left[j] > 0:
+            self._escape_left[j] -= 1
+            self._last_speed[j] = 1.0
+            return Command(self._escape_heading[j], 1.0, False)
+        self._last_speed[j] = cmd.speed
+        return cmd
+
+    # ------------------------------------------------------------------------------------- sink API
+    def start(self, config: GameConfig, world: World) -> None:
+        self._tick_s = config.sim.tick_s
+        self._snapshot_ticks = config.sim.ticks_for(self.snapshot_s)
+        self._started = True
+
+    def tick(self, record: TickRecord) -> None:
+        s = record.state
+        self._buf_ticks.append(record.tick)
+        self._buf_xy.append(s[0:2] + tuple(v for i in range(10) for v in s[4 + 5 * i : 6 + 5 * i]))
+        for e in record.events:
+            if e.kind == "goal":
+                self._buf_goals.append((e.tick, str(e.detail["side"])))
+        if (record.tick + 1) % self.batch_ticks == 0:
+            self._close_batch(final=False)
+
+    def end(self, result: GameResult) -> None:
+        self._close_batch(final=True)
+        if self.mode == "learn":
+            self.policy.trained_ticks = self._trained_before + result.ticks
+        if self.log is not None and self.mode in ("learn", "greedy"):
+            self.log.attach(attachment_name(self.side), self.current_policy().to_bytes(), MEDIA_TYPE)
+
+    def current_policy(self) -> Policy:
+        """The tables as they are now, with their settings and weights."""
+        p = self.policy
+        return Policy(p.settings, self.tables, p.weights, p.decisions, p.sources, p.trained_ticks)
+
+    # ------------------------------------------------------------------------------------ batches
+    def _close_batch(self, final: bool) -> None:
+        if self._buf_ticks:
+            n = len(self._buf_ticks)
+            flat = np.array(self._buf_xy, dtype=np.float64).reshape(n, 11, 2)
+            ticks = np.array(self._buf_ticks, dtype=np.int64)
+            hold = np.array(self._buf_hold, dtype=np.float64).reshape(n, N_LEARNERS, 2)
+            goals = goal_codes(ticks, self._buf_goals)
+            rewards = self._scorer.add(flat[:, 1:], flat[:, 0], goals, hold)
+            self._rewards = np.concatenate([self._rewards, rewards])
+            last_tick = int(ticks[-1])
+            self._buf_ticks, self._buf_xy, self._buf_hold, self._buf_goals = [], [], [], []
+        else:
+            last_tick = self._rewards_tick0 + len(self._rewards) - 1
+        self._complete(last_tick, final)
+        if (
+            not final
+            and self.log is not None
+            and self.mode == "learn"
+            and self._snapshot_ticks > 0
+            and (last_tick + 1) % self._snapshot_ticks == 0
+        ):
+            at_s = round((last_tick + 1) * self._tick_s)
+            self.log.attach(attachment_name(self.side, at_s), self.current_policy().to_bytes(), MEDIA_TYPE)
+
+    def _complete(self, last_tick: int, final: bool) -> None:
+        """Complete every round whose successor is known (all of them when `final`): rewards, updates, log."""
+        rounds = self._rounds
+        n_done = len(rounds) if final else len(rounds) - 1
+        if n_done <= 0:
+            return
+        d = self.settings.decision_ticks
+        weights = self.settings.discounts(d)
+        rows = []
+        for i in range(n_done):
+            r = rounds[i]
+            nxt = rounds[i + 1] if i + 1 < len(rounds) else None
+            stop = nxt.tick if nxt is not None else last_tick + 1
+            window = self._rewards[r.tick - self._rewards_tick0 : stop - self._rewards_tick0]
+            for j in range(N_LEARNERS):
+                ret = decision_return(window[:, j], weights)
+                rows.append((r.tick, j, r.states[j], r.actions[j], ret, stop - r.tick, nxt.states[j] if nxt else -1))
+                rows[-1] += (r.epsilon, r.xy[j, 0], r.xy[j, 1])
+        self._rounds = rounds[n_done:]
+        keep_from = self._rounds[0].tick if self._rounds else last_tick + 1
+        self._rewards = self._rewards[keep_from - self._rewards_tick0 :]
+        self._rewards_tick0 = keep_from
+        cols = list(zip(*rows, strict=True))
+        tick, learner, state, action, reward, length, next_state, eps, x, y = (np.array(c) for c in cols)
+        if self.mode == "learn":
+            apply_updates(self.tables, self.settings, learner, state, action, reward, length, next_state)
+            self.policy.decisions += len(rows)
+        if self.log is not None:
+            self.log.write_decisions(
+                DecisionArrays(
+                    tick=tick.astype(np.int64),
+                    robot=self.robots[learner.astype(np.int64)],
+                    state=state.astype(np.int64),
+                    action=action.astype(np.int32),
+                    reward=reward.astype(np.float64),
+                    epsilon=eps.astype(np.float64),
+                    x=x.astype(np.float64),
+                    y=y.astype(np.float64),
+                )
+            )
