@@ -10,7 +10,8 @@ Everything is on two timelines: ``tick`` (sequence, the tick record index k) and
 - ``field/walls``, ``field/lines`` (centre line and circle), ``field/defence_zones``, ``field/goals/{side}``,
   ``field/vicinity/{side}_goal``: static, drawn once.
 - ``field/robots/{side}``: one row per tick of 5 discs (the robot radius) in team colour, labelled with the
-  player number and the current action (``a<n>`` for learners, ``kick`` when kicking);
+  player number, and for a learner its current action by name (the names come from the log's config,
+  ``a<n>`` without them) and its discrete state (``s<n>``), and ``kick`` when kicking;
   ``field/headings/{side}``: the robots' headings as short arrows.
 - ``field/ball`` (one point per tick), ``field/vicinity/ball`` (the ball vicinity circle around it),
   ``field/hull/{side}`` (each team's convex hull as a closed line strip per tick), ``field/score``.
@@ -197,6 +198,15 @@ class GameData:
             events=[e for e in self.events if e.tick < tick], warnings=self.warnings, tick_ns=self.tick_ns,
         )
 
+    @property
+    def action_names(self) -> tuple[str, ...]:
+        """The learners' action names, from the log's config (empty when it names none)."""
+        learner = self.config.get("learner") or {}
+        for entry in learner.values() if isinstance(learner, dict) else ():
+            if isinstance(entry, dict) and isinstance(entry.get("action_names"), list):
+                return tuple(str(n) for n in entry["action_names"])
+        return ()
+
     def team(self, side: str) -> str:
         return str(self.game.get(side, side))
 
@@ -365,27 +375,29 @@ def _strips_array(vertices: np.ndarray, lengths: np.ndarray) -> pa.Array:
     return pa.ListArray.from_arrays(offsets, inner, type=list_type)
 
 
-def _robot_labels(states: StateArrays, actions: ActionArrays) -> pa.Array:
-    """Per tick and robot (row-major (N, 10)): ``"<player>"``, plus ``" a<action>"`` for a learner's action
-    and ``" kick"`` when kicking. Ticks without an actions record show the player number only."""
+def _robot_labels(states: StateArrays, actions: ActionArrays, action_names: Sequence[str] = ()) -> pa.Array:
+    """Per tick and robot (row-major (N, 10)): ``"<player>"``, plus a learner's action (its name, or
+    ``a<action>``) and state (``s<state>``), and ``" kick"`` when kicking. Ticks without an actions record
+    show the player number only."""
     n = len(states)
     action = np.full((n, 10), -1, dtype=np.int64)
+    state = np.full((n, 10), -1, dtype=np.int64)
     kick = np.zeros((n, 10), dtype=bool)
     if len(actions):
         pos = np.searchsorted(actions.tick, states.tick)
         pos_c = np.minimum(pos, len(actions) - 1)
         found = (pos < len(actions)) & (actions.tick[pos_c] == states.tick)
         action[found] = actions.action[pos_c[found]]
+        state[found] = actions.state[pos_c[found]]
         kick[found] = actions.kick[pos_c[found]]
-    player = np.tile(np.arange(N_PLAYERS), 2)[None, :]
-    key = ((np.maximum(action, -1) + 1) * 2 + kick) * N_PLAYERS + player  # unique per (action, kick, player)
-    uniq, inverse = np.unique(key.reshape(-1), return_inverse=True)
+    player = np.tile(np.arange(N_PLAYERS), 2)[None, :].repeat(n, axis=0)
+    rows = np.stack([action, state, kick.astype(np.int64), player], axis=-1).reshape(-1, 4)
+    uniq, inverse = np.unique(rows, axis=0, return_inverse=True)  # one text per (action, state, kick, player)
     texts = []
-    for k in uniq.tolist():
-        pl, rest = k % N_PLAYERS, k // N_PLAYERS
-        a, kk = rest // 2 - 1, rest % 2
-        texts.append(f"{pl}" + (f" a{a}" if a >= 0 else "") + (" kick" if kk else ""))
-    return _utf8(texts, inverse)
+    for a, st, kk, pl in uniq.tolist():
+        name = (action_names[a] if a < len(action_names) else f"a{a}") if a >= 0 else ""
+        texts.append(" ".join(filter(None, (f"{pl}", name, f"s{st}" if st >= 0 else "", "kick" if kk else ""))))
+    return _utf8(texts, inverse.reshape(-1))
 
 
 def _event_text(event: Event, score: tuple[int, int] | None, data: GameData) -> tuple[str, str]:
@@ -453,7 +465,7 @@ def send_game(data: GameData, rec: rr.RecordingStream) -> None:
     st = data.states
     n = len(st)
     if n:
-        labels = _robot_labels(st, data.actions)
+        labels = _robot_labels(st, data.actions, data.action_names)
         heading = st.robot_heading_rad
         arrows = np.stack([np.cos(heading), np.sin(heading)], axis=-1) * g.robot_radius_m
         for s, side in enumerate(SIDES):

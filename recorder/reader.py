@@ -832,6 +832,36 @@ class Log:
             frame = frame.join(extra, on="tick", how="left", maintain_order="left")
         return frame
 
+    def decisions_frame(self, t_range_ns: tuple[int, int] | None = None) -> pl.DataFrame:
+        """The learners' decisions as a table, one row each: tick, t, robot, team, player, state, action,
+        action_name (from the config's ``learner.<side>.action_names``, null without), reward, epsilon, x, y."""
+        d = self.decisions(t_range_ns)
+        names: dict[str, list[str]] = {}
+        for side, entry in (self.config.get("learner") or {}).items():
+            if isinstance(entry, dict) and isinstance(entry.get("action_names"), list):
+                names[side] = [str(n) for n in entry["action_names"]]
+        team = np.where(d.robot < schema.N_PLAYERS, "west", "east")
+        action_name = [
+            names[t][a] if t in names and 0 <= a < len(names[t]) else None
+            for t, a in zip(team.tolist(), d.action.tolist(), strict=True)
+        ]
+        return pl.DataFrame(
+            {
+                "tick": d.tick,
+                "t": schema.sim_time_s(d.tick, self.tick_ns),
+                "robot": d.robot,
+                "team": pl.Series(team.tolist(), dtype=pl.String),
+                "player": d.robot % schema.N_PLAYERS,
+                "state": d.state,
+                "action": d.action,
+                "action_name": pl.Series(action_name, dtype=pl.String),
+                "reward": d.reward,
+                "epsilon": d.epsilon,
+                "x": d.x,
+                "y": d.y,
+            }
+        )
+
     def _goal_ticks(self, s: StateArrays) -> dict[int, str]:
         goals: dict[int, str] = {}
         for e in self.events:

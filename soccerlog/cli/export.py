@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 from pathlib import Path
 
+import recorder
 from soccerlog.cli.logs import open_log, warnings_reported
 from soccerlog.errors import UserError
 
@@ -25,6 +26,13 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("log", metavar="LOG", help="the .mcap game log")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file: .parquet or .csv")
     p.add_argument("--format", choices=("parquet", "csv"), help="output format (default: from the output's extension)")
+    p.add_argument(
+        "--table",
+        choices=("steps", "decisions"),
+        default="steps",
+        help="steps: the per-tick table (default); decisions: the learners' decisions, one row each "
+        "(tick, t, robot, team, player, state, action, action_name, reward, epsilon, x, y)",
+    )
     p.set_defaults(func=run)
 
 
@@ -38,7 +46,10 @@ def run(args: argparse.Namespace) -> int:
     if out.exists() and out.resolve() == Path(args.log).resolve():
         raise UserError("the output would overwrite the log itself")
     with warnings_reported("export"):
-        frame = open_log(args.log).steps_frame()
+        log = open_log(args.log)
+        if args.table == "decisions" and not log.has(recorder.schema.TOPIC_DECISIONS):
+            raise UserError(f"{args.log} has no learner decisions (/learner/decisions); it is not a learner's game")
+        frame = log.steps_frame() if args.table == "steps" else log.decisions_frame()
     try:
         if fmt == "parquet":
             frame.write_parquet(out)

@@ -9,6 +9,7 @@ from typing import Any
 
 import recorder
 from soccerlog.cli.logs import open_log, warnings_reported
+from soccerlog.learn.policy import attachment_name, policy_sides, snapshot_times_s
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -39,6 +40,24 @@ def _game_value(config: dict[str, Any], key: str) -> Any:
     if isinstance(game, dict) and key in game:
         return game[key]
     return config.get(key)
+
+
+def describe_learners(log: recorder.Log) -> dict[str, Any]:
+    """Per learning side: its mode, credit, settings, where its policy came from, and what the log carries."""
+    out: dict[str, Any] = {}
+    names = set(log.attachment_names)
+    for side in policy_sides(log):
+        entry = log.config["learner"][side]
+        out[side] = {
+            "mode": entry.get("mode"),
+            "fixed_action": entry.get("fixed_action"),
+            "credit": entry.get("credit"),
+            "policy_source": entry.get("policy_source"),
+            "settings": entry.get("settings"),
+            "carries_policy": attachment_name(side) in names,
+            "snapshots_s": snapshot_times_s(log, side),
+        }
+    return out
 
 
 def describe(log: recorder.Log) -> dict[str, Any]:
@@ -72,6 +91,7 @@ def describe(log: recorder.Log) -> dict[str, Any]:
         "channels": channels,
         "events": dict(Counter(e.kind for e in log.events)),
         "attachments": attachments,
+        "learners": describe_learners(log),
         "recovered": log.recovered,
         "warnings": list(log.warnings),
         "config": log.config,
@@ -108,5 +128,17 @@ def run(args: argparse.Namespace) -> int:
     lines.append(f"events       {events}")
     atts = ", ".join(f"{a['name']} ({a['bytes']} bytes)" for a in info["attachments"]) or "none"
     lines.append(f"attachments  {atts}")
+    for side, learner in info["learners"].items():
+        what = learner["mode"] + (f" {learner['fixed_action']}" if learner["fixed_action"] else "")
+        settings = learner["settings"] or {}
+        knobs = ", ".join(f"{k} {v}" for k, v in settings.items() if k != "credit")
+        carries = "yes" if learner["carries_policy"] else "no"
+        if not learner["carries_policy"] and learner["snapshots_s"]:
+            carries += f" (lost; snapshots up to {learner['snapshots_s'][-1]} s survive)"
+        lines += [
+            f"learner      {side}: {what}, credit {learner['credit']}, from {learner['policy_source']}",
+            f"  settings   {knobs}",
+            f"  policy     {carries}",
+        ]
     print("\n".join(lines))
     return 0

@@ -15,7 +15,9 @@ from soccerlog import __version__
 from soccerlog.errors import UserError
 
 # One entry per subcommand module in soccerlog/cli/, in the order `--help` lists them.
-COMMANDS: tuple[str, ...] = ("play", "record", "rescore", "tournament", "info", "export", "view")
+COMMANDS: tuple[str, ...] = (
+    "play", "record", "rescore", "tournament", "train", "evaluate", "learn", "info", "export", "view",
+)
 
 
 class _Parser(argparse.ArgumentParser):

@@ -34,7 +34,7 @@ import math
 from enum import IntEnum
 
 from soccerlog.sim.types import Command, Observation, Vec
-from soccerlog.teams.geometry import add, angle, angle_between, norm, scale, sub, unit, with_length
+from soccerlog.teams.geometry import add, angle, angle_between, extend, norm, scale, sub, unit, with_length
 
 ROBOT_RADIUS_M = 0.06
 HALF_LENGTH_M, HALF_WIDTH_M = 1.37, 0.7625
@@ -91,23 +91,24 @@ def aggression(target: Vec) -> Vec:
 def fear(o: Observation, opponents: bool = True) -> Vec:
     """Repulsion from robots whose rim is within FEAR_M (teammates always, opponents if asked) and from
     walls within FEAR_WALL_M of my rim; each grows linearly from 0 at the edge to 1 at contact."""
-    total = (0.0, 0.0)
-    others = o.mates + o.opponents if opponents else o.mates
-    for v in others:
-        r = norm(v)
-        if r < FEAR_M:
-            total = add(total, with_length(v, -(FEAR_M - r) / FEAR_M))
+    fx = fy = 0.0
+    for vx, vy in o.mates + o.opponents if opponents else o.mates:
+        r = math.hypot(vx, vy)
+        if 0.0 < r < FEAR_M:
+            k = (FEAR_M - r) / (FEAR_M * r)
+            fx -= vx * k
+            fy -= vy * k
     x, y = o.position
-    gaps = (
-        (HALF_LENGTH_M - ROBOT_RADIUS_M - x, (-1.0, 0.0)),
-        (HALF_LENGTH_M - ROBOT_RADIUS_M + x, (1.0, 0.0)),
-        (HALF_WIDTH_M - ROBOT_RADIUS_M - y, (0.0, -1.0)),
-        (HALF_WIDTH_M - ROBOT_RADIUS_M + y, (0.0, 1.0)),
-    )
-    for gap, away in gaps:
-        if gap < FEAR_WALL_M:
-            total = add(total, scale(away, (FEAR_WALL_M - max(gap, 0.0)) / FEAR_WALL_M))
-    return total
+    lim_x, lim_y = HALF_LENGTH_M - ROBOT_RADIUS_M, HALF_WIDTH_M - ROBOT_RADIUS_M
+    if lim_x - x < FEAR_WALL_M:
+        fx -= (FEAR_WALL_M - max(lim_x - x, 0.0)) / FEAR_WALL_M
+    if lim_x + x < FEAR_WALL_M:
+        fx += (FEAR_WALL_M - max(lim_x + x, 0.0)) / FEAR_WALL_M
+    if lim_y - y < FEAR_WALL_M:
+        fy -= (FEAR_WALL_M - max(lim_y - y, 0.0)) / FEAR_WALL_M
+    if lim_y + y < FEAR_WALL_M:
+        fy += (FEAR_WALL_M - max(lim_y + y, 0.0)) / FEAR_WALL_M
+    return (fx, fy)
 
 
 def steer(v: Vec, kick: bool = False) -> Command:
@@ -128,28 +129,21 @@ def _inside(o: Observation, target: Vec) -> Vec:
     return (x - o.position[0], y - o.position[1])
 
 
-def centre_of(rim: Vec) -> Vec:
-    """A robot's centre (relative to me) from the vector to its rim."""
-    d = norm(rim)
-    return rim if d == 0.0 else scale(rim, (d + ROBOT_RADIUS_M) / d)
-
-
-def field_mates(o: Observation) -> list[tuple[int, Vec]]:
-    """(player, centre) of my field teammates (players 1..4 but me)."""
-    players = [p for p in range(5) if p != o.player]
-    return [(p, centre_of(m)) for p, m in zip(players, o.mates, strict=True) if p != 0]
+def field_mates(o: Observation) -> list[Vec]:
+    """The centres of my field teammates (players 1..4 but me), in player order."""
+    mates = o.mates if o.player == 0 else o.mates[1:]  # the goalie, player 0, comes first unless I am it
+    return [extend(m, ROBOT_RADIUS_M) for m in mates]
 
 
 def closest_mate(o: Observation) -> Vec | None:
     """The centre of the field teammate closest to me."""
-    mates = field_mates(o)
-    return min((c for _, c in mates), key=norm, default=None)
+    return min(field_mates(o), key=norm, default=None)
 
 
 def forward_mate(o: Observation) -> Vec | None:
     """The centre of the field teammate closest to the opponent goal."""
-    mates = field_mates(o)
-    return min((c for _, c in mates), key=lambda c: norm(sub(o.opp_goal, c)), default=None)
+    g = o.opp_goal
+    return min(field_mates(o), key=lambda c: math.hypot(g[0] - c[0], g[1] - c[1]), default=None)
 
 
 def hold_off(o: Observation) -> Vec:
@@ -195,7 +189,8 @@ def support(o: Observation, ball_player: bool = False) -> Command:
     mates = field_mates(o)
     if not mates:
         return steer(scale(fear(o), W_FEAR))
-    lead = min((c for _, c in mates), key=lambda c: norm(sub(o.ball, c)))
+    b = o.ball
+    lead = min(mates, key=lambda c: math.hypot(b[0] - c[0], b[1] - c[1]))
     a = _frame(o)
     lead_y = lead[1] + o.position[1]
     side = -1.0 if lead_y > 0.0 else 1.0  # beside it, toward the middle of the field

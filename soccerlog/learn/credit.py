@@ -55,10 +55,16 @@ class TickRewards:
         self._prev_has_cf = [(False, False)] * N_LEARNERS
 
     def add(
-        self, robot_xy: np.ndarray, ball_xy: np.ndarray, goal_by: np.ndarray, hold_xy: np.ndarray | None = None
+        self,
+        robot_xy: np.ndarray,
+        ball_xy: np.ndarray,
+        goal_by: np.ndarray,
+        hold_xy: np.ndarray | None = None,
+        actions: np.ndarray | None = None,
     ) -> np.ndarray:
         """Rewards of the next T ticks: robot_xy ``(T, 10, 2)``, ball_xy ``(T, 2)``, goal_by ``(T,)`` Goal
-        codes; hold_xy ``(T, 4, 2)`` each learner's position at its current decision (difference only)."""
+        codes; hold_xy ``(T, 4, 2)`` each learner's position at its current decision (difference only);
+        `actions` (the learners' current actions per tick) is not used: the reward reads states only."""
         scored = score_ticks(robot_xy, ball_xy, goal_by, self.weights, self.params, self._prev_has)
         self._prev_has = scored.metrics.last_has
         total = scored.total(self.side)

@@ -88,6 +88,7 @@ def learner_config(team: LearnerTeam, side: Side, spec: PolicySpec | None, sourc
         "policy_sha256": spec.fingerprint() if spec is not None else None,
         "settings": team.settings.to_dict(),
         "credit": team.settings.credit,
+        "action_names": list(ACTION_NAMES),
         "weights": team.weights.to_dict(),
     }
     if team.mode in ("learn", "greedy"):
@@ -141,17 +142,22 @@ def train(
 ) -> tuple[Policy, GameResult]:
     """One recorded training game from `start` (or fresh tables under `settings`); returns the policy
     as read back from the log, and the game's result."""
-    if start is not None:
-        policy = Policy(start.settings, start.tables.copy(), weights, start.decisions, list(start.sources),
-                        start.trained_ticks)
-    else:
-        policy = Policy.untrained(settings, weights)
+    policy = start.copy(weights=weights) if start is not None else Policy.untrained(settings, weights)
     policy.sources.append(Path(path).name)
     team = LearnerTeam(policy, mode="learn", weights=weights)
     entry = learner_config(team, side, None, start_source)
     result = play_learner_game(
-        team, opponent=opponent, side=side, seconds=seconds, seed=seed, path=path, learner_entry=entry,
-        weights_source=weights_source, on_tick=on_tick, stop=stop, background=background,
+        team,
+        opponent=opponent,
+        side=side,
+        seconds=seconds,
+        seed=seed,
+        path=path,
+        learner_entry=entry,
+        weights_source=weights_source,
+        on_tick=on_tick,
+        stop=stop,
+        background=background,
     )
     learned = policy_from_log(recorder.open(path), side)
     return learned, result
@@ -172,6 +178,14 @@ def play_policy(
     team = spec.team()
     entry = learner_config(team, side, spec, spec.source)
     return play_learner_game(
-        team, opponent=opponent, side=side, seconds=seconds, seed=seed, path=path, learner_entry=entry,
-        weights_source="policy" if spec.policy is not None else "equal", stop=stop, background=background,
+        team,
+        opponent=opponent,
+        side=side,
+        seconds=seconds,
+        seed=seed,
+        path=path,
+        learner_entry=entry,
+        weights_source="policy" if spec.policy is not None else "equal",
+        stop=stop,
+        background=background,
     )

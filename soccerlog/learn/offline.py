@@ -21,6 +21,7 @@ from __future__ import annotations
 
 import os
 from collections.abc import Sequence
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -30,7 +31,7 @@ from recorder import schema
 from soccerlog.errors import UserError
 from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name, policy_sides
-from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, QTables, apply_updates, decision_return
+from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings, QTables, apply_updates, decision_return
 from soccerlog.metrics import MetricParams
 from soccerlog.reward import Weights
 from soccerlog.scoring import goal_codes
@@ -99,8 +100,14 @@ def replay_updates(
             length[i] = stop - start
     order = np.lexsort((learner, decisions.tick))
     apply_updates(
-        tables, settings, learner[order], decisions.state[order], decisions.action[order], reward[order],
-        length[order], next_state[order],
+        tables,
+        settings,
+        learner[order],
+        decisions.state[order],
+        decisions.action[order],
+        reward[order],
+        length[order],
+        next_state[order],
     )
     return n
 
@@ -110,12 +117,14 @@ def learn_offline(
     weights: Weights,
     *,
     settings: LearnerSettings | None = None,
+    credit: Credit | None = None,
     start: Policy | None = None,
 ) -> Policy:
     """A policy learned from the decisions of `logs` (in order) with rewards under `weights`.
 
-    `settings` default to the first log's learner settings (a different ``credit`` or rates may be
-    given: the decisions and states are what the logs hold); `start` continues an existing policy.
+    `settings` default to the first log's learner settings (or `start`'s), with `credit` replaced if given
+    (the decisions and states are what the logs hold, whatever the credit they were played with);
+    `start` continues an existing policy.
     """
     if not logs:
         raise UserError("offline learning needs at least one log")
@@ -126,13 +135,13 @@ def learn_offline(
         except recorder.LogError as exc:
             raise UserError(str(exc)) from None
     first = opened[0]
-    if start is not None:
-        settings = settings or start.settings
-        tables = start.tables.copy()
-        policy = Policy(settings, tables, weights, start.decisions, list(start.sources), start.trained_ticks)
-    else:
-        settings = settings or log_settings(first, learner_side(first))
+    settings = settings or (start.settings if start is not None else log_settings(first, learner_side(first)))
+    if credit is not None:
+        settings = replace(settings, credit=credit)
+    if start is None:
         policy = Policy(settings, QTables.zeros(settings), weights)
+    else:
+        policy = start.copy(weights=weights, settings=settings)
     if policy.tables.q.shape[0] != settings.n_tables:
         raise UserError("the start policy's tables do not fit the settings (shared_table differs)")
     for log in opened:
@@ -144,7 +153,12 @@ def learn_offline(
 
 def write_policy_log(path: str | os.PathLike[str], policy: Policy, side: str = "west", **config: object) -> None:
     """A log that carries only a policy (no ticks): what ``soccerlog learn`` writes."""
-    entry = {"mode": "offline", "settings": policy.settings.to_dict(), "credit": policy.settings.credit,
-             "weights": policy.weights.to_dict(), "policy": policy.meta()}
+    entry = {
+        "mode": "offline",
+        "settings": policy.settings.to_dict(),
+        "credit": policy.settings.credit,
+        "weights": policy.weights.to_dict(),
+        "policy": policy.meta(),
+    }
     with recorder.LogWriter(path, config={"kind": "policy", "learner": {side: entry}, **config}) as w:
         w.attach(attachment_name(side), policy.to_bytes(), MEDIA_TYPE)

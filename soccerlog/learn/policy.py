@@ -52,6 +52,17 @@ class Policy:
         settings = settings or LearnerSettings()
         return cls(settings, QTables.zeros(settings), weights or Weights.equal())
 
+    def copy(self, *, weights: Weights | None = None, settings: LearnerSettings | None = None) -> Policy:
+        """A copy with its own tables (to go on learning from it), with other weights or settings if given."""
+        return Policy(
+            settings or self.settings,
+            self.tables.copy(),
+            weights or self.weights,
+            self.decisions,
+            list(self.sources),
+            self.trained_ticks,
+        )
+
     def meta(self) -> dict[str, Any]:
         """What a log's config says of the policy it carries."""
         return {

@@ -27,11 +27,11 @@ is left out: it always sits by its own goal); a tie for closest counts as mine.
 
 from __future__ import annotations
 
-import math
 from typing import NamedTuple
 
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.sim.types import Observation, Vec
+from soccerlog.teams.geometry import extend
 
 N_REGIONS = 6
 N_VICINITY = 3  # own majority, even, opponent majority
@@ -102,15 +102,6 @@ def region(o: Observation) -> int:
     return 2 * third + (0 if y > 0.0 else 1)
 
 
-def centre_of(rim: Vec) -> Vec:
-    """A robot's centre (relative to me) from the vector to its rim."""
-    d = math.hypot(rim[0], rim[1])
-    if d == 0.0:
-        return rim
-    k = (d + ROBOT_RADIUS_M) / d
-    return (rim[0] * k, rim[1] * k)
-
-
 def _count_within(points: list[Vec], p: Vec, radius_m: float) -> int:
     r2 = radius_m * radius_m
     n = 0
@@ -145,21 +136,15 @@ def observe(o: Observation, params: MetricParams = DEFAULT_PARAMS) -> StateParts
     "closest" tests but counts in the vicinities.
     """
     me = (0.0, 0.0)
-    mates = [centre_of(m) for m in o.mates]
+    mates = [extend(m, ROBOT_RADIUS_M) for m in o.mates]
     own = [me, *mates]
-    opp = [centre_of(v) for v in o.opponents]
-    field = [c for c, player in zip(mates, _mate_players(o.player), strict=True) if player != 0]
+    opp = [extend(v, ROBOT_RADIUS_M) for v in o.opponents]
+    field = mates if o.player == 0 else mates[1:]  # the goalie (player 0) comes first among my mates
     ball_vo = vicinity_level(own, opp, o.ball, params.ball_vicinity_radius_m)
     own_vo = vicinity_level(own, opp, o.own_goal, params.goal_vicinity_radius_m)
     opp_vo = vicinity_level(own, opp, o.opp_goal, params.goal_vicinity_radius_m)
-    bits = (
-        4 * _closest(me, field, o.ball) + 2 * _closest(me, field, o.own_goal) + _closest(me, field, o.opp_goal)
-    )
+    bits = 4 * _closest(me, field, o.ball) + 2 * _closest(me, field, o.own_goal) + _closest(me, field, o.opp_goal)
     return StateParts(region(o), ball_vo, own_vo, opp_vo, bits)
-
-
-def _mate_players(player: int) -> tuple[int, ...]:
-    return tuple(p for p in range(5) if p != player)
 
 
 def state_of(o: Observation, params: MetricParams = DEFAULT_PARAMS) -> int:

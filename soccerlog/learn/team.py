@@ -30,6 +30,7 @@ from __future__ import annotations
 import math
 from collections.abc import Sequence
 from dataclasses import dataclass
+from itertools import chain
 from typing import Literal, Protocol
 
 import numpy as np
@@ -66,6 +67,14 @@ class DecisionLog(Protocol):
     def attach(self, name: str, data: bytes, media_type: str) -> None: ...
 
 
+class TickRewardSource(Protocol):
+    """Per-tick rewards of the four learners for the next ticks (``credit.TickRewards`` is the real one)."""
+
+    def add(
+        self, robot_xy: np.ndarray, ball_xy: np.ndarray, goal_by: np.ndarray, hold_xy: np.ndarray, actions: np.ndarray
+    ) -> np.ndarray: ...
+
+
 @dataclass
 class _Round:
     """The four learners' decisions taken at one tick."""
@@ -93,6 +102,7 @@ class LearnerTeam:
         log: DecisionLog | None = None,
         batch_ticks: int = 200,
         snapshot_s: float = SNAPSHOT_S,
+        rewards: TickRewardSource | None = None,
     ) -> None:
         if mode not in MODES:
             raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
@@ -108,6 +118,7 @@ class LearnerTeam:
         self.log = log
         self.batch_ticks = batch_ticks
         self.snapshot_s = snapshot_s
+        self.rewards = rewards  # None: the team's reward under `weights` (learn/credit.py); tests plug in others
 
     # ------------------------------------------------------------------------------------- team API
     def reset(self, side: Side, rng: np.random.Generator) -> None:
@@ -118,7 +129,6 @@ class LearnerTeam:
         self._started = False
         self._last_decision = -(10**9)
         self._current: _Round | None = None
-        self._hold = np.full((N_LEARNERS, 2), np.nan)
         self._last_xy: list[tuple[float, float] | None] = [None] * N_LEARNERS
         self._stuck = [0] * N_LEARNERS
         self._escape_left = [0] * N_LEARNERS
@@ -126,13 +136,13 @@ class LearnerTeam:
         self._last_speed = [0.0] * N_LEARNERS
         # batch buffers (sink side)
         self._rounds: list[_Round] = []
-        self._buf_xy: list[tuple[float, ...]] = []
-        self._buf_hold: list[np.ndarray] = []
+        self._buf_states: list[tuple[float, ...]] = []
+        self._buf_rounds: list[_Round] = []  # the round in force at each tick
         self._buf_ticks: list[int] = []
         self._buf_goals: list[tuple[int, str]] = []
         self._rewards = np.zeros((0, N_LEARNERS))
         self._rewards_tick0 = 0
-        self._scorer = TickRewards(side, self.weights, self.settings.credit, self.params)
+        self._scorer = self.rewards or TickRewards(side, self.weights, self.settings.credit, self.params)
         self._trained_before = self.policy.trained_ticks  # the epsilon schedule goes on over training games
 
     def act(self, observations: Sequence[Observation]) -> list[Command]:
@@ -151,7 +161,7 @@ class LearnerTeam:
         for j, o in enumerate(field):
             cmd = self._unstick(j, o, act(actions[j], o, ball_player == j))
             out.append(cmd._replace(action=actions[j], state=self._current.states[j]))
-        self._buf_hold.append(self._hold.copy())
+        self._buf_rounds.append(self._current)
         return out
 
     def _decide(self, tick: int, field: Sequence[Observation]) -> None:
@@ -169,7 +179,6 @@ class LearnerTeam:
         xy = np.array([o.position for o in field], dtype=np.float64)
         self._current = _Round(tick, states, actions, epsilon, xy)
         self._rounds.append(self._current)
-        self._hold = xy
         self._last_decision = tick
 
     def _epsilon(self, tick: int) -> float:
@@ -215,9 +224,8 @@ class LearnerTeam:
         self._started = True
 
     def tick(self, record: TickRecord) -> None:
-        s = record.state
         self._buf_ticks.append(record.tick)
-        self._buf_xy.append(s[0:2] + tuple(v for i in range(10) for v in s[4 + 5 * i : 6 + 5 * i]))
+        self._buf_states.append(record.state)
         for e in record.events:
             if e.kind == "goal":
                 self._buf_goals.append((e.tick, str(e.detail["side"])))
@@ -240,14 +248,17 @@ class LearnerTeam:
     def _close_batch(self, final: bool) -> None:
         if self._buf_ticks:
             n = len(self._buf_ticks)
-            flat = np.array(self._buf_xy, dtype=np.float64).reshape(n, 11, 2)
+            width = len(self._buf_states[0])
+            state = np.fromiter(chain.from_iterable(self._buf_states), np.float64, n * width).reshape(n, width)
+            robot_xy = state[:, 4:].reshape(n, 10, 5)[:, :, 0:2]
             ticks = np.array(self._buf_ticks, dtype=np.int64)
-            hold = np.array(self._buf_hold, dtype=np.float64).reshape(n, N_LEARNERS, 2)
+            hold = np.stack([r.xy for r in self._buf_rounds])
+            actions = np.array([r.actions for r in self._buf_rounds], dtype=np.int64)
             goals = goal_codes(ticks, self._buf_goals)
-            rewards = self._scorer.add(flat[:, 1:], flat[:, 0], goals, hold)
+            rewards = self._scorer.add(robot_xy, state[:, 0:2], goals, hold, actions)
             self._rewards = np.concatenate([self._rewards, rewards])
             last_tick = int(ticks[-1])
-            self._buf_ticks, self._buf_xy, self._buf_hold, self._buf_goals = [], [], [], []
+            self._buf_ticks, self._buf_states, self._buf_rounds, self._buf_goals = [], [], [], []
         else:
             last_tick = self._rewards_tick0 + len(self._rewards) - 1
         self._complete(last_tick, final)

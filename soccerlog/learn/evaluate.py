@@ -1,0 +1,188 @@
+"""Evaluation of a policy: learning frozen, greedy actions, every opponent on both sides, every game recorded.
+
+Each opponent is played ``games`` times on each side, game g with seed ``seed + g`` (the same seeds on
+both sides and for every opponent). Results are read back from the evaluation logs (the final score of
+the ``game_end`` event), so a log that is already complete for the same game and the same policy is
+not played again: an interrupted evaluation resumes. Per opponent the summary gives the mean score
+rate with a 95% Student-t confidence interval over the evaluation games (n = 2 * games), wins, draws,
+losses and goals; ``total`` is the sum of the per-opponent means, as in the paper's Table 1.
+"""
+
+from __future__ import annotations
+
+import os
+from collections.abc import Callable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+from typing import Any
+
+import recorder
+from soccerlog.learn.games import PolicySpec, play_policy
+from soccerlog.pool import run_tasks
+from soccerlog.reward import score_rate
+from soccerlog.sim.types import SIDES, Side
+from soccerlog.stats import mean_ci
+
+DEFAULT_OPPONENTS: tuple[str, ...] = ("null", "brian", "kechze", "sibhetero")
+
+
+@dataclass(frozen=True)
+class EvalGame:
+    """One evaluation game: the opponent, the learner's side, the seed and the log it is recorded in."""
+
+    opponent: str
+    side: Side
+    seed: int
+    seconds: float
+    path: str
+
+
+@dataclass(frozen=True)
+class EvalResult:
+    """The outcome of one evaluation game, from the learner's side."""
+
+    opponent: str
+    side: Side
+    seed: int
+    goals_for: int
+    goals_against: int
+    ticks: int
+    path: str
+
+    @property
+    def score_rate(self) -> float:
+        return score_rate(self.goals_for, self.goals_against)
+
+    def to_dict(self) -> dict[str, Any]:
+        return asdict(self) | {"score_rate": self.score_rate}
+
+
+def schedule(
+    label: str, opponents: Sequence[str], games: int, seconds: float, seed: int, out_dir: str | os.PathLike[str]
+) -> list[EvalGame]:
+    """Every evaluation game, each with its log path under `out_dir`."""
+    out = Path(out_dir)
+    return [
+        EvalGame(opp, side, seed + g, seconds, str(out / f"{label}-vs-{opp}-{side}-s{seed + g}.mcap"))
+        for opp in opponents
+        for side in SIDES
+        for g in range(games)
+    ]
+
+
+def read_result(path: str | os.PathLike[str], game: EvalGame | None = None, fingerprint: str | None = None):
+    """The result recorded in a finished evaluation log, or None when the log is missing, unfinished,
+    damaged, or not of this game and policy (then it is to be played again)."""
+    if not Path(path).exists():
+        return None
+    try:
+        log = recorder.open(path)
+    except recorder.LogError:
+        return None
+    if log.recovered:
+        return None
+    end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
+    if end is None or end.detail.get("reason") != "complete":
+        return None
+    learner = log.config.get("learner", {})
+    side = next((s for s in SIDES if isinstance(learner.get(s), dict)), None)
+    g = log.config.get("game", {})
+    if side is None:
+        return None
+    if game is not None and (
+        side != game.side
+        or g.get("seed") != game.seed
+        or g.get("seconds") != game.seconds
+        or g.get("east" if side == "west" else "west") != game.opponent
+    ):
+        return None
+    if fingerprint is not None and learner[side].get("policy_sha256") != fingerprint:
+        return None
+    west, east = int(end.detail["west"]), int(end.detail["east"])
+    own, opp = (west, east) if side == "west" else (east, west)
+    opponent = g.get("east" if side == "west" else "west")
+    return EvalResult(str(opponent), side, int(g.get("seed", 0)), own, opp, int(end.detail["ticks"]), str(path))
+
+
+def _play(args: tuple[PolicySpec, EvalGame]) -> EvalResult:
+    spec, game = args
+    play_policy(
+        spec,
+        opponent=game.opponent,
+        side=game.side,
+        seconds=game.seconds,
+        seed=game.seed,
+        path=game.path,
+        background=False,
+    )
+    result = read_result(game.path)
+    assert result is not None, game.path
+    return result
+
+
+def evaluate(
+    spec: PolicySpec,
+    games: Sequence[EvalGame],
+    *,
+    workers: int = 1,
+    replay: bool = False,
+    on_result: Callable[[EvalResult], None] | None = None,
+) -> list[EvalResult]:
+    """Play (or read back, unless `replay`) every game; results in schedule order."""
+    fingerprint = spec.fingerprint()
+    done: dict[str, EvalResult] = {}
+    todo = []
+    for g in games:
+        r = None if replay else read_result(g.path, g, fingerprint)
+        if r is None:
+            todo.append((spec, g))
+        else:
+            done[g.path] = r
+            if on_result is not None:
+                on_result(r)
+    for r in run_tasks(_play, todo, workers, on_result):
+        done[r.path] = r
+    return [done[g.path] for g in games]
+
+
+@dataclass(frozen=True)
+class OpponentSummary:
+    mean: float
+    ci95: tuple[float, float]
+    n: int
+    wins: int
+    draws: int
+    losses: int
+    goals_for: int
+    goals_against: int
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["ci95"] = list(self.ci95)
+        return d
+
+
+def summarise(results: Sequence[EvalResult]) -> dict[str, OpponentSummary]:
+    """Per opponent (in first-seen order): mean score rate, its 95% t interval, W-D-L and goals."""
+    by: dict[str, list[EvalResult]] = {}
+    for r in results:
+        by.setdefault(r.opponent, []).append(r)
+    out = {}
+    for opp, rs in by.items():
+        rates = [r.score_rate for r in rs]
+        out[opp] = OpponentSummary(
+            mean=sum(rates) / len(rates),
+            ci95=mean_ci(rates),
+            n=len(rs),
+            wins=sum(r.goals_for > r.goals_against for r in rs),
+            draws=sum(r.goals_for == r.goals_against for r in rs),
+            losses=sum(r.goals_for < r.goals_against for r in rs),
+            goals_for=sum(r.goals_for for r in rs),
+            goals_against=sum(r.goals_against for r in rs),
+        )
+    return out
+
+
+def total(summary: dict[str, OpponentSummary]) -> float:
+    """The sum of the per-opponent mean score rates (the paper's Table 1 total)."""
+    return sum(s.mean for s in summary.values())
