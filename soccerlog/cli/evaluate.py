@@ -9,6 +9,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_game_length, check_seed, check_team
 from soccerlog.errors import UserError
 from soccerlog.learn.actions import ACTION_NAMES
@@ -75,7 +76,8 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
     check_game_length(args.seconds)
     check_seed(args.seed)
-    spec = parse_policy(args.policy)
+    with warnings_reported("evaluate"):
+        spec = parse_policy(args.policy)
     if args.output:
         out = Path(args.output)
     elif spec.from_log:

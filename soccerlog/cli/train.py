@@ -8,6 +8,7 @@ from pathlib import Path
 
 from tqdm import tqdm
 
+from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_game_length, check_seed, check_team
 from soccerlog.cli.record import StopRequest
 from soccerlog.errors import UserError
@@ -68,7 +69,8 @@ def run(args: argparse.Namespace) -> int:
     check_seed(args.seed)
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
     out = Path(args.output)
-    start = load_policy(args.start) if args.start else None
+    with warnings_reported("train"):
+        start = load_policy(args.start) if args.start else None
     if args.start and Path(args.start).resolve() == out.resolve():
         raise UserError("--continue names the output log; write the new game to another file")
     if out.exists() and not args.force:

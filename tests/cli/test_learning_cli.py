@@ -1,0 +1,192 @@
+"""`soccerlog train`, `evaluate`, `learn`: end to end as a user runs them, and their bad input."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+import recorder
+from soccerlog.cli.main import main
+
+ROOT = Path(__file__).parent.parent.parent
+PAPER = str(ROOT / "sample_logs" / "weights" / "paper.json")
+
+
+@pytest.fixture(scope="module")
+def train_log(tmp_path_factory) -> Path:
+    out = tmp_path_factory.mktemp("cli") / "train.mcap"
+    args = [
+        "train",
+        "--weights",
+        PAPER,
+        "--opponent",
+        "brian",
+        "--seconds",
+        "90",
+        "--seed",
+        "2",
+        "--quiet",
+        "-o",
+        str(out),
+    ]
+    assert main(args) == 0
+    return out
+
+
+def test_train_writes_a_log_that_carries_a_policy(train_log, capsys):
+    log = recorder.open(train_log)
+    assert log.config["learner"]["west"]["policy_source"] == "untrained"
+    assert "learner/west/policy.npz" in log.attachment_names
+    assert main(["info", str(train_log)]) == 0
+    out = capsys.readouterr().out
+    assert "learner      west: learn, credit team, from untrained" in out and "policy     yes" in out
+
+
+def _evaluate(policy: str, tmp_path: Path, capsys, *extra: str) -> dict:
+    args = [
+        "evaluate",
+        "--policy",
+        policy,
+        "--opponents",
+        "null,brian",
+        "--games",
+        "1",
+        "--seconds",
+        "60",
+        "--seed",
+        "3",
+        "--json",
+        "--quiet",
+        "--workers",
+        "2",
+        "-o",
+        str(tmp_path / "eval"),
+        *extra,
+    ]
+    assert main(args) == 0
+    return json.loads(capsys.readouterr().out)
+
+
+def test_evaluate_json_summary_and_recorded_games(train_log, tmp_path, capsys):
+    doc = _evaluate(str(train_log), tmp_path, capsys)
+    assert doc["policy"] == str(train_log) and set(doc["opponents"]) == {"null", "brian"}
+    for s in doc["opponents"].values():
+        assert s["n"] == 2 and s["wins"] + s["draws"] + s["losses"] == 2
+        lo, hi = s["ci95"]
+        assert lo <= s["mean"] <= hi
+    assert doc["total"] == pytest.approx(sum(s["mean"] for s in doc["opponents"].values()))
+    logs = sorted((tmp_path / "eval").glob("*.mcap"))
+    assert len(logs) == 4
+    goals = {(g["opponent"], g["side"]): (g["goals_for"], g["goals_against"]) for g in doc["games"]}
+    for path in logs:
+        log = recorder.open(path)
+        side = next(iter(log.config["learner"]))
+        assert log.config["learner"][side]["mode"] == "greedy"
+        end = log.events[-1]
+        own, opp = (
+            (end.detail["west"], end.detail["east"]) if side == "west" else (end.detail["east"], end.detail["west"])
+        )
+        opponent = log.config["game"]["east" if side == "west" else "west"]
+        assert goals[(opponent, side)] == (own, opp)
+    # a second run reads the games back instead of playing them
+    before = {p: p.stat().st_mtime_ns for p in logs}
+    again = _evaluate(str(train_log), tmp_path, capsys)
+    assert again["opponents"] == doc["opponents"]
+    assert {p: p.stat().st_mtime_ns for p in logs} == before
+
+
+def test_fixed_attack_beats_random_text_table(tmp_path, capsys):
+    assert (
+        main(
+            [
+                "evaluate",
+                "--policy",
+                "fixed:attack",
+                "--opponents",
+                "brian",
+                "--games",
+                "2",
+                "--seconds",
+                "100",
+                "--quiet",
+                "-o",
+                str(tmp_path / "fa"),
+            ]
+        )
+        == 0
+    )
+    out = capsys.readouterr().out
+    assert "brian" in out and "total" in out and "score rate" in out
+
+
+def test_learn_under_the_training_weights_reproduces_the_training_policy(train_log, tmp_path, capsys):
+    policy = tmp_path / "policy.mcap"
+    assert main(["learn", "--from", str(train_log), "--weights", PAPER, "-o", str(policy)]) == 0
+    capsys.readouterr()
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a = _evaluate(str(train_log), tmp_path / "a", capsys)
+    b = _evaluate(str(policy), tmp_path / "b", capsys)
+    assert a["opponents"] == b["opponents"]
+    equal = tmp_path / "equal.json"
+    equal.write_text(json.dumps(dict.fromkeys(recorder.schema.METRIC_NAMES, 1.0)))
+    other = tmp_path / "other.mcap"
+    assert main(["learn", "--from", str(train_log), "--weights", str(equal), "-o", str(other)]) == 0
+    from soccerlog.learn.policy import load_policy
+
+    assert not load_policy(other).tables.equals(load_policy(policy).tables)
+
+
+def test_export_decisions_table(train_log, tmp_path):
+    import polars as pl
+
+    out = tmp_path / "d.parquet"
+    assert main(["export", str(train_log), "--table", "decisions", "-o", str(out)]) == 0
+    frame = pl.read_parquet(out)
+    assert frame.height == len(recorder.open(train_log).decisions())
+    assert set(frame["action_name"].unique().to_list()) <= {
+        "attack",
+        "support",
+        "defend",
+        "pass_closest",
+        "pass_forward",
+    }
+
+
+# ---------------------------------------------------------------------------------------------- bad input
+def _error(capsys, *args: str, lines: int = 1) -> str:
+    assert main(list(args)) == 2
+    err = capsys.readouterr().err
+    assert err.count("\n") == lines and "Traceback" not in err
+    return err
+
+
+def test_unknown_opponent(capsys, tmp_path):
+    assert "unknown team 'brain'" in _error(capsys, "train", "--opponent", "brain", "-o", str(tmp_path / "t.mcap"))
+    assert "unknown team 'kez'" in _error(capsys, "evaluate", "--policy", "random", "--opponents", "null,kez")
+
+
+def test_a_log_without_a_policy(capsys):
+    err = _error(capsys, "evaluate", "--policy", str(ROOT / "sample_logs" / "brian-null-30s.mcap"))
+    assert "carries no learner policy" in err
+
+
+def test_a_damaged_training_log_whose_policy_attachment_is_lost(train_log, tmp_path, capsys):
+    cut = tmp_path / "cut.mcap"
+    data = train_log.read_bytes()
+    log = recorder.open(train_log)
+    final = next(r for r in log._attachment_refs if r.name == "learner/west/policy.npz")  # noqa: SLF001
+    cut.write_bytes(data[: final.offset + final.length // 2])
+    err = _error(capsys, "evaluate", "--policy", str(cut), lines=2)  # the reader's warning, then the error
+    warning, error = err.splitlines()
+    assert warning.startswith("soccerlog evaluate: warning: cut.mcap: log ends without a summary")
+    assert "policy attachment is lost" in error and "snapshots up to 60 s survived" in error
+
+
+def test_bad_weights(capsys, tmp_path):
+    bad = tmp_path / "w.json"
+    bad.write_text('{"ballPosession": 1.0}')
+    assert "ballPosession" in _error(capsys, "train", "--weights", str(bad), "-o", str(tmp_path / "t.mcap"))
+    assert "ballPosession" in _error(capsys, "learn", "--from", "x.mcap", "--weights", str(bad), "-o", "p.mcap")

@@ -1,0 +1,78 @@
+"""Per-tick rewards of the learners: team credit is the team's total reward; difference credit is what
+each learner's own movement did to it; both come from scoring.score_ticks, batch by batch or at once."""
+
+from __future__ import annotations
+
+import numpy as np
+
+from soccerlog.learn.credit import TickRewards, hold_positions
+from soccerlog.reward import PAPER_WEIGHTS, Goal, Weights
+from soccerlog.scoring import score_ticks
+
+
+def _ticks(n: int, seed: int = 0):
+    rng = np.random.default_rng(seed)
+    start = np.concatenate([rng.uniform(-1.2, 1.2, (10, 1)), rng.uniform(-0.6, 0.6, (10, 1))], axis=1)
+    walk = np.cumsum(rng.normal(0, 0.01, (n, 10, 2)), axis=0)
+    robot_xy = start[None] + walk
+    ball = np.cumsum(rng.normal(0, 0.01, (n, 2)), axis=0)
+    goals = np.zeros(n, dtype=np.int8)
+    goals[n // 2] = Goal.WEST
+    return robot_xy, ball, goals
+
+
+def _hold(robot_xy: np.ndarray, every: int, robots=(1, 2, 3, 4)) -> np.ndarray:
+    n = len(robot_xy)
+    ticks = np.arange(n)
+    dec = np.arange(0, n, every)
+    return np.stack([hold_positions(ticks, dec, robot_xy[dec, r]) for r in robots], axis=1)
+
+
+def test_team_credit_is_the_team_total_for_every_learner():
+    robot_xy, ball, goals = _ticks(300)
+    r = TickRewards("west", PAPER_WEIGHTS, "team").add(robot_xy, ball, goals)
+    total = score_ticks(robot_xy, ball, goals, PAPER_WEIGHTS).total("west")
+    assert r.shape == (300, 4) and (r == total[:, None]).all()
+    east = TickRewards("east", PAPER_WEIGHTS, "team").add(robot_xy, ball, goals)
+    assert east[150, 0] == score_ticks(robot_xy, ball, goals, PAPER_WEIGHTS).total("east")[150]
+
+
+def test_difference_is_zero_for_a_learner_that_stays_where_it_decided():
+    robot_xy, ball, goals = _ticks(200)
+    robot_xy[:, 3] = robot_xy[0, 3]  # player 3 of west never moves
+    r = TickRewards("west", Weights.equal(), "difference").add(robot_xy, ball, goals, _hold(robot_xy, 10))
+    assert (r[:, 2] == 0.0).all()
+    assert np.abs(r[:, [0, 1, 3]]).sum() > 0.0
+
+
+def test_difference_credits_a_learner_for_taking_the_ball_vicinity():
+    n = 20
+    robot_xy = np.zeros((n, 10, 2))
+    robot_xy[:, :5] = [(-1.2, 0.0), (-0.5, 0.3), (-0.5, -0.3), (-0.3, 0.5), (-0.3, -0.5)]
+    robot_xy[:, 5:] = [(1.2, 0.0), (0.5, 0.3), (0.5, -0.3), (0.3, 0.5), (0.3, -0.5)]
+    ball = np.zeros((n, 2))
+    robot_xy[5:, 2] = (-0.1, 0.0)  # player 2 walks up to the ball at tick 5 (it decided at tick 0)
+    w = Weights(np.eye(12)[0])  # only ballVicinityOccupancy
+    r = TickRewards("west", w, "difference").add(robot_xy, ball, np.zeros(n, np.int8), _hold(robot_xy, 100))
+    assert (r[:5] == 0.0).all()
+    assert (r[5:, 1] == 1.0).all()  # alone in the vicinity: occupancy 1 instead of 0
+    assert (r[5:, [0, 2, 3]] == 0.0).all()
+
+
+def test_difference_is_zero_on_a_goal_tick():
+    robot_xy, ball, goals = _ticks(100)
+    r = TickRewards("west", PAPER_WEIGHTS, "difference").add(robot_xy, ball, goals, _hold(robot_xy, 10))
+    assert (r[50] == 0.0).all() and goals[50] == Goal.WEST
+
+
+def test_batches_give_what_one_call_gives_bit_for_bit():
+    robot_xy, ball, goals = _ticks(600, seed=3)
+    hold = _hold(robot_xy, 10)
+    for credit in ("team", "difference"):
+        whole = TickRewards("east", PAPER_WEIGHTS, credit).add(robot_xy, ball, goals, hold)
+        stream = TickRewards("east", PAPER_WEIGHTS, credit)
+        parts = [
+            stream.add(robot_xy[k : k + 200], ball[k : k + 200], goals[k : k + 200], hold[k : k + 200])
+            for k in range(0, 600, 200)
+        ]
+        assert np.array_equal(np.concatenate(parts), whole)

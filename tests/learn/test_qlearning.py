@@ -1,0 +1,101 @@
+"""Q-learning: settings, the epsilon-greedy choice (seeded, ties broken by the generator), the update."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from soccerlog.errors import UserError
+from soccerlog.learn.qlearning import LearnerSettings, QTables, apply_updates, choose, decision_return
+
+
+def test_settings_defaults_are_documented_values_and_round_trip():
+    s = LearnerSettings()
+    assert (s.decision_ticks, s.learning_rate, s.discount, s.credit, s.shared_table) == (10, 0.1, 0.9, "team", False)
+    assert LearnerSettings.from_dict(s.to_dict()) == s
+    assert s.n_tables == 4 and LearnerSettings(shared_table=True).n_tables == 1
+
+
+@pytest.mark.parametrize(
+    ("kwargs", "word"),
+    [
+        ({"decision_ticks": 0}, "decision_ticks"),
+        ({"learning_rate": 1.5}, "learning_rate"),
+        ({"credit": "solo"}, "credit"),
+        ({"epsilon_decay_s": -1.0}, "epsilon_decay_s"),
+        ({"discount": float("nan")}, "discount"),
+    ],
+)
+def test_bad_settings_are_user_errors_naming_the_setting(kwargs, word):
+    with pytest.raises(UserError, match=word):
+        LearnerSettings(**kwargs)
+    with pytest.raises(UserError, match="unknown key 'alpha'"):
+        LearnerSettings.from_dict({"alpha": 0.1})
+
+
+def test_epsilon_decays_linearly_then_stays():
+    s = LearnerSettings(epsilon_start=0.5, epsilon_end=0.1, epsilon_decay_s=100.0)
+    assert s.epsilon_at(0) == 0.5
+    assert s.epsilon_at(1000) == pytest.approx(0.3)  # 50 s of 100
+    assert s.epsilon_at(2000) == s.epsilon_at(10**6) == pytest.approx(0.1)
+
+
+def test_greedy_choice_breaks_ties_with_the_generator():
+    row = np.array([0.0, 2.0, 1.0, 2.0, -1.0])
+    picks = [choose(row, 0.0, np.random.default_rng(seed)) for seed in range(200)]
+    assert set(picks) == {1, 3} and 60 < picks.count(1) < 140
+    assert choose(np.array([0.0, 0.0, 5.0, 0.0, 0.0]), 0.0, np.random.default_rng(0)) == 2
+    rng_a, rng_b = np.random.default_rng(7), np.random.default_rng(7)
+    assert [choose(row, 0.3, rng_a) for _ in range(50)] == [choose(row, 0.3, rng_b) for _ in range(50)]
+
+
+def test_epsilon_one_explores_uniformly():
+    rng = np.random.default_rng(1)
+    counts = np.bincount([choose(np.arange(5.0), 1.0, rng) for _ in range(5000)], minlength=5)
+    assert counts.min() > 900  # about 1000 each
+
+
+def test_update_is_the_documented_formula():
+    s = LearnerSettings(learning_rate=0.5, discount=0.81, decision_ticks=10, centre_rewards=True, baseline_rate=0.5)
+    t = QTables.zeros(s)
+    t.q[2, 7] = [0.0, 4.0, 1.0, 0.0, 0.0]
+    apply_updates(
+        t,
+        s,
+        np.array([2, 2]),
+        np.array([3, 3]),
+        np.array([1, 1]),
+        np.array([10.0, 2.0]),
+        np.array([5, 10]),
+        np.array([7, -1]),
+    )
+    # first: target = (10 - 0) + 0.81**(5/10) * 4 = 13.6; Q = 0.5 * 13.6; baseline -> 5
+    first = 0.5 * (10.0 + 0.9 * 4.0)
+    # second: no successor, target = 2 - 5 = -3; Q += 0.5 * (-3 - Q)
+    second = first + 0.5 * (-3.0 - first)
+    assert t.q[2, 3, 1] == pytest.approx(second, abs=1e-12)
+    assert t.visits[2, 3, 1] == 2 and t.visits.sum() == 2
+    assert t.baseline[2] == pytest.approx(3.5) and t.baseline[[0, 1, 3]].tolist() == [0.0, 0.0, 0.0]
+
+
+def test_shared_table_takes_every_learner():
+    s = LearnerSettings(shared_table=True)
+    t = QTables.zeros(s)
+    apply_updates(
+        t,
+        s,
+        np.array([0, 3]),
+        np.array([5, 5]),
+        np.array([2, 2]),
+        np.array([1.0, 1.0]),
+        np.array([10, 10]),
+        np.array([-1, -1]),
+    )
+    assert t.q.shape[0] == 1 and t.visits[0, 5, 2] == 2
+
+
+def test_decision_return_discounts_within_the_decision():
+    s = LearnerSettings(discount=0.9, decision_ticks=2)
+    w = s.discounts(2)
+    assert w.tolist() == pytest.approx([1.0, 0.9**0.5, 0.9])
+    assert decision_return(np.array([1.0, 2.0]), w) == pytest.approx(1.0 + 2.0 * 0.9**0.5)

@@ -1,0 +1,96 @@
+"""The learner's discrete state: each component, the encoding, and mirror symmetry between the sides."""
+
+from __future__ import annotations
+
+import itertools
+import math
+
+from hypothesis import assume, given
+from hypothesis import strategies as st
+
+from soccerlog.learn import state as S
+from tests.teams.obs import make_obs
+
+FIELD = ((-1.2, 0.0), (-0.5, 0.6), (-0.5, -0.6), (-0.9, 0.6))
+
+
+def _mirror(p):
+    return (-p[0], -p[1])
+
+
+def test_encode_decode_cover_all_states_once():
+    seen = set()
+    for region in range(6):
+        for b in range(3):
+            for og in range(3):
+                for pg in range(3):
+                    for bits in range(8):
+                        s = S.encode(region, b, og, pg, bits)
+                        assert S.decode(s) == {
+                            "region": region,
+                            "ball_vo": b,
+                            "own_goal_vo": og,
+                            "opp_goal_vo": pg,
+                            "bits": bits,
+                        }
+                        seen.add(s)
+    assert seen == set(range(S.N_STATES)) and S.N_STATES == 1296
+
+
+def test_regions_in_the_attacking_frame():
+    cases = [((-1.0, 0.3), 0), ((-1.0, -0.3), 1), ((0.0, 0.1), 2), ((0.2, -0.1), 3), ((0.9, 0.5), 4), ((0.9, -0.5), 5)]
+    for me, region in cases:
+        assert S.region(make_obs(me, (0.0, 0.0))) == region
+        assert S.region(make_obs(_mirror(me), (0.0, 0.0), side="east")) == region  # east attacks -x: turned round
+
+
+def test_vicinity_levels():
+    me, ball = (0.0, 0.0), (0.1, 0.0)
+    alone = make_obs(me, ball)
+    assert S.observe(alone).ball_vo == 0  # only me near the ball
+    even = make_obs(me, ball, opponents=((0.2, 0.0),))
+    assert S.observe(even).ball_vo == 1
+    theirs = make_obs(me, ball, opponents=((0.2, 0.0), (0.1, 0.2)))
+    assert S.observe(theirs).ball_vo == 2
+    nobody = make_obs((0.5, 0.5), (0.0, -0.3), mates=FIELD)
+    assert S.observe(nobody).ball_vo == 1  # no robot near the ball: even
+    # the own goal vicinity holds our goalie at (-1.2, 0): own majority; the opponents' goal: nobody
+    parts = S.observe(make_obs((0.0, 0.0), (0.3, 0.0)))
+    assert parts.own_goal_vo == 0 and parts.opp_goal_vo == 1
+    crowded = S.observe(make_obs((0.0, 0.0), (0.3, 0.0), opponents=((1.2, 0.0),)))
+    assert crowded.opp_goal_vo == 2
+
+
+def test_closest_bits_leave_the_goalie_out():
+    # me at (-1.0, 0): closer to the own goal than every field mate, though the goalie (-1.2, 0) is closer still
+    o = make_obs((-1.0, 0.0), (1.0, 0.0))
+    assert S.observe(o).bits == 2
+    fwd = make_obs((1.0, 0.0), (0.9, 0.0))
+    assert S.observe(fwd).bits == 4 + 1  # closest to the ball and to the opponent goal
+    tie = make_obs((0.0, 0.2), (0.0, 0.0), mates=((-1.2, 0.0), (0.0, -0.2), (-0.5, -0.6), (-0.9, 0.6)))
+    assert S.observe(tie).bits & 4  # a tie counts as mine
+
+
+def test_state_of_is_the_encoding_of_its_parts():
+    o = make_obs((0.9, -0.5), (1.0, -0.4), opponents=((1.2, 0.0), (1.1, -0.3)))
+    p = S.observe(o)
+    assert S.state_of(o) == S.encode(*p)
+    assert S.describe(S.state_of(o)).startswith("forward-right")
+
+
+coord = st.floats(-1.25, 1.25, allow_nan=False)
+ycoord = st.floats(-0.65, 0.65, allow_nan=False)
+point = st.tuples(coord, ycoord)
+
+
+@given(
+    me=point, ball=point, mates=st.lists(point, min_size=4, max_size=4), opps=st.lists(point, min_size=5, max_size=5)
+)
+def test_a_mirrored_situation_gives_the_same_state_for_either_side(me, ball, mates, opps):
+    robots = [me, *mates, *opps]
+    assume(all(math.dist(a, b) >= 0.12 for a, b in itertools.combinations(robots, 2)))  # robots never overlap
+    west = make_obs(me, ball, mates=mates, opponents=opps)
+    east = make_obs(
+        _mirror(me), _mirror(ball), mates=[_mirror(m) for m in mates], opponents=[_mirror(p) for p in opps], side="east"
+    )
+    assert S.state_of(west) == S.state_of(east)

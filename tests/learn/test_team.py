@@ -1,0 +1,139 @@
+"""The learning team in real games: it learns through the log layer, and what it learns comes back."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+import recorder
+from soccerlog.game import GameConfig, play_game
+from soccerlog.learn.actions import Action
+from soccerlog.learn.games import PolicySpec, parse_policy, play_policy, train
+from soccerlog.learn.offline import learn_offline
+from soccerlog.learn.policy import load_policy
+from soccerlog.learn.qlearning import LearnerSettings
+from soccerlog.learn.team import LearnerTeam
+from soccerlog.reward import PAPER_WEIGHTS, Weights
+from soccerlog.teams import make_team
+
+
+@pytest.fixture(scope="module")
+def trained(tmp_path_factory):
+    """One 120-s training game against brian under equal weights (goals of both sides happen)."""
+    path = tmp_path_factory.mktemp("train") / "train.mcap"
+    policy, result = train(Weights.equal(), path=path, opponent="brian", seconds=120.0, seed=3)
+    return path, policy, result
+
+
+def test_training_log_carries_decisions_tables_and_settings(trained):
+    path, policy, result = trained
+    log = recorder.open(path)
+    assert result.score_west + result.score_east > 0  # a real game
+    d = log.decisions()
+    assert len(d) == policy.decisions > 0 and set(d.robot.tolist()) == {1, 2, 3, 4}
+    assert (np.diff(d.tick) >= 0).all() and d.tick[0] == 0
+    assert set(log.attachment_names) >= {"learner/west/policy.npz", "learner/west/policy@60s.npz"}
+    assert log.config["learner"]["west"]["settings"] == LearnerSettings().to_dict()
+    actions = log.actions()
+    assert (actions.action[:, 1:5] >= 0).all() and (actions.action[:, 0] == -1).all()  # goalie: no action
+    # the logged state of each learner at its decision is the one the actions channel shows for that tick
+    first = actions.state[d.tick[:4], d.robot[:4]]
+    assert first.tolist() == d.state[:4].tolist()
+
+
+def test_round_trip_tables_equal_and_evaluations_identical(trained, tmp_path):
+    path, policy, _ = trained
+    loaded = load_policy(path)
+    assert loaded.tables.equals(policy.tables) and loaded.decisions == policy.decisions
+    in_memory = PolicySpec(str(path), "greedy", policy)
+    from_log = parse_policy(str(path))
+    a, b = tmp_path / "a.mcap", tmp_path / "b.mcap"
+    ra = play_policy(in_memory, opponent="null", side="east", seconds=60.0, seed=5, path=a)
+    rb = play_policy(from_log, opponent="null", side="east", seconds=60.0, seed=5, path=b)
+    assert (ra.score_west, ra.score_east) == (rb.score_west, rb.score_east)
+    la, lb = recorder.open(a), recorder.open(b)
+    assert la.states().equals(lb.states()) and la.actions().equals(lb.actions())
+    assert la.decisions().equals(lb.decisions())
+    assert la.decisions().epsilon.max() == 0.0  # greedy
+
+
+@pytest.mark.parametrize("credit", ["team", "difference"])
+def test_offline_equals_online_under_the_training_weights_and_differs_under_others(tmp_path, credit):
+    path = tmp_path / "t.mcap"
+    online, _ = train(
+        Weights.equal(), path=path, opponent="schemademo", seconds=60.0, seed=1, settings=LearnerSettings(credit=credit)
+    )
+    offline = learn_offline([path], Weights.equal())
+    assert offline.tables.equals(online.tables)
+    other = learn_offline([path], PAPER_WEIGHTS)
+    assert not np.array_equal(other.tables.q, online.tables.q)
+    assert np.array_equal(other.tables.visits, online.tables.visits)  # the same decisions, other rewards
+
+
+def test_offline_over_two_games_equals_training_them_in_sequence(tmp_path):
+    first, second = tmp_path / "1.mcap", tmp_path / "2.mcap"
+    p1, _ = train(PAPER_WEIGHTS, path=first, opponent="brian", seconds=40.0, seed=1)
+    p2, _ = train(PAPER_WEIGHTS, path=second, opponent="brian", seconds=40.0, seed=2, start=p1)
+    assert p2.trained_ticks == 1600 and p2.sources == ["1.mcap", "2.mcap"]
+    offline = learn_offline([first, second], PAPER_WEIGHTS)
+    assert offline.tables.equals(p2.tables)
+
+
+def test_same_seed_same_training_log_byte_for_byte(tmp_path):
+    (tmp_path / "a").mkdir()
+    (tmp_path / "b").mkdir()
+    a, b = tmp_path / "a" / "t.mcap", tmp_path / "b" / "t.mcap"  # the log's name is in its config
+    train(PAPER_WEIGHTS, path=a, seconds=30.0, seed=9, settings=LearnerSettings(credit="difference"))
+    train(PAPER_WEIGHTS, path=b, seconds=30.0, seed=9, settings=LearnerSettings(credit="difference"))
+    assert a.read_bytes() == b.read_bytes()
+    c = tmp_path / "c" / "t.mcap"
+    c.parent.mkdir()
+    train(PAPER_WEIGHTS, path=c, seconds=30.0, seed=10, settings=LearnerSettings(credit="difference"))
+    assert c.read_bytes() != a.read_bytes()
+
+
+class _PaysFor:
+    """A made-up reward: 1 per tick for each learner whose current action is `action`, else 0."""
+
+    def __init__(self, action: int) -> None:
+        self.action = action
+
+    def add(self, robot_xy, ball_xy, goal_by, hold_xy, actions):
+        return (actions == self.action).astype(np.float64)
+
+
+@pytest.mark.parametrize("action", [Action.DEFEND, Action.PASS_FORWARD])
+def test_mechanism_a_reward_for_one_action_makes_it_greedy_in_most_visited_states(action):
+    team = LearnerTeam(mode="learn", rewards=_PaysFor(action))
+    play_game(GameConfig("learner", "schemademo", seconds=600.0, seed=4), teams=(team, make_team("schemademo")))
+    q, visits = team.tables.q, team.tables.visits.sum(axis=-1)
+    others = np.delete(q, int(action), axis=-1).max(axis=-1)
+    strictly_best = q[..., int(action)] > others  # a tie does not count
+    # most (table, state) cells are met once or twice in one game; where the learners decided, it is learned
+    assert strictly_best[visits > 0].mean() > 0.5
+    assert strictly_best[visits >= 5].mean() > 0.9
+    by_decision = (strictly_best * visits).sum() / visits.sum()
+    assert by_decision > 0.85, f"{action.name} greedy where only {by_decision:.0%} of the decisions were taken"
+
+
+def test_unstick_a_blocked_learner_drives_off():
+    """A learner pinned against a wall while commanding speed escapes within a few ticks."""
+    team = LearnerTeam(mode="fixed", fixed_action=int(Action.DEFEND))
+    cfg = GameConfig("learner", "null", seconds=5.0, seed=0)
+    from soccerlog.sim.world import World
+
+    positions = []
+
+    class Probe:
+        def start(self, config, world: World):
+            world.place_robot(1, -1.0, 0.7625 - 0.061, 1.5707963267948966)  # player 1 against the north wall
+            self.world = world
+
+        def tick(self, record):
+            positions.append((self.world.robots[1].x, self.world.robots[1].y))
+
+        def end(self, result):
+            pass
+
+    play_game(cfg, sinks=[Probe()], teams=(team, make_team("null")))
+    assert len(positions) == 100 and positions[-1] != positions[0]
