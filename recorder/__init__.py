@@ -7,7 +7,16 @@
 """
 
 from recorder import schema
-from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import (
+    ActionArrays,
+    DecisionArrays,
+    Event,
+    GenerationArrays,
+    IndividualArrays,
+    MetricArrays,
+    RewardArrays,
+    StateArrays,
+)
 from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open
 from recorder.writer import LogWriter
 
@@ -16,6 +25,8 @@ __all__ = [
     "ChannelInfo",
     "DecisionArrays",
     "Event",
+    "GenerationArrays",
+    "IndividualArrays",
     "Log",
     "LogError",
     "LogWriter",

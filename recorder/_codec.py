@@ -15,21 +15,38 @@ import numpy as np
 
 from recorder import schema
 from recorder._wire import RecordLayout
-from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import (
+    ActionArrays,
+    DecisionArrays,
+    Event,
+    GenerationArrays,
+    IndividualArrays,
+    MetricArrays,
+    RewardArrays,
+    StateArrays,
+)
 
 _REPEAT = {"robots": schema.N_ROBOTS, "commands": schema.N_ROBOTS}
 TEAM_OF_ROBOT = np.repeat(np.arange(2, dtype=np.uint8), schema.N_PLAYERS)
 PLAYER_OF_ROBOT = np.tile(np.arange(schema.N_PLAYERS, dtype=np.uint32), 2)
 
-BatchT = StateArrays | ActionArrays | MetricArrays | RewardArrays | DecisionArrays
+BatchT = StateArrays | ActionArrays | MetricArrays | RewardArrays | DecisionArrays | IndividualArrays | GenerationArrays
 BATCH_TYPES: dict[str, type] = {
     "state": StateArrays,
     "actions": ActionArrays,
     "metrics": MetricArrays,
     "reward": RewardArrays,
     "decisions": DecisionArrays,
+    "individuals": IndividualArrays,
+    "generations": GenerationArrays,
 }
-_DECISION_FIELDS = ("robot", "state", "action", "reward", "epsilon", "x", "y")
+_SCALARS_OF = {
+    "decisions": ("robot", "state", "action", "reward", "epsilon", "x", "y"),
+    "individuals": ("index", "fitness", "train_seed"),
+    "generations": ("best", "mean", "std", "best_so_far", "best_generation", "best_index"),
+}
+_WEIGHTS_OF = {"individuals": "weights", "generations": "best_weights"}
+_DECISION_FIELDS = _SCALARS_OF["decisions"]
 
 
 class ChannelCodec:
@@ -101,9 +118,13 @@ class ChannelCodec:
             for i, name in enumerate(schema.METRIC_NAMES):
                 v(name)[:] = batch.values[:, i]
             v("possession_state")[:] = batch.possession
-        elif kind == "decisions":
-            for name in _DECISION_FIELDS:
+        elif kind in _SCALARS_OF:
+            for name in _SCALARS_OF[kind]:
                 v(name)[:] = getattr(batch, name)
+            if kind in _WEIGHTS_OF:
+                field = _WEIGHTS_OF[kind]
+                for i, name in enumerate(schema.METRIC_NAMES):
+                    v(f"{field}.{name}")[:] = getattr(batch, field)[:, i]
         else:
             v("immediate")[:] = batch.immediate
             v("delayed")[:] = batch.delayed
@@ -173,6 +194,13 @@ class ChannelCodec:
             if (possession >= len(schema.POSSESSION_STATES)).any():
                 return None
             return MetricArrays(tick=tick, values=values, possession=possession)
+        if kind in _WEIGHTS_OF:
+            field = _WEIGHTS_OF[kind]
+            weights = np.empty((n, schema.N_METRICS))
+            for i, name in enumerate(schema.METRIC_NAMES):
+                weights[:, i] = L.view(flat, n, f"{field}.{name}")
+            cols = {name: v(name, self.batch_type._spec[name][0]) for name in _SCALARS_OF[kind]}
+            return self.batch_type(tick=tick, **{field: weights}, **cols)
         if kind == "decisions":
             robot = v("robot", np.int64)
             if (robot >= schema.N_ROBOTS).any():
@@ -245,6 +273,13 @@ def decode_generic(kind: str, cls: type, payloads: list[bytes]) -> Any:
     if kind == "decisions":
         cols = {name: np.array([getattr(m, name) for m in msgs]) for name in _DECISION_FIELDS}
         return DecisionArrays(tick=tick, **cols)
+    if kind in _WEIGHTS_OF:
+        field = _WEIGHTS_OF[kind]
+        cols = {name: np.array([getattr(m, name) for m in msgs]) for name in _SCALARS_OF[kind]}
+        weights = np.array(
+            [[getattr(getattr(m, field), name) for name in schema.METRIC_NAMES] for m in msgs], dtype=np.float64
+        ).reshape(n, schema.N_METRICS)
+        return BATCH_TYPES[kind](tick=tick, **{field: weights}, **cols)
     if kind == "reward":
         return RewardArrays(
             tick=tick,

@@ -15,7 +15,16 @@ import numpy as np
 
 from recorder.schema import N_METRICS, N_ROBOTS, POSSESSION_STATES
 
-__all__ = ["ActionArrays", "DecisionArrays", "Event", "MetricArrays", "RewardArrays", "StateArrays"]
+__all__ = [
+    "ActionArrays",
+    "DecisionArrays",
+    "Event",
+    "GenerationArrays",
+    "IndividualArrays",
+    "MetricArrays",
+    "RewardArrays",
+    "StateArrays",
+]
 
 
 def _coerce(obj: Any, name: str, dtype: Any, tail: tuple[int, ...], n: int | None) -> int:
@@ -193,6 +202,59 @@ class DecisionArrays(_Batch):
         super().__post_init__()
         if ((self.robot < 0) | (self.robot >= N_ROBOTS)).any():
             raise ValueError(f"DecisionArrays.robot: robot indices must be 0..{N_ROBOTS - 1}")
+
+
+@dataclass(frozen=True, eq=False)
+class IndividualArrays(_Batch):
+    """A GA run's individuals, one row each, in (generation, index) order. ``tick`` is the generation
+    (a run log's time axis; also as ``generation``)."""
+
+    tick: np.ndarray  # (N,) int64, the generation
+    index: np.ndarray  # (N,) int64, the individual's place in its generation
+    weights: np.ndarray  # (N, 12) float64, METRIC_NAMES order
+    fitness: np.ndarray  # (N,) float64
+    train_seed: np.ndarray  # (N,) int64
+
+    _spec = {
+        "tick": (np.int64, ()),
+        "index": (np.int64, ()),
+        "weights": (np.float64, (N_METRICS,)),
+        "fitness": (np.float64, ()),
+        "train_seed": (np.int64, ()),
+    }
+
+    @property
+    def generation(self) -> np.ndarray:
+        return self.tick
+
+
+@dataclass(frozen=True, eq=False)
+class GenerationArrays(_Batch):
+    """A GA run's generations: fitness statistics and the best individual so far. ``tick`` is the generation."""
+
+    tick: np.ndarray  # (N,) int64, the generation
+    best: np.ndarray  # (N,) float64, best fitness of the generation
+    mean: np.ndarray  # (N,) float64
+    std: np.ndarray  # (N,) float64
+    best_so_far: np.ndarray  # (N,) float64
+    best_weights: np.ndarray  # (N, 12) float64, the weights of the best individual so far
+    best_generation: np.ndarray  # (N,) int64
+    best_index: np.ndarray  # (N,) int64
+
+    _spec = {
+        "tick": (np.int64, ()),
+        "best": (np.float64, ()),
+        "mean": (np.float64, ()),
+        "std": (np.float64, ()),
+        "best_so_far": (np.float64, ()),
+        "best_weights": (np.float64, (N_METRICS,)),
+        "best_generation": (np.int64, ()),
+        "best_index": (np.int64, ()),
+    }
+
+    @property
+    def generation(self) -> np.ndarray:
+        return self.tick
 
 
 @dataclass(frozen=True)

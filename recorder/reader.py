@@ -51,7 +51,16 @@ from mcap.records import (
 
 from recorder import _mcap, schema
 from recorder._codec import ChannelCodec, decode_event, decode_generic
-from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import (
+    ActionArrays,
+    DecisionArrays,
+    Event,
+    GenerationArrays,
+    IndividualArrays,
+    MetricArrays,
+    RewardArrays,
+    StateArrays,
+)
 
 __all__ = ["ChannelInfo", "Log", "LogError", "MissingChannelWarning", "RecoveryWarning", "open"]
 
@@ -606,6 +615,14 @@ class Log:
     def decisions(self, t_range_ns: tuple[int, int] | None = None) -> DecisionArrays:
         """A learner's decisions (``/learner/decisions``), in (tick, robot) order; empty if the log has none."""
         return self._read_ticks(schema.TOPIC_DECISIONS, t_range_ns)
+
+    def individuals(self) -> IndividualArrays:
+        """A GA run log's individuals (``/evolve/individuals``), in (generation, index) order."""
+        return self._read_ticks(schema.TOPIC_INDIVIDUALS, None)
+
+    def generations(self) -> GenerationArrays:
+        """A GA run log's generation summaries (``/evolve/generations``)."""
+        return self._read_ticks(schema.TOPIC_GENERATIONS, None)
 
     def t_range_of_ticks(self, first: int, stop: int) -> tuple[int, int]:
         """The ``t_range_ns`` selecting ticks first..stop-1."""

@@ -38,9 +38,17 @@ show ``robots[3].x``:
   (the robot's position when it decided). One message per decision, in (tick, robot) order; several
   share a tick. Written when the decision's reward is known (up to one batch after the decision).
 
-Messages live in proto files of their own concern: ``soccerlog/v1/log.proto`` (the game channels) and
-``soccerlog/v1/learner.proto`` (the learner's), each embedded as its own ``FileDescriptorSet``, so that
-adding a learner channel leaves the bytes of every scripted game's log unchanged.
+- A GA run log (``soccerlog evolve``'s ``run.mcap``) has a time axis of generations: "tick" k is
+  generation k (the run log's tick is 1 s of log time). ``EvolveIndividual`` on ``/evolve/individuals``:
+  ``tick`` (the generation), ``t``, ``index``, ``weights {<the twelve metric names>}``, ``fitness``,
+  ``train_seed``, one message per individual in (generation, index) order. ``EvolveGeneration`` on
+  ``/evolve/generations``: ``tick``, ``t``, ``best``, ``mean``, ``std`` (of the generation's fitness),
+  ``best_so_far`` with ``best_weights {...}``, ``best_generation`` and ``best_index`` of the best
+  individual seen so far.
+
+Messages live in proto files of their own concern: ``soccerlog/v1/log.proto`` (the game channels),
+``soccerlog/v1/learner.proto`` (the learner's) and ``soccerlog/v1/evolve.proto`` (the GA's), each embedded
+as its own ``FileDescriptorSet``, so that adding a channel leaves the bytes of every other log unchanged.
 
 File-level records:
 
@@ -66,6 +74,7 @@ FORMAT_VERSION = 1
 PACKAGE = "soccerlog.v1"
 PROTO_FILE_NAME = "soccerlog/v1/log.proto"
 LEARNER_PROTO_FILE_NAME = "soccerlog/v1/learner.proto"
+EVOLVE_PROTO_FILE_NAME = "soccerlog/v1/evolve.proto"
 MESSAGE_ENCODING = "protobuf"
 SCHEMA_ENCODING = "protobuf"
 
@@ -112,6 +121,9 @@ TOPIC_STATE = "/game/state"
 TOPIC_ACTIONS = "/game/actions"
 TOPIC_EVENTS = "/game/events"
 TOPIC_DECISIONS = "/learner/decisions"
+TOPIC_INDIVIDUALS = "/evolve/individuals"
+TOPIC_GENERATIONS = "/evolve/generations"
+RUN_TICK_NS = 1_000_000_000  # a run log's tick: one generation per second of log time
 
 
 def metrics_topic(side: str) -> str:
@@ -136,7 +148,7 @@ class ChannelSpec:
     message_type: str  # message name inside PACKAGE
     schema_version: int
     channel_id: int
-    kind: str  # "state" | "actions" | "metrics" | "reward" | "events" | "decisions"
+    kind: str  # "state" | "actions" | "metrics" | "reward" | "events" | "decisions" | "individuals" | "generations"
     side: str | None = None
 
     @property
@@ -167,10 +179,21 @@ class ChannelSpec:
 
 
 # Top-level message types that have a channel, in schema-id order.
-MESSAGE_TYPES: tuple[str, ...] = ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent", "LearnerDecision")
+MESSAGE_TYPES: tuple[str, ...] = (
+    "GameState",
+    "Actions",
+    "TeamMetrics",
+    "TeamReward",
+    "GameEvent",
+    "LearnerDecision",
+    "EvolveIndividual",
+    "EvolveGeneration",
+)
 # The proto file each message type is defined in.
 MESSAGE_FILES: dict[str, str] = {name: PROTO_FILE_NAME for name in MESSAGE_TYPES[:5]} | {
-    "LearnerDecision": LEARNER_PROTO_FILE_NAME
+    "LearnerDecision": LEARNER_PROTO_FILE_NAME,
+    "EvolveIndividual": EVOLVE_PROTO_FILE_NAME,
+    "EvolveGeneration": EVOLVE_PROTO_FILE_NAME,
 }
 
 CHANNELS: tuple[ChannelSpec, ...] = (
@@ -182,6 +205,8 @@ CHANNELS: tuple[ChannelSpec, ...] = (
     ChannelSpec("/reward/east", "TeamReward", 1, 6, "reward", "east"),
     ChannelSpec(TOPIC_EVENTS, "GameEvent", 1, 7, "events"),
     ChannelSpec(TOPIC_DECISIONS, "LearnerDecision", 1, 8, "decisions"),
+    ChannelSpec(TOPIC_INDIVIDUALS, "EvolveIndividual", 1, 9, "individuals"),
+    ChannelSpec(TOPIC_GENERATIONS, "EvolveGeneration", 1, 10, "generations"),
 )
 CHANNELS_BY_TOPIC: dict[str, ChannelSpec] = {c.topic: c for c in CHANNELS}
 TICK_TOPICS: tuple[str, ...] = tuple(c.topic for c in CHANNELS if c.one_per_tick)
@@ -366,7 +391,49 @@ def learner_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     return fd
 
 
-_PROTO_FILES = {PROTO_FILE_NAME: file_descriptor_proto, LEARNER_PROTO_FILE_NAME: learner_file_descriptor_proto}
+@cache
+def evolve_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
+    """The schema of a GA run log's messages, a proto3 file of its own (no dependencies)."""
+    fd = descriptor_pb2.FileDescriptorProto()
+    fd.name = EVOLVE_PROTO_FILE_NAME
+    fd.package = PACKAGE
+    fd.syntax = "proto3"
+    _message(fd, "MetricWeights", [(name, "double") for name in METRIC_NAMES])
+    _message(
+        fd,
+        "EvolveIndividual",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("index", "fixed32"),
+            ("weights", "MetricWeights"),
+            ("fitness", "double"),
+            ("train_seed", "fixed64"),
+        ],
+    )
+    _message(
+        fd,
+        "EvolveGeneration",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("best", "double"),
+            ("mean", "double"),
+            ("std", "double"),
+            ("best_so_far", "double"),
+            ("best_weights", "MetricWeights"),
+            ("best_generation", "fixed32"),
+            ("best_index", "fixed32"),
+        ],
+    )
+    return fd
+
+
+_PROTO_FILES = {
+    PROTO_FILE_NAME: file_descriptor_proto,
+    LEARNER_PROTO_FILE_NAME: learner_file_descriptor_proto,
+    EVOLVE_PROTO_FILE_NAME: evolve_file_descriptor_proto,
+}
 
 
 @cache

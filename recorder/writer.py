@@ -50,7 +50,16 @@ from mcap.records import (
 
 from recorder import _mcap, schema
 from recorder._codec import ChannelCodec, encode_event
-from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import (
+    ActionArrays,
+    DecisionArrays,
+    Event,
+    GenerationArrays,
+    IndividualArrays,
+    MetricArrays,
+    RewardArrays,
+    StateArrays,
+)
 
 __all__ = ["LogWriter", "LIBRARY"]
 
@@ -201,6 +210,14 @@ class LogWriter:
     def write_decisions(self, decisions: DecisionArrays) -> None:
         """A learner's decisions, in (tick, robot) order; ticks never decrease (several share a tick)."""
         self._write_ticks(schema.TOPIC_DECISIONS, decisions, DecisionArrays)
+
+    def write_individuals(self, individuals: IndividualArrays) -> None:
+        """A GA run's individuals (run logs), in (generation, index) order."""
+        self._write_ticks(schema.TOPIC_INDIVIDUALS, individuals, IndividualArrays)
+
+    def write_generations(self, generations: GenerationArrays) -> None:
+        """A GA run's generation summaries (run logs), one per generation, in order."""
+        self._write_ticks(schema.TOPIC_GENERATIONS, generations, GenerationArrays)
 
     def write_event(self, event: Event) -> None:
         self._check_open()

@@ -9,7 +9,16 @@ from typing import Any
 import numpy as np
 
 import recorder
-from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from recorder.arrays import (
+    ActionArrays,
+    DecisionArrays,
+    Event,
+    GenerationArrays,
+    IndividualArrays,
+    MetricArrays,
+    RewardArrays,
+    StateArrays,
+)
 
 SIDES = ("west", "east")
 
@@ -122,3 +131,34 @@ def write_game(
     if close:
         w.close()
     return w
+
+
+#: The kinds of channel a game log has (a GA run log has the others).
+GAME_KINDS = ("state", "actions", "metrics", "reward", "events", "decisions")
+
+
+def synth_run(generations: int = 3, population: int = 4, seed: int = 0) -> tuple[IndividualArrays, GenerationArrays]:
+    """A GA run log's channels: seeded random individuals and per-generation summaries."""
+    rng = np.random.default_rng(seed)
+    n = generations * population
+    fitness = np.where(rng.random(n) < 0.1, 0.0, rng.normal(0, 3, n))
+    individuals = IndividualArrays(
+        tick=np.repeat(np.arange(generations), population),
+        index=np.tile(np.arange(population), generations),
+        weights=rng.uniform(-2, 2, (n, 12)),
+        fitness=fitness,
+        train_seed=rng.integers(0, 2**31, n),
+    )
+    f = fitness.reshape(generations, population)
+    best = np.maximum.accumulate(f.max(axis=1))
+    generations_ = GenerationArrays(
+        tick=np.arange(generations),
+        best=f.max(axis=1),
+        mean=f.mean(axis=1),
+        std=f.std(axis=1),
+        best_so_far=best,
+        best_weights=rng.uniform(-2, 2, (generations, 12)),
+        best_generation=np.arange(generations),
+        best_index=f.argmax(axis=1),
+    )
+    return individuals, generations_

@@ -11,7 +11,7 @@ import pyarrow as pa
 import pytest
 
 from recorder import schema
-from tests.recorder.synth import synth_game, write_game
+from tests.recorder.synth import GAME_KINDS, synth_game, write_game
 
 
 def _rerun_cli() -> str | None:
@@ -52,7 +52,7 @@ def test_rerun_mcap_convert_decodes_every_channel(tmp_path):
             columns.setdefault(chunk.entity_path, {}).update({f.name: f.type for f in batch.schema})
             if chunk.timeline_names:
                 rows[chunk.entity_path] = rows.get(chunk.entity_path, 0) + chunk.num_rows
-    for spec in schema.CHANNELS:
+    for spec in (c for c in schema.CHANNELS if c.kind in GAME_KINDS):
         cols = columns.get(spec.topic)
         assert cols is not None, f"{spec.topic} missing from the .rrd"
         assert not any(name.startswith("McapMessage") for name in cols), f"{spec.topic} left as raw bytes"

@@ -12,7 +12,7 @@ import pytest
 import recorder
 from recorder import schema
 from recorder.arrays import Event, StateArrays
-from tests.recorder.synth import SIDES, synth_game, write_game
+from tests.recorder.synth import GAME_KINDS, SIDES, synth_game, write_game
 
 
 @pytest.fixture(scope="module")
@@ -48,7 +48,7 @@ def test_round_trip_every_channel(log_path, game):
 
 def test_channels_and_counts(log_path, game):
     log = recorder.open(log_path)
-    assert set(log.channels) == {c.topic for c in schema.CHANNELS}
+    assert set(log.channels) == {c.topic for c in schema.CHANNELS if c.kind in GAME_KINDS}
     for topic, info in log.channels.items():
         spec = schema.CHANNELS_BY_TOPIC[topic]
         assert info.message_type == spec.full_type and info.schema_version == 1

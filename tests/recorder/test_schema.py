@@ -11,7 +11,7 @@ from google.protobuf import descriptor_pb2
 import recorder
 from recorder import _wire, schema
 from recorder._codec import ChannelCodec
-from tests.recorder.synth import SIDES, synth_game
+from tests.recorder.synth import SIDES, synth_game, synth_run
 
 
 def test_channel_table():
@@ -25,6 +25,8 @@ def test_channel_table():
         "/reward/east",
         "/game/events",
         "/learner/decisions",
+        "/evolve/individuals",
+        "/evolve/generations",
     ]
     assert len({c.channel_id for c in schema.CHANNELS}) == len(schema.CHANNELS)
     assert schema.metrics_topic("east") == "/metrics/east" and schema.reward_topic("west") == "/reward/west"
@@ -42,7 +44,7 @@ def test_names_and_codes():
 
 
 def test_descriptor_set_is_deterministic_and_self_contained():
-    for proto_file in (schema.PROTO_FILE_NAME, schema.LEARNER_PROTO_FILE_NAME):
+    for proto_file in (schema.PROTO_FILE_NAME, schema.LEARNER_PROTO_FILE_NAME, schema.EVOLVE_PROTO_FILE_NAME):
         data = schema.file_descriptor_set(proto_file)
         assert data == schema.file_descriptor_set.__wrapped__(proto_file)
         fds = descriptor_pb2.FileDescriptorSet.FromString(data)
@@ -50,6 +52,17 @@ def test_descriptor_set_is_deterministic_and_self_contained():
         classes = schema.message_classes_from_schema(data)
         for name in schema.MESSAGE_TYPES:
             assert (f"{schema.PACKAGE}.{name}" in classes) == (schema.MESSAGE_FILES[name] == proto_file)
+
+
+def test_run_log_round_trip(tmp_path):
+    individuals, generations = synth_run(4, 6, seed=1)
+    with recorder.LogWriter(tmp_path / "run.mcap", config={"kind": "run"}, tick_ns=schema.RUN_TICK_NS) as w:
+        for g in range(4):
+            w.write_individuals(individuals.select(individuals.generation == g))
+            w.write_generations(generations.select(slice(g, g + 1)))
+    log = recorder.open(tmp_path / "run.mcap")
+    assert log.individuals().equals(individuals) and log.generations().equals(generations)
+    assert log.n_ticks == 0 and set(log.channels) == {schema.TOPIC_INDIVIDUALS, schema.TOPIC_GENERATIONS}
 
 
 def test_game_log_schemas_do_not_change_with_the_learner_file():
@@ -68,6 +81,8 @@ def test_fixed_layout_is_plain_protobuf(spec):
         "metrics": game.metrics.get(spec.side or "west"),
         "reward": game.rewards.get(spec.side or "west"),
         "decisions": synth_game(20, seed=3).decisions.select(slice(2, 7)),  # rounds of ticks 0 and 10
+        "individuals": synth_run(3, 2, seed=3)[0].select(slice(0, 5)),
+        "generations": synth_run(5, 2, seed=3)[1],
     }[spec.kind]
     codec = ChannelCodec(spec)
     data, times = codec.encode(batch, sequence0=0, start_time_ns=0, tick_ns=50_000_000)
@@ -77,7 +92,19 @@ def test_fixed_layout_is_plain_protobuf(spec):
         msg = cls.FromString(bytes(rows[k, _wire.MESSAGE_HEADER_SIZE :]))
         tick = int(batch.tick[k])
         assert msg.tick == tick and msg.t == (tick + 1) * 50_000_000 / 1e9
-        if spec.kind == "decisions":
+        if spec.kind == "individuals":
+            assert (msg.index, msg.fitness, msg.train_seed) == (batch.index[k], batch.fitness[k], batch.train_seed[k])
+            assert [getattr(msg.weights, n) for n in schema.METRIC_NAMES] == batch.weights[k].tolist()
+        elif spec.kind == "generations":
+            assert (msg.best, msg.mean, msg.std, msg.best_so_far) == (
+                batch.best[k],
+                batch.mean[k],
+                batch.std[k],
+                batch.best_so_far[k],
+            )
+            assert [getattr(msg.best_weights, n) for n in schema.METRIC_NAMES] == batch.best_weights[k].tolist()
+            assert (msg.best_generation, msg.best_index) == (batch.best_generation[k], batch.best_index[k])
+        elif spec.kind == "decisions":
             assert (msg.robot, msg.state, msg.action) == (batch.robot[k], batch.state[k], batch.action[k])
             expected = (batch.reward[k], batch.epsilon[k], batch.x[k], batch.y[k])
             assert (msg.reward, msg.epsilon, msg.x, msg.y) == expected

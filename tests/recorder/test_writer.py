@@ -7,7 +7,7 @@ from mcap.reader import make_reader
 
 import recorder
 from recorder import schema
-from tests.recorder.synth import synth_game, write_game
+from tests.recorder.synth import GAME_KINDS, synth_game, write_game
 
 
 def test_ticks_must_increase(tmp_path):
@@ -65,7 +65,8 @@ def test_chunks_hold_one_channel_and_at_most_the_flush_interval(tmp_path):
         assert ci.message_end_time - ci.message_start_time < 10_000_000_000
     state_chunks = [ci for ci in summary.chunk_indexes if 1 in ci.message_index_offsets]
     assert len(state_chunks) == 5
-    assert {s.name for s in summary.schemas.values()} == {f"{schema.PACKAGE}.{t}" for t in schema.MESSAGE_TYPES}
+    game_types = {c.full_type for c in schema.CHANNELS if c.kind in GAME_KINDS}
+    assert {s.name for s in summary.schemas.values()} == game_types
 
 
 def test_mcap_stream_reader_validates_the_whole_file(tmp_path):
