@@ -109,12 +109,14 @@ def play_learner_game(
     on_tick: Callable[[int], None] | None = None,
     stop: Callable[[], bool] | None = None,
     background: bool | None = None,
+    extra_config: dict[str, Any] | None = None,
 ) -> GameResult:
-    """Play and record one game of `team` (on `side`) against the scripted `opponent`."""
+    """Play and record one game of `team` (on `side`) against the scripted `opponent`; `extra_config`
+    adds entries to the log's config (e.g. a GA run's ``evolve`` entry)."""
     west, east = (LEARNER_NAME, opponent) if side == "west" else (opponent, LEARNER_NAME)
     config = GameConfig(west, east, seconds=seconds, seed=seed)
     other = make_team(opponent)
-    extra = {"learner": learner_entry}
+    extra = {"learner": learner_entry, **(extra_config or {})}
     kwargs: dict[str, Any] = {} if background is None else {"background": background}
     sink = RecordingSink(
         path, weights=team.weights, weights_source=weights_source, params=DEFAULT_PARAMS, extra_config=extra, **kwargs
@@ -139,6 +141,7 @@ def train(
     on_tick: Callable[[int], None] | None = None,
     stop: Callable[[], bool] | None = None,
     background: bool | None = None,
+    extra_config: dict[str, Any] | None = None,
 ) -> tuple[Policy, GameResult]:
     """One recorded training game from `start` (or fresh tables under `settings`); returns the policy
     as read back from the log, and the game's result."""
@@ -158,6 +161,7 @@ def train(
         on_tick=on_tick,
         stop=stop,
         background=background,
+        extra_config=extra_config,
     )
     learned = policy_from_log(recorder.open(path), side)
     return learned, result
@@ -173,6 +177,7 @@ def play_policy(
     path: str | Path,
     stop: Callable[[], bool] | None = None,
     background: bool | None = None,
+    extra_config: dict[str, Any] | None = None,
 ) -> GameResult:
     """One recorded game of a frozen policy (greedy) or a reference team against `opponent`."""
     team = spec.team()
@@ -188,4 +193,5 @@ def play_policy(
         weights_source="policy" if spec.policy is not None else "equal",
         stop=stop,
         background=background,
+        extra_config=extra_config,
     )

@@ -1,0 +1,166 @@
+"""`soccerlog evolve`: search reward weights with the paper's GA (or CMA-ES); a resumable run directory of logs."""
+
+from __future__ import annotations
+
+import argparse
+import signal
+import sys
+
+from tqdm import tqdm
+
+from soccerlog.errors import UserError
+from soccerlog.evolve.backends import make_backend
+from soccerlog.evolve.fitness import FitnessSettings
+from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings, evolve
+from soccerlog.pool import default_workers
+
+
+def add_fitness_options(p: argparse.ArgumentParser) -> None:
+    d = FitnessSettings()
+    p.add_argument(
+        "--train-seconds",
+        type=float,
+        default=d.train_seconds,
+        help=f"simulated length of each individual's training game in s (default {d.train_seconds:g})",
+    )
+    p.add_argument("--opponent", default=d.opponent, metavar="TEAM", help=f"training opponent (default {d.opponent})")
+    p.add_argument(
+        "--eval-games",
+        type=int,
+        default=d.eval_games,
+        help=f"evaluation games per opponent and side (default {d.eval_games})",
+    )
+    p.add_argument(
+        "--eval-seconds",
+        type=float,
+        default=d.eval_seconds,
+        help=f"simulated length of each evaluation game in s (default {d.eval_seconds:g})",
+    )
+    p.add_argument(
+        "--eval-opponents",
+        default=",".join(d.eval_opponents),
+        metavar="A,B",
+        help=f"evaluation opponents (default {','.join(d.eval_opponents)})",
+    )
+    p.add_argument(
+        "--eval-sides",
+        default=",".join(d.eval_sides),
+        metavar="west,east",
+        help=f"the learners' sides in evaluation (default {','.join(d.eval_sides)})",
+    )
+    p.add_argument(
+        "--credit",
+        choices=("team", "difference"),
+        default=d.credit,
+        help=f"the learners' credit assignment (default {d.credit})",
+    )
+
+
+def fitness_from(args: argparse.Namespace) -> FitnessSettings:
+    return FitnessSettings(
+        train_seconds=args.train_seconds,
+        opponent=args.opponent,
+        eval_games=args.eval_games,
+        eval_seconds=args.eval_seconds,
+        eval_opponents=tuple(o.strip() for o in args.eval_opponents.split(",") if o.strip()),
+        eval_sides=tuple(s.strip() for s in args.eval_sides.split(",") if s.strip()),  # type: ignore[arg-type]
+        credit=args.credit,
+    )
+
+
+def add_run_options(p: argparse.ArgumentParser) -> None:
+    p.add_argument(
+        "--workers",
+        type=int,
+        default=default_workers(),
+        help="fitness evaluations at once in local processes (default: one per core)",
+    )
+    p.add_argument(
+        "--ray",
+        metavar="ADDRESS",
+        help="evaluate on a Ray cluster at ADDRESS (host:port), or 'local' to start one in this process "
+        "(needs pip install 'soccerlog[ray]')",
+    )
+    p.add_argument("--quiet", action="store_true", help="no progress bars")
+
+
+def register(sub: argparse._SubParsersAction) -> None:
+    p = sub.add_parser(
+        "evolve",
+        help="search reward weights with the paper's GA (or CMA-ES); resumable run directory",
+        description=(
+            "Search the twelve reward weights: each individual trains a fresh learning team for one game under "
+            "its weights, then plays evaluation games with the policy read back from its training log; its "
+            "fitness is the mean score rate of those games, read from their logs (the paper's Equation 3: a "
+            "win s_own > s_opp scores s_own*(s_own-s_opp)/(s_own+s_opp), a loss s_opp*(s_own-s_opp)/"
+            "(s_own+s_opp), a draw 0). RUN_DIR holds every log, settings.json, run.mcap (each generation's "
+            "individuals and fitness, the best weights so far) and best.json. Run it again on the same RUN_DIR "
+            "to resume: complete individuals are read back, unfinished ones are played again."
+        ),
+    )
+    p.add_argument("-o", "--output", required=True, metavar="RUN_DIR", help="the run directory")
+    p.add_argument("--population", type=int, default=30, help="individuals per generation (default 30)")
+    p.add_argument("--generations", type=int, default=10, help="generations (default 10)")
+    p.add_argument("--optimizer", choices=OPTIMIZERS, default="ga", help="ga (the paper's) or cma (CMA-ES)")
+    p.add_argument("--seed", type=int, default=0, help="run seed (default 0)")
+    add_fitness_options(p)
+    add_run_options(p)
+    p.set_defaults(func=run)
+
+
+def sigterm_as_interrupt() -> None:
+    """SIGTERM stops a run like Ctrl-C: workers are terminated, finished individuals are kept."""
+
+    def handler(signum: int, frame: object) -> None:
+        raise KeyboardInterrupt
+
+    signal.signal(signal.SIGTERM, handler)
+
+
+def progress(quiet: bool, settings: EvolveSettings):
+    """Callbacks drawing one progress bar per generation."""
+    bars: list[tqdm] = []
+
+    def start(g: int, to_play: int) -> None:
+        if bars:
+            bars[-1].close()
+        bars.append(
+            tqdm(
+                total=settings.population,
+                unit="ind",
+                desc=f"generation {g + 1}/{settings.generations}",
+                file=sys.stderr,
+                disable=True if quiet else None,
+                leave=not quiet,
+            )
+        )
+
+    def result(r) -> None:
+        bars[-1].update(1)
+
+    def close() -> None:
+        if bars:
+            bars[-1].close()
+
+    return start, result, close
+
+
+def run(args: argparse.Namespace) -> int:
+    if args.workers < 1:
+        raise UserError(f"--workers must be >= 1, got {args.workers}")
+    settings = EvolveSettings(args.optimizer, args.population, args.generations, args.seed, fitness_from(args))
+    backend = make_backend(args.workers, args.ray)
+    sigterm_as_interrupt()
+    start, result, close = progress(args.quiet, settings)
+    try:
+        out = evolve(args.output, settings, backend, start, result)
+    finally:
+        close()
+        backend.close()
+    best = out.best()
+    print(
+        f"{args.output}: {len(out.generations)} generations of {settings.population} ({out.played} played now); "
+        f"best fitness {best.fitness:.3f} (generation {best.generation + 1}, individual {best.index}); "
+        f"weights in {args.output}/best.json"
+    )
+    return 0

@@ -1,0 +1,242 @@
+"""Fitness of a weight vector, through logs: train a fresh learner under the weights, play evaluation games
+with the policy read back from its training log, and read the score rates back from the evaluation logs.
+
+An individual's files live in its generation's folder of the run directory::
+
+    g03/i07-train.mcap                      the training game (its log carries the policy)
+    g03/i07-eval-schemademo-west-0.mcap     evaluation game 0 against schemademo, learners west
+
+Seeds come from the run seed, the generation and the index (``individual_seed``): the training game
+uses it, evaluation game k uses it + 1 + k. So an individual's games are the same whether it is played
+in this process, a worker process or on a Ray cluster, and whether the run was interrupted or not.
+
+An individual whose files are all complete (every log finished, with its game's end, the training log
+carrying its policy, and each evaluation log naming that policy's fingerprint) is read back and never
+played again; one that a crash left unfinished is played again from the start.
+"""
+
+from __future__ import annotations
+
+import math
+import os
+from dataclasses import asdict, dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import recorder
+from soccerlog.errors import UserError
+from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
+from soccerlog.learn.games import PolicySpec, play_policy, train
+from soccerlog.learn.policy import Policy, policy_from_log
+from soccerlog.learn.qlearning import CREDITS, LearnerSettings
+from soccerlog.reward import Weights
+from soccerlog.sim.types import SIDES, Side
+from soccerlog.teams import make_team
+
+
+@dataclass(frozen=True)
+class FitnessSettings:
+    """How one weight vector is scored. The defaults are the paper's reading (method.md): one 600-s training
+    game against SchemaDemo, then one 200-s evaluation game, the learners west, credit team."""
+
+    train_seconds: float = 600.0
+    opponent: str = "schemademo"  # the training opponent
+    eval_games: int = 1  # per evaluation opponent and side
+    eval_seconds: float = 200.0
+    eval_opponents: tuple[str, ...] = ("schemademo",)
+    eval_sides: tuple[Side, ...] = ("west",)
+    side: Side = "west"  # the learners' side in training
+    credit: str = "team"
+
+    def __post_init__(self) -> None:
+        for name in ("train_seconds", "eval_seconds"):
+            v = getattr(self, name)
+            if not (math.isfinite(v) and v > 0):
+                raise UserError(f"--{name.replace('_', '-')} must be a positive number, got {v}")
+        if self.eval_games < 1:
+            raise UserError(f"--eval-games must be >= 1, got {self.eval_games}")
+        for team in (self.opponent, *self.eval_opponents):
+            make_team(team)
+        if not self.eval_opponents:
+            raise UserError("fitness needs at least one evaluation opponent")
+        if any(s not in SIDES for s in (*self.eval_sides, self.side)) or not self.eval_sides:
+            raise UserError("sides must be west or east")
+        if self.credit not in CREDITS:
+            raise UserError(f"credit must be one of {', '.join(CREDITS)}, got {self.credit!r}")
+
+    def to_dict(self) -> dict[str, Any]:
+        d = asdict(self)
+        d["eval_opponents"], d["eval_sides"] = list(self.eval_opponents), list(self.eval_sides)
+        return d
+
+    @classmethod
+    def from_dict(cls, d: dict[str, Any]) -> FitnessSettings:
+        d = dict(d)
+        d["eval_opponents"], d["eval_sides"] = tuple(d["eval_opponents"]), tuple(d["eval_sides"])
+        return cls(**d)
+
+    @property
+    def games_per_individual(self) -> int:
+        return 1 + self.eval_games * len(self.eval_opponents) * len(self.eval_sides)
+
+
+#: Named fitness settings (``reproduce --preset``). "paper": the paper's reading. "signal": the variant the
+#: fitness-signal measurement of docs/experiment.md found to separate weight vectors best.
+PRESETS: dict[str, FitnessSettings] = {
+    "paper": FitnessSettings(),
+    "signal": FitnessSettings(
+        eval_games=2, eval_opponents=("null", "brian"), eval_sides=("west", "east"), credit="difference"
+    ),
+}
+
+
+def individual_seed(run_seed: int, generation: int, index: int) -> int:
+    """The training seed of an individual (a 31-bit integer from the run seed, generation and index)."""
+    return int(np.random.SeedSequence([run_seed, generation, index]).generate_state(1, np.uint32)[0] >> 1)
+
+
+@dataclass(frozen=True)
+class Individual:
+    """One fitness evaluation to do: where its files go and what decides its games."""
+
+    run_dir: str
+    generation: int
+    index: int
+    weights: tuple[float, ...]
+    seed: int
+    fitness: FitnessSettings
+    run_name: str = ""
+
+    def log_config(self, role: str) -> dict[str, Any]:
+        """The ``evolve`` entry of the individual's logs' config."""
+        return {"evolve": {"run": self.run_name, "generation": self.generation, "index": self.index, "role": role}}
+
+    @property
+    def folder(self) -> Path:
+        return Path(self.run_dir) / f"g{self.generation:02d}"
+
+    @property
+    def stem(self) -> str:
+        return f"i{self.index:02d}"
+
+    @property
+    def train_path(self) -> Path:
+        return self.folder / f"{self.stem}-train.mcap"
+
+    def eval_games(self) -> list[EvalGame]:
+        f = self.fitness
+        out = []
+        for opp in f.eval_opponents:
+            for side in f.eval_sides:
+                for k in range(f.eval_games):
+                    path = self.folder / f"{self.stem}-eval-{opp}-{side}-{k}.mcap"
+                    out.append(EvalGame(opp, side, self.seed + 1 + k, f.eval_seconds, str(path)))
+        return out
+
+    def paths(self) -> list[Path]:
+        return [self.train_path] + [Path(g.path) for g in self.eval_games()]
+
+
+@dataclass(frozen=True)
+class IndividualResult:
+    generation: int
+    index: int
+    weights: tuple[float, ...]
+    seed: int
+    fitness: float
+    games: tuple[EvalResult, ...]
+    replayed: bool  # played now (False: read back from complete logs)
+
+
+def _trained_policy(ind: Individual) -> Policy | None:
+    """The policy of a complete training log of this individual, or None."""
+    path = ind.train_path
+    if not path.exists():
+        return None
+    try:
+        log = recorder.open(path)
+    except recorder.LogError:
+        return None
+    end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
+    if log.recovered or end is None or end.detail.get("reason") != "complete":
+        return None
+    if log.config.get("weights") != Weights(np.array(ind.weights)).to_dict() or log.config["game"]["seed"] != ind.seed:
+        return None
+    try:
+        return policy_from_log(log, ind.fitness.side)
+    except UserError:
+        return None
+
+
+def _spec(ind: Individual, policy: Policy) -> PolicySpec:
+    return PolicySpec(ind.train_path.name, "greedy", policy)
+
+
+def read_individual(ind: Individual) -> IndividualResult | None:
+    """The result of an individual whose logs are all complete, or None."""
+    policy = _trained_policy(ind)
+    if policy is None:
+        return None
+    fingerprint = _spec(ind, policy).fingerprint()
+    results = []
+    for g in ind.eval_games():
+        r = read_result(g.path, g, fingerprint)
+        if r is None:
+            return None
+        results.append(r)
+    return _result(ind, results, replayed=False)
+
+
+def _result(ind: Individual, results: list[EvalResult], replayed: bool) -> IndividualResult:
+    fitness = float(np.mean([r.score_rate for r in results]))
+    return IndividualResult(ind.generation, ind.index, ind.weights, ind.seed, fitness, tuple(results), replayed)
+
+
+def evaluate_individual(ind: Individual) -> IndividualResult:
+    """Read the individual back from its complete logs, or play it from the start (its old files removed)."""
+    done = read_individual(ind)
+    if done is not None:
+        return done
+    ind.folder.mkdir(parents=True, exist_ok=True)
+    for path in ind.paths():
+        if path.exists():
+            os.remove(path)
+    f = ind.fitness
+    weights = Weights(np.array(ind.weights))
+    policy, _ = train(
+        weights,
+        path=ind.train_path,
+        opponent=f.opponent,
+        side=f.side,
+        seconds=f.train_seconds,
+        seed=ind.seed,
+        settings=LearnerSettings(credit=f.credit),
+        weights_source=f"{ind.folder.name}/{ind.stem}",
+        background=False,
+        extra_config=ind.log_config("train"),
+    )
+    spec = _spec(ind, policy)
+    results = []
+    for g in ind.eval_games():
+        play_policy(
+            spec,
+            opponent=g.opponent,
+            side=g.side,
+            seconds=g.seconds,
+            seed=g.seed,
+            path=g.path,
+            background=False,
+            extra_config=ind.log_config("eval"),
+        )
+        r = read_result(g.path)
+        if r is None:
+            raise RuntimeError(f"{g.path}: the evaluation game did not finish")
+        results.append(r)
+    return _result(ind, results, replayed=True)
+
+
+def with_run(ind: Individual, run_dir: str) -> Individual:
+    """The same individual with its files under another run directory (a Ray worker's scratch folder)."""
+    return replace(ind, run_dir=run_dir)

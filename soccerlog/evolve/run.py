@@ -1,0 +1,250 @@
+"""A GA (or CMA-ES) run over reward weights: a directory of logs that resumes from itself.
+
+A run directory holds ``settings.json`` (what defines the run), one folder per generation with every
+individual's training and evaluation logs (``evolve/fitness.py``), the run log ``run.mcap`` (each
+generation's individuals with their fitness, and the best weights so far, on the ``/evolve/*`` channels
+of ``recorder/schema.py``) and ``best.json`` (the best weights so far, a weights file that ``record``,
+``train`` and ``rescore`` take).
+
+Resuming: the optimiser is deterministic given the run seed, so a rerun replays ask/tell from the first
+generation, reading the fitness of every individual whose logs are complete and playing only the rest.
+It reaches the same populations and the same ``best.json`` as an uninterrupted run. ``run.mcap`` and
+``best.json`` are written anew (temporary name, then rename) after every generation. Different settings
+on an existing run directory are an error that names the difference.
+"""
+
+from __future__ import annotations
+
+import json
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+import recorder
+from recorder import schema
+from recorder.arrays import GenerationArrays, IndividualArrays
+from soccerlog import __version__
+from soccerlog.errors import UserError
+from soccerlog.evolve.backends import Backend
+from soccerlog.evolve.cmaes import CMAES, CMASettings
+from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed, read_individual
+from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
+from soccerlog.reward import Weights
+
+SETTINGS_JSON = "settings.json"
+RUN_LOG = "run.mcap"
+BEST_JSON = "best.json"
+OPTIMIZERS = ("ga", "cma")
+
+
+@dataclass(frozen=True)
+class EvolveSettings:
+    """What defines a run: the same settings give the same run, wherever its fitness is evaluated."""
+
+    optimizer: str = "ga"
+    population: int = 30
+    generations: int = 10
+    seed: int = 0
+    fitness: FitnessSettings = field(default_factory=FitnessSettings)
+
+    def __post_init__(self) -> None:
+        if self.optimizer not in OPTIMIZERS:
+            raise UserError(f"--optimizer must be one of {', '.join(OPTIMIZERS)}, got {self.optimizer!r}")
+        if self.population < 2:
+            raise UserError(f"--population must be at least 2, got {self.population}")
+        if self.generations < 1:
+            raise UserError(f"--generations must be at least 1, got {self.generations}")
+        if not 0 <= self.seed < 2**63:
+            raise UserError(f"--seed must be in 0..2**63-1, got {self.seed}")
+
+    def optimizer_settings(self) -> GASettings | CMASettings:
+        return GASettings(population=self.population) if self.optimizer == "ga" else CMASettings(self.population)
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "optimizer": self.optimizer,
+            "population": self.population,
+            "generations": self.generations,
+            "seed": self.seed,
+            "fitness": self.fitness.to_dict(),
+            "optimizer_settings": self.optimizer_settings().to_dict(),
+        }
+
+
+def make_optimizer(settings: EvolveSettings) -> GeneticAlgorithm | CMAES:
+    rng = np.random.default_rng(np.random.SeedSequence([settings.seed, 0x6A]))
+    opt = settings.optimizer_settings()
+    return GeneticAlgorithm(opt, rng) if isinstance(opt, GASettings) else CMAES(opt, rng)
+
+
+@dataclass
+class Generation:
+    """One generation's individuals, in index order, with their fitness."""
+
+    number: int
+    results: list[IndividualResult]
+
+    @property
+    def fitness(self) -> np.ndarray:
+        return np.array([r.fitness for r in self.results])
+
+    @property
+    def weights(self) -> np.ndarray:
+        return np.array([r.weights for r in self.results])
+
+
+@dataclass
+class RunResult:
+    settings: EvolveSettings
+    generations: list[Generation]
+    played: int  # individuals played in this call (the rest were read back)
+
+    def best(self) -> IndividualResult:
+        """The best individual seen (highest fitness; the earliest on a tie)."""
+        return max((r for g in self.generations for r in g.results), key=lambda r: (r.fitness, -r.generation, -r.index))
+
+    @property
+    def best_weights(self) -> Weights:
+        return Weights(np.array(self.best().weights))
+
+
+def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        out |= _flatten(v, key + ".") if isinstance(v, dict) else {key: v}
+    return out
+
+
+def check_run_dir(run_dir: Path, settings: EvolveSettings) -> None:
+    """Create the run directory or check that it holds a run of the same settings (UserError otherwise)."""
+    if run_dir.exists() and not run_dir.is_dir():
+        raise UserError(f"{run_dir} exists and is not a folder")
+    if not run_dir.parent.is_dir():
+        raise UserError(f"the folder {run_dir.parent} does not exist")
+    if not os.access(run_dir if run_dir.exists() else run_dir.parent, os.W_OK):
+        raise UserError(f"cannot write to {run_dir if run_dir.exists() else run_dir.parent}")
+    path = run_dir / SETTINGS_JSON
+    mine = settings.to_dict()
+    if path.exists():
+        try:
+            theirs = json.loads(path.read_text(encoding="utf-8"))
+        except ValueError:
+            raise UserError(f"{path} is damaged; it cannot say which run this is") from None
+        a, b = _flatten(theirs), _flatten(mine)
+        diffs = [
+            f"{k}: {a.get(k)!r} there, {b.get(k)!r} asked" for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)
+        ]
+        if diffs:
+            raise UserError(f"{run_dir} holds a run of other settings ({'; '.join(diffs[:3])}); use another folder")
+        return
+    if run_dir.exists() and any(run_dir.iterdir()):
+        raise UserError(f"{run_dir} is not empty and holds no {SETTINGS_JSON}: it is not a GA run directory")
+    run_dir.mkdir(exist_ok=True)
+    _write_atomic(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
+
+
+def _write_atomic(path: Path, text: str) -> None:
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_text(text, encoding="utf-8")
+    os.replace(tmp, path)
+
+
+def write_run_log(run_dir: Path, result: RunResult) -> None:
+    """``run.mcap``: every generation's individuals and summary (written whole, then renamed into place)."""
+    tmp = run_dir / f".{RUN_LOG}.tmp{os.getpid()}"
+    config = {"kind": "run", "evolve": result.settings.to_dict(), "soccerlog_version": __version__}
+    best_f, best_w, best_g, best_i = -np.inf, np.zeros(12), 0, 0
+    with recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS) as w:
+        for g in result.generations:
+            f = g.fitness
+            w.write_individuals(
+                IndividualArrays(
+                    tick=np.full(len(f), g.number, dtype=np.int64),
+                    index=np.array([r.index for r in g.results], dtype=np.int64),
+                    weights=g.weights,
+                    fitness=f,
+                    train_seed=np.array([r.seed for r in g.results], dtype=np.int64),
+                )
+            )
+            i = int(np.argmax(f))
+            if f[i] > best_f:
+                best_f, best_w, best_g, best_i = float(f[i]), g.weights[i], g.number, int(g.results[i].index)
+            w.write_generations(
+                GenerationArrays(
+                    tick=np.array([g.number]),
+                    best=np.array([f.max()]),
+                    mean=np.array([f.mean()]),
+                    std=np.array([f.std()]),
+                    best_so_far=np.array([best_f]),
+                    best_weights=best_w[None, :],
+                    best_generation=np.array([best_g]),
+                    best_index=np.array([best_i]),
+                )
+            )
+    os.replace(tmp, run_dir / RUN_LOG)
+
+
+def evolve(
+    run_dir: str | os.PathLike[str],
+    settings: EvolveSettings,
+    backend: Backend,
+    on_generation_start: Callable[[int, int], None] | None = None,
+    on_result: Callable[[IndividualResult], None] | None = None,
+) -> RunResult:
+    """Run (or resume) the search in `run_dir`; returns every generation's results.
+
+    `on_generation_start(g, n_to_play)` and `on_result(result)` report progress.
+    """
+    run_dir = Path(run_dir)
+    check_run_dir(run_dir, settings)
+
+    opt = make_optimizer(settings)
+    result = RunResult(settings, [], 0)
+    for g in range(settings.generations):
+        population = opt.ask()
+        inds = [
+            Individual(
+                str(run_dir),
+                g,
+                i,
+                tuple(float(x) for x in population[i]),
+                individual_seed(settings.seed, g, i),
+                settings.fitness,
+                run_dir.name,
+            )
+            for i in range(len(population))
+        ]
+        done = {i.index: r for i in inds if (r := read_individual(i)) is not None}
+        todo = [i for i in inds if i.index not in done]
+        if on_generation_start is not None:
+            on_generation_start(g, len(todo))
+        if on_result is not None:
+            for r in done.values():
+                on_result(r)
+        for r in backend.map(todo, on_result or (lambda r: None)):
+            done[r.index] = r
+        result.played += len(todo)
+        gen = Generation(g, [done[i] for i in range(len(inds))])
+        result.generations.append(gen)
+        opt.tell(gen.fitness)
+        write_run_log(run_dir, result)
+        _write_atomic(run_dir / BEST_JSON, json.dumps(result.best_weights.to_dict(), indent=2) + "\n")
+    return result
+
+
+def load_run(run_dir: str | os.PathLike[str]) -> tuple[dict[str, Any], IndividualArrays, GenerationArrays]:
+    """A run directory's settings and its run log's individuals and generations (for reports and views)."""
+    run_dir = Path(run_dir)
+    path = run_dir / SETTINGS_JSON
+    if not path.exists():
+        raise UserError(f"{run_dir} is not a GA run directory (no {SETTINGS_JSON})")
+    try:
+        log = recorder.open(run_dir / RUN_LOG)
+    except recorder.LogError as exc:
+        raise UserError(str(exc)) from None
+    return json.loads(path.read_text(encoding="utf-8")), log.individuals(), log.generations()
