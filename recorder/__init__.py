@@ -17,7 +17,7 @@ from recorder.arrays import (
     RewardArrays,
     StateArrays,
 )
-from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open
+from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open, open_quietly
 from recorder.writer import LogWriter
 
 __all__ = [
@@ -36,5 +36,6 @@ __all__ = [
     "RewardArrays",
     "StateArrays",
     "open",
+    "open_quietly",
     "schema",
 ]

@@ -62,7 +62,7 @@ from recorder.arrays import (
     StateArrays,
 )
 
-__all__ = ["ChannelInfo", "Log", "LogError", "MissingChannelWarning", "RecoveryWarning", "open"]
+__all__ = ["ChannelInfo", "Log", "LogError", "MissingChannelWarning", "RecoveryWarning", "open", "open_quietly"]
 
 
 class LogError(Exception):
@@ -114,6 +114,14 @@ _KNOWN_OPCODES = set(range(0x01, 0x10))
 def open(path: str | os.PathLike[str]) -> Log:  # noqa: A001 - the package's entry point, recorder.open
     """Open a soccerlog log for reading. Raises :class:`LogError` if it is not one."""
     return Log(path)
+
+
+def open_quietly(path: str | os.PathLike[str]) -> Log:
+    """``open`` without the damage warnings (kept in ``Log.warnings``): for callers that only ask whether a
+    log is complete, such as a resuming run deciding what to play again."""
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", RecoveryWarning)
+        return Log(path)
 
 
 def _parse(record_cls: Any, body: bytes) -> Any:

@@ -26,6 +26,7 @@ from typing import Any
 import numpy as np
 
 import recorder
+from recorder import open_quietly
 from soccerlog.errors import UserError
 from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, train
@@ -156,7 +157,7 @@ def _trained_policy(ind: Individual) -> Policy | None:
     if not path.exists():
         return None
     try:
-        log = recorder.open(path)
+        log = open_quietly(path)
     except recorder.LogError:
         return None
     end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)

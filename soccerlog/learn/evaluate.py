@@ -17,6 +17,7 @@ from pathlib import Path
 from typing import Any
 
 import recorder
+from recorder import open_quietly
 from soccerlog.learn.games import PolicySpec, play_policy
 from soccerlog.pool import run_tasks
 from soccerlog.reward import score_rate
@@ -76,7 +77,7 @@ def read_result(path: str | os.PathLike[str], game: EvalGame | None = None, fing
     if not Path(path).exists():
         return None
     try:
-        log = recorder.open(path)
+        log = open_quietly(path)
     except recorder.LogError:
         return None
     if log.recovered:
