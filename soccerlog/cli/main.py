@@ -16,7 +16,18 @@ from soccerlog.errors import UserError
 
 # One entry per subcommand module in soccerlog/cli/, in the order `--help` lists them.
 COMMANDS: tuple[str, ...] = (
-    "play", "record", "rescore", "tournament", "train", "evaluate", "learn", "evolve", "info", "export", "view",
+    "play",
+    "record",
+    "rescore",
+    "tournament",
+    "train",
+    "evaluate",
+    "learn",
+    "evolve",
+    "reproduce",
+    "info",
+    "export",
+    "view",
 )
 
 

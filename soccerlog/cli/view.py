@@ -21,10 +21,12 @@ def register(sub: argparse._SubParsersAction) -> None:
             "vicinity circles; events and the score; the twelve metrics of both teams and both rewards as "
             "time series; on a 'tick' and a 'sim_time' timeline. Without --save or --web it opens the Rerun "
             "viewer; where there is no display it saves LOG.rrd next to the log instead. A damaged log is "
-            "shown up to the damage, with the reader's warnings."
+            "shown up to the damage, with the reader's warnings. Given a GA run directory (soccerlog evolve), "
+            "it shows the run: every individual's fitness per generation, the best and mean, the best weights "
+            "so far, and the best individual's evaluation game on the field."
         ),
     )
-    p.add_argument("log", metavar="LOG", help="the .mcap game log")
+    p.add_argument("log", metavar="LOG|RUN_DIR", help="the .mcap game log, or a GA run directory")
     p.add_argument("--save", metavar="OUT.rrd", help="write the recording (with its layout) to OUT.rrd")
     p.add_argument("--web", action="store_true", help="serve Rerun's web viewer on localhost and print its URL "
                    "(runs until interrupted)")
@@ -51,7 +53,27 @@ def _port(name: str, value: int) -> int:
     return value
 
 
+def run_dir_view(args: argparse.Namespace) -> int:
+    """`view RUN_DIR`: a GA run saved as an .rrd (next to the run directory unless --save)."""
+    from analysis import run_view
+
+    if args.web:
+        raise UserError("--web shows game logs; save a run with --save RUN.rrd and open it with `rerun RUN.rrd`")
+    with warnings_reported("view"):
+        data = run_view.RunData.from_dir(args.log)
+    out = _rrd_path(args.save) if args.save else Path(args.log).with_suffix(".rrd")
+    try:
+        run_view.save_run_rrd(data, out)
+    except OSError as exc:
+        raise UserError(f"cannot write {out}: {exc.strerror or exc}") from None
+    best = f"best game {data.best_game_path.name}" if data.best_game_path else "no evaluation log found"
+    print(f"{out}: GA run {data.name}, {len(data.generations)} generations, {best} (open it with `rerun {out}`)")
+    return 0
+
+
 def run(args: argparse.Namespace) -> int:
+    if Path(args.log).is_dir():
+        return run_dir_view(args)
     from analysis import view  # rerun is imported only by this command
 
     out = _rrd_path(args.save) if args.save else None

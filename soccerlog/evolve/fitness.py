@@ -109,6 +109,7 @@ class Individual:
     seed: int
     fitness: FitnessSettings
     run_name: str = ""
+    folder_name: str = ""  # default g<generation>; the reproduction names its policies' folders itself
 
     def log_config(self, role: str) -> dict[str, Any]:
         """The ``evolve`` entry of the individual's logs' config."""
@@ -116,11 +117,11 @@ class Individual:
 
     @property
     def folder(self) -> Path:
-        return Path(self.run_dir) / f"g{self.generation:02d}"
+        return Path(self.run_dir) / (self.folder_name or f"g{self.generation:02d}")
 
     @property
     def stem(self) -> str:
-        return f"i{self.index:02d}"
+        return f"{'p' if self.folder_name else 'i'}{self.index:02d}"
 
     @property
     def train_path(self) -> Path:

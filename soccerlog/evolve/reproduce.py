@@ -1,0 +1,313 @@
+"""The paper's experiment end to end, over seeds: GA runs, then policies trained under equal and under each
+run's best weights, each evaluated against the paper's four opponents on both sides; Table 1 and 2.
+
+Layout of DIR::
+
+    settings.json              what defines the reproduction (checked on resume, like a run directory)
+    ga-0/, ga-1/, ...          one GA run directory per GA run (run seed = r)
+    policies/equal/p03-*.mcap  policy 3 trained under equal weights, and its evaluation games
+    policies/ga-1/p03-*.mcap   policy 3 trained under GA run 1's best weights
+    results.parquet            one row per evaluation game
+    table1.md, table2.md       the paper's tables with confidence intervals
+
+Every policy k of every weight set trains from the same training seed (so equal and learned meet the
+same training games) and plays the same evaluation games. Statistics (Table 1): a policy's score rate
+against an opponent is the mean over its evaluation games (both sides x eval games); a cell is the mean
+over policies with a 95% Student-t interval over policies; learned pools the policies of all GA runs;
+"learned beats equal" is Welch's t test on the per-policy means, per opponent and for the total (the
+sum over opponents of a policy's means).
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+from collections.abc import Callable
+from dataclasses import dataclass, replace
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+import polars as pl
+
+from soccerlog.errors import UserError
+from soccerlog.evolve.backends import Backend
+from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult
+from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, evolve
+from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
+from soccerlog.metrics import METRIC_NAMES
+from soccerlog.reward import PAPER_WEIGHTS, Weights, load_weights
+from soccerlog.stats import mean_ci, welch
+
+SETTINGS_JSON = "settings.json"
+#: The paper's Table 1 (one draw per cell).
+PAPER_TABLE1: dict[str, tuple[float, float]] = {
+    "null": (19.444, 28.245),
+    "brian": (6.376, 17.796),
+    "kechze": (8.75, 12.666),
+    "sibhetero": (-52.5, -4.900),
+}
+PAPER_TOTAL = (-17.93, 53.807)
+POLICY_SEED0 = 50_000
+
+
+@dataclass(frozen=True)
+class ReproduceSettings:
+    """The experiment: `ga_runs` GA runs of `evolve` (seed r each), then `policies` policies per weight set,
+    each with `eval_games` games per opponent and side of `eval_seconds`."""
+
+    evolve: EvolveSettings
+    ga_runs: int = 3
+    policies: int = 10
+    eval_games: int = 2
+    eval_seconds: float = 200.0
+    opponents: tuple[str, ...] = DEFAULT_OPPONENTS
+    preset: str = "paper"
+
+    def __post_init__(self) -> None:
+        if self.ga_runs < 1 or self.policies < 2 or self.eval_games < 1:
+            raise UserError("--ga-runs must be >= 1, --policies >= 2 (a confidence interval), --eval-games >= 1")
+
+    def policy_fitness(self) -> FitnessSettings:
+        """How each Table 1 policy is trained (as the GA's individuals) and evaluated (the four opponents)."""
+        f = self.evolve.fitness
+        return replace(
+            f,
+            eval_games=self.eval_games,
+            eval_seconds=self.eval_seconds,
+            eval_opponents=self.opponents,
+            eval_sides=("west", "east"),
+        )
+
+    def to_dict(self) -> dict[str, Any]:
+        return {
+            "evolve": self.evolve.to_dict(),
+            "ga_runs": self.ga_runs,
+            "policies": self.policies,
+            "eval_games": self.eval_games,
+            "eval_seconds": self.eval_seconds,
+            "opponents": list(self.opponents),
+            "preset": self.preset,
+        }
+
+
+def quick(preset_fitness: FitnessSettings, preset: str) -> ReproduceSettings:
+    """A small budget for trying it out and for tests: a few minutes on a 2-core machine."""
+    f = replace(preset_fitness, train_seconds=60.0, eval_seconds=min(preset_fitness.eval_seconds, 30.0), eval_games=1)
+    return ReproduceSettings(
+        EvolveSettings(population=6, generations=2, fitness=f),
+        ga_runs=2,
+        policies=3,
+        eval_games=1,
+        eval_seconds=60.0,
+        preset=preset,
+    )
+
+
+def _check_dir(out: Path, settings: ReproduceSettings) -> None:
+    if out.exists() and not out.is_dir():
+        raise UserError(f"{out} exists and is not a folder")
+    if not out.parent.is_dir():
+        raise UserError(f"the folder {out.parent} does not exist")
+    path = out / SETTINGS_JSON
+    mine = settings.to_dict()
+    if path.exists():
+        theirs = json.loads(path.read_text(encoding="utf-8"))
+        if theirs != mine:
+            keys = sorted(k for k in set(theirs) | set(mine) if theirs.get(k) != mine.get(k))
+            raise UserError(
+                f"{out} holds a reproduction of other settings (differing: {', '.join(keys)}); use another folder"
+            )
+        return
+    if out.exists() and any(out.iterdir()):
+        raise UserError(f"{out} is not empty and holds no {SETTINGS_JSON}: it is not a reproduction folder")
+    out.mkdir(exist_ok=True)
+    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
+    tmp.write_text(json.dumps(mine, indent=2, sort_keys=True) + "\n", encoding="utf-8")
+    os.replace(tmp, path)
+
+
+@dataclass
+class Reproduction:
+    settings: ReproduceSettings
+    runs: list[RunResult]
+    results: pl.DataFrame  # one row per evaluation game
+    table1: str
+    table2: str
+
+
+def reproduce(
+    out_dir: str | os.PathLike[str],
+    settings: ReproduceSettings,
+    backend: Backend,
+    on_stage: Callable[[str, int], None] | None = None,
+    on_result: Callable[[IndividualResult], None] | None = None,
+) -> Reproduction:
+    """Run (or resume) the experiment in `out_dir`. `on_stage(name, n)` announces each stage of n items."""
+    out = Path(out_dir)
+    _check_dir(out, settings)
+    runs = []
+    for r in range(settings.ga_runs):
+        s = replace(settings.evolve, seed=r)
+        start = None
+        if on_stage is not None:
+
+            def start(g: int, n: int, r: int = r, s: EvolveSettings = s) -> None:
+                on_stage(f"GA run {r + 1}/{settings.ga_runs}, generation {g + 1}", s.population)
+
+        runs.append(evolve(out / f"ga-{r}", s, backend, start, on_result))
+    weight_sets: dict[str, Weights] = {"equal": Weights.equal()}
+    for r in range(settings.ga_runs):
+        weight_sets[f"ga-{r}"] = load_weights(out / f"ga-{r}" / BEST_JSON)
+    fitness = settings.policy_fitness()
+    policies = [
+        Individual(
+            str(out / "policies"),
+            0,
+            k,
+            tuple(float(x) for x in w.vector),
+            POLICY_SEED0 + 100 * k,
+            fitness,
+            out.name,
+            folder_name=label,
+        )
+        for label, w in weight_sets.items()
+        for k in range(settings.policies)
+    ]
+    if on_stage:
+        on_stage("Table 1 policies", len(policies))
+    played = backend.map(policies, on_result or (lambda r: None))
+    by_key = {(Path(r.games[0].path).parent.name, r.index): r for r in played}
+    rows = []
+    for ind in policies:
+        res = by_key[(ind.folder_name, ind.index)]
+        for game in res.games:
+            rows.append(
+                {
+                    "weights": ind.folder_name,
+                    "run": None if ind.folder_name == "equal" else int(ind.folder_name.split("-")[1]),
+                    "policy": ind.index,
+                    "train_seed": ind.seed,
+                    "opponent": game.opponent,
+                    "side": game.side,
+                    "seed": game.seed,
+                    "goals_for": game.goals_for,
+                    "goals_against": game.goals_against,
+                    "score_rate": game.score_rate,
+                    "log": str(Path(game.path).relative_to(out)),
+                }
+            )
+    results = pl.DataFrame(rows)
+    tmp = out / f".results.parquet.tmp{os.getpid()}"
+    results.write_parquet(tmp)
+    os.replace(tmp, out / "results.parquet")
+    t1 = table1(results, settings)
+    t2 = table2({k: v for k, v in weight_sets.items() if k != "equal"})
+    for name, text in (("table1.md", t1), ("table2.md", t2)):
+        (out / f".{name}.tmp").write_text(text, encoding="utf-8")
+        os.replace(out / f".{name}.tmp", out / name)
+    return Reproduction(settings, runs, results, t1, t2)
+
+
+def per_policy(results: pl.DataFrame) -> pl.DataFrame:
+    """Each policy's mean score rate and goals per game against each opponent (learned pools GA runs)."""
+    return (
+        results.with_columns(
+            group=pl.when(pl.col("weights") == "equal").then(pl.lit("equal")).otherwise(pl.lit("learned"))
+        )
+        .group_by(["group", "weights", "policy", "opponent"], maintain_order=True)
+        .agg(pl.col("score_rate").mean(), pl.col("goals_for").mean(), pl.col("goals_against").mean())
+    )
+
+
+def _cell(values: list[float]) -> str:
+    lo, hi = mean_ci(values)
+    return f"{np.mean(values):.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def table1(results: pl.DataFrame, settings: ReproduceSettings) -> str:
+    """Table 1 with 95% confidence intervals over policies, the difference and Welch's test."""
+    pp = per_policy(results)
+    lines = [
+        "| opponent | equal weights | learned weights | learned - equal [95% CI] | Welch p | goals/game equal | "
+        "goals/game learned | paper: equal | paper: learned |",
+        "|---|---|---|---|---|---|---|---|---|",
+    ]
+
+    def vals(group: str, opponent: str | None) -> list[float]:
+        sel = pp.filter(pl.col("group") == group)
+        if opponent is not None:
+            return sel.filter(pl.col("opponent") == opponent)["score_rate"].to_list()
+        return (
+            sel.group_by(["weights", "policy"], maintain_order=True)
+            .agg(pl.col("score_rate").sum())["score_rate"]
+            .to_list()
+        )
+
+    for opp in settings.opponents:
+        e, lv = vals("equal", opp), vals("learned", opp)
+        w = welch(lv, e)
+        ge = pp.filter((pl.col("group") == "equal") & (pl.col("opponent") == opp))
+        gl = pp.filter((pl.col("group") == "learned") & (pl.col("opponent") == opp))
+        paper = PAPER_TABLE1.get(opp, (math.nan, math.nan))
+        lines.append(
+            f"| {opp} | {_cell(e)} | {_cell(lv)} | {w.diff:+.2f} [{w.ci95[0]:.2f}, {w.ci95[1]:.2f}] | {w.p:.3f} | "
+            f"{ge['goals_for'].mean():.1f}-{ge['goals_against'].mean():.1f} | "
+            f"{gl['goals_for'].mean():.1f}-{gl['goals_against'].mean():.1f} | {paper[0]:g} | {paper[1]:g} |"
+        )
+    e, lv = vals("equal", None), vals("learned", None)
+    w = welch(lv, e)
+    lines.append(
+        f"| **total** | {_cell(e)} | {_cell(lv)} | {w.diff:+.2f} [{w.ci95[0]:.2f}, {w.ci95[1]:.2f}] | "
+        f"{w.p:.3f} | | | {PAPER_TOTAL[0]:g} | {PAPER_TOTAL[1]:g} |"
+    )
+    n_eq, n_le = len(vals("equal", settings.opponents[0])), len(vals("learned", settings.opponents[0]))
+    f = settings.evolve.fitness
+    head = [
+        "# Table 1: score rates of policies trained under equal and under learned weights",
+        "",
+        f"{n_eq} policies under equal weights, {n_le} under learned weights ({settings.ga_runs} GA runs x "
+        f"{settings.policies}); each trained one {f.train_seconds:g}-s game against {f.opponent} "
+        f"(credit {f.credit}), then {2 * settings.eval_games} evaluation games of {settings.eval_seconds:g} s "
+        f"per opponent ({settings.eval_games} per side). Cells: mean over policies of each policy's mean score "
+        "rate, 95% Student-t interval over policies; learned - equal: Welch's unequal-variance t test on the "
+        "per-policy means (two-sided p). Total: the sum over opponents of a policy's means. The paper's "
+        "single-draw numbers are beside (its games' lengths are not known; compare signs and ratios).",
+        "",
+    ]
+    return "\n".join(head + lines) + "\n"
+
+
+def table2(runs: dict[str, Weights]) -> str:
+    """Each GA run's best weights sorted by absolute value (the paper's Table 2), with the spread over runs."""
+    labels = list(runs)
+    w = np.array([runs[k].vector for k in labels])
+    lines = ["# Table 2: the learned weights", ""]
+    for label, vec in zip(labels, w, strict=True):
+        order = np.argsort(-np.abs(vec), kind="stable")
+        lines += [f"## {label}", "", "| metric | weight |", "|---|---|"]
+        lines += [f"| {METRIC_NAMES[i]} | {vec[i]:.3f} |" for i in order]
+        lines.append("")
+    mean, sd = w.mean(axis=0), (w.std(axis=0, ddof=1) if len(w) > 1 else np.zeros(12))
+    paper = PAPER_WEIGHTS.vector
+    order = np.argsort(-np.abs(mean), kind="stable")
+    lines += [
+        f"## Spread over the {len(labels)} runs",
+        "",
+        "| metric | mean | s.d. | same sign in runs | paper's Table 2 |",
+        "|---|---|---|---|---|",
+    ]
+    for i in order:
+        agree = max((w[:, i] > 0).sum(), (w[:, i] < 0).sum())
+        lines.append(f"| {METRIC_NAMES[i]} | {mean[i]:.3f} | {sd[i]:.3f} | {agree}/{len(labels)} | {paper[i]:.3f} |")
+    if len(labels) > 1:
+        corr = np.corrcoef(w)
+        pairs = corr[np.triu_indices(len(labels), 1)]
+        lines += [
+            "",
+            f"Agreement between runs: mean pairwise correlation of the weight vectors {pairs.mean():.2f} "
+            f"(range {pairs.min():.2f} to {pairs.max():.2f}); correlation of the mean with the paper's "
+            f"Table 2: {np.corrcoef(mean, paper)[0, 1]:.2f}.",
+        ]
+    return "\n".join(lines) + "\n"
