@@ -56,8 +56,8 @@ class PolicySpec:
 
     def fingerprint(self) -> str:
         """sha256 of what decides the team's play: the policy's bytes, or the reference's name."""
-        data = self.policy.to_bytes() if self.policy is not None else b""
-        return hashlib.sha256(self.source.encode() * (self.policy is None) + data).hexdigest()
+        data = self.policy.to_bytes() if self.policy is not None else self.source.encode()
+        return hashlib.sha256(data).hexdigest()
 
 
 def parse_policy(text: str) -> PolicySpec:
