@@ -95,34 +95,77 @@ def play_game(
     >>> play_game(GameConfig("null", "null", seconds=1.0)).to_dict()["score"]
     {'west': 0, 'east': 0}
     """
-    world_rng, west_rng, east_rng = game_rngs(config.seed)
-    west, east = teams if teams is not None else (make_team(config.west), make_team(config.east))
-    west.reset("west", west_rng)
-    east.reset("east", east_rng)
-    sinks = [t for t in (west, east) if hasattr(t, "tick")] + list(sinks)  # type: ignore[list-item]
-    world = World(config.sim, world_rng)
-    for sink in sinks:
-        sink.start(config, world)
-    events: list[TickEvent] = []
-    n_ticks = config.ticks
-    done = 0
+    game = Game(config, sinks, teams)
     try:
-        for tick in range(n_ticks):
-            commands = tuple(west.act(world.observations("west")) + east.act(world.observations("east")))
-            tick_events = world.step(commands)
-            events += tick_events
-            if sinks:
-                score = (world.score_west, world.score_east)
-                record = TickRecord(tick, commands, world.snapshot(), score, tick_events)
-                for sink in sinks:
-                    sink.tick(record)
-            done = tick + 1  # counted once every sink has it: an interrupted game reports what was kept
+        while game.ticks_done < game.n_ticks:
+            game.step()
+            done = game.ticks_done
             if on_tick is not None and done % 100 == 0:
                 on_tick(done)
             if stop is not None and stop():
                 break
     finally:
-        result = GameResult(config, done, world.score_west, world.score_east, tuple(events))
-        for sink in sinks:
-            sink.end(result)
+        result = game.end()
     return result
+
+
+# ------------------------------------------------------------------------------------- the steppable game
+class Game:
+    """One game played tick by tick: the loop of `play_game`, for callers that drive a game themselves
+    (the environment, ``soccerlog.env``, steps it a decision at a time). Building it resets the teams and
+    starts the sinks; `step` plays one tick (the same order and generators as `play_game`); `end` ends the
+    game for the sinks (also early: an interrupted game) and gives the result.
+
+    >>> game = Game(GameConfig("brian", "null", seconds=1.0))
+    >>> while not game.over:
+    ...     _ = game.step()
+    >>> game.end().ticks
+    20
+    """
+
+    def __init__(self, config: GameConfig, sinks: Sequence[Sink] = (), teams: tuple[Team, Team] | None = None) -> None:
+        world_rng, west_rng, east_rng = game_rngs(config.seed)
+        west, east = teams if teams is not None else (make_team(config.west), make_team(config.east))
+        west.reset("west", west_rng)
+        east.reset("east", east_rng)
+        self.config = config
+        self.west, self.east = west, east
+        self.sinks: list[Sink] = [t for t in (west, east) if hasattr(t, "tick")] + list(sinks)  # type: ignore[misc]
+        self.world = World(config.sim, world_rng)
+        for sink in self.sinks:
+            sink.start(config, self.world)
+        self.events: list[TickEvent] = []
+        self.n_ticks = config.ticks
+        self.ticks_done = 0  # counted once every sink has the tick: an interrupted game reports what was kept
+        self.result: GameResult | None = None
+
+    @property
+    def over(self) -> bool:
+        """Whether the game has no tick left to play (all played, or ended early)."""
+        return self.result is not None or self.ticks_done >= self.n_ticks
+
+    def step(self) -> list[TickEvent]:
+        """Play the next tick; return its events."""
+        if self.over:
+            raise RuntimeError(f"the game is over after {self.ticks_done} ticks")
+        world, sinks = self.world, self.sinks
+        tick = self.ticks_done
+        commands = tuple(self.west.act(world.observations("west")) + self.east.act(world.observations("east")))
+        tick_events = world.step(commands)
+        self.events += tick_events
+        if sinks:
+            score = (world.score_west, world.score_east)
+            record = TickRecord(tick, commands, world.snapshot(), score, tick_events)
+            for sink in sinks:
+                sink.tick(record)
+        self.ticks_done = tick + 1
+        return tick_events
+
+    def end(self) -> GameResult:
+        """End the game (the sinks' `end`, once) and return its result; later calls return the same result."""
+        if self.result is None:
+            w = self.world
+            self.result = GameResult(self.config, self.ticks_done, w.score_west, w.score_east, tuple(self.events))
+            for sink in self.sinks:
+                sink.end(self.result)
+        return self.result

@@ -12,6 +12,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams, TeamMetrics, compute_metrics
+from soccerlog.metrics_small import compute_metrics_small
 from soccerlog.reward import SIDES, Goal, Weights, delayed_reward, immediate_reward
 
 
@@ -59,4 +60,31 @@ def score_ticks(
     metrics = compute_metrics(robot_xy[:, :5], robot_xy[:, 5:], ball_xy, params, prev_has)
     immediate = {side: immediate_reward(metrics.values(side), weights) for side in SIDES}
     delayed = {side: delayed_reward(goal_by, side) for side in SIDES}
+    return ScoredTicks(metrics, immediate, delayed)
+
+
+_WEST, _EAST = int(Goal.WEST), int(Goal.EAST)
+
+
+def score_ticks_small(
+    robot_xy: np.ndarray,
+    ball_xy: np.ndarray,
+    goal_by: np.ndarray,
+    weights: Weights,
+    params: MetricParams = DEFAULT_PARAMS,
+    prev_has: tuple[bool, bool] = (False, False),
+) -> ScoredTicks:
+    """``score_ticks`` bit for bit, at a fraction of its fixed cost for a few ticks (an environment step):
+    the metrics through ``metrics_small.compute_metrics_small``, the rewards with the same operations in
+    the same order as ``reward.immediate_reward`` and ``reward.delayed_reward``."""
+    metrics = compute_metrics_small(robot_xy, ball_xy, params, prev_has)
+    codes = np.asarray(goal_by)
+    if codes.shape != (metrics.west.shape[0],):
+        raise ValueError(f"goal_by must have shape (T,) with T = len(ball_xy), got {codes.shape}")
+    w = weights.vector
+    immediate, delayed = {}, {}
+    for side, own, opp in (("west", _WEST, _EAST), ("east", _EAST, _WEST)):
+        terms = np.concatenate([np.zeros((len(codes), 1)), metrics.values(side) * w], axis=1)  # 0.0, w_i * m_i
+        immediate[side] = np.add.accumulate(terms, axis=1)[:, -1]  # summed left to right (accumulate is serial)
+        delayed[side] = (codes == own).astype(np.float64) - (codes == opp)
     return ScoredTicks(metrics, immediate, delayed)

@@ -66,6 +66,8 @@ def replay_updates(
     decisions = decisions.select(mine)
     if len(decisions) == 0:
         raise UserError(f"{log.path.name} carries no learner decisions (a game without a learning team?)")
+    if (decisions.action < 0).any():
+        raise UserError(f"{log.path.name}: its learners commanded their motors (no discrete actions to learn from)")
     states = log.states()
     if len(states) == 0:
         raise UserError(f"{log.path.name} holds no ticks to score its decisions with")

@@ -22,12 +22,12 @@ action) and ``random`` (a uniformly random action at every decision).
 
 Two team rules keep the actions from gridlock: only one robot plays the ball (``actions.py``), and a
 learner that commands speed but has not moved for ``STUCK_TICKS`` ticks drives off in a random
-direction (from the team's generator) for ``ESCAPE_TICKS`` ticks.
+direction (from the team's generator) for ``ESCAPE_TICKS`` ticks. Both rules, and the goalie, are the
+per-tick control of ``learn/control.py``, which the environment (``soccerlog.env``) shares.
 """
 
 from __future__ import annotations
 
-import math
 from collections.abc import Sequence
 from dataclasses import dataclass
 from itertools import chain
@@ -37,7 +37,8 @@ import numpy as np
 
 from recorder.arrays import DecisionArrays
 from soccerlog.game import GameConfig, GameResult, TickRecord
-from soccerlog.learn.actions import BALL_ACTIONS, N_ACTIONS, act
+from soccerlog.learn.actions import N_ACTIONS
+from soccerlog.learn.control import LearnerControl
 from soccerlog.learn.credit import TickRewards, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name
 from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, apply_updates, choose, decision_return
@@ -47,15 +48,10 @@ from soccerlog.reward import Weights
 from soccerlog.scoring import goal_codes
 from soccerlog.sim.types import Command, Observation, Side
 from soccerlog.sim.world import World
-from soccerlog.teams import sibhetero
 
 Mode = Literal["learn", "greedy", "fixed", "random"]
 MODES: tuple[str, ...] = ("learn", "greedy", "fixed", "random")
 
-STUCK_SPEED = 0.2  # commanding at least this fraction of top speed ...
-STUCK_MOVE_M = 0.001  # ... while moving less than this per tick ...
-STUCK_TICKS = 10  # ... for this many ticks: stuck
-ESCAPE_TICKS = 5  # then drive off in a random direction for this many ticks
 SNAPSHOT_S = 60.0
 
 
@@ -129,11 +125,8 @@ class LearnerTeam:
         self._started = False
         self._last_decision = -(10**9)
         self._current: _Round | None = None
-        self._last_xy: list[tuple[float, float] | None] = [None] * N_LEARNERS
-        self._stuck = [0] * N_LEARNERS
-        self._escape_left = [0] * N_LEARNERS
-        self._escape_heading = [0.0] * N_LEARNERS
-        self._last_speed = [0.0] * N_LEARNERS
+        self._control = LearnerControl()
+        self._control.reset(rng)
         # batch buffers (sink side)
         self._rounds: list[_Round] = []
         self._buf_states: list[tuple[float, ...]] = []
@@ -154,13 +147,7 @@ class LearnerTeam:
         if tick - self._last_decision >= self.settings.decision_ticks or field[0].just_scored != 0:
             self._decide(tick, field)
         assert self._current is not None
-        actions = self._current.actions
-        ball_player = self._ball_player(field, actions)
-        goalie = sibhetero.decide(observations[0])
-        out = [goalie]
-        for j, o in enumerate(field):
-            cmd = self._unstick(j, o, act(actions[j], o, ball_player == j))
-            out.append(cmd._replace(action=actions[j], state=self._current.states[j]))
+        out = self._control.commands(observations, self._current.actions, self._current.states)
         self._buf_rounds.append(self._current)
         return out
 
@@ -185,37 +172,6 @@ class LearnerTeam:
         if self.mode == "learn":
             return self.settings.epsilon_at(self._trained_before + tick, self._tick_s)
         return 1.0 if self.mode == "random" else 0.0
-
-    @staticmethod
-    def _ball_player(field: Sequence[Observation], actions: list[int]) -> int:
-        """The learner on a ball action closest to the ball (the lowest player on a tie), or -1."""
-        best, best_d2 = -1, math.inf
-        for j, (o, a) in enumerate(zip(field, actions, strict=True)):
-            if a in BALL_ACTIONS:
-                d2 = o.ball[0] * o.ball[0] + o.ball[1] * o.ball[1]
-                if d2 < best_d2:
-                    best, best_d2 = j, d2
-        return best
-
-    def _unstick(self, j: int, o: Observation, cmd: Command) -> Command:
-        """The command after the unstick rule (see the module docs): an escaping robot does not kick."""
-        last = self._last_xy[j]
-        self._last_xy[j] = o.position
-        if last is not None and self._last_speed[j] >= STUCK_SPEED and self._escape_left[j] == 0:
-            moved = math.hypot(o.position[0] - last[0], o.position[1] - last[1])
-            self._stuck[j] = self._stuck[j] + 1 if moved < STUCK_MOVE_M else 0
-        else:
-            self._stuck[j] = 0
-        if self._stuck[j] >= STUCK_TICKS:
-            self._stuck[j] = 0
-            self._escape_left[j] = ESCAPE_TICKS
-            self._escape_heading[j] = float(self.rng.uniform(0.0, 2.0 * math.pi))
-        if self._escape_left[j] > 0:
-            self._escape_left[j] -= 1
-            self._last_speed[j] = 1.0
-            return Command(self._escape_heading[j], 1.0, False)
-        self._last_speed[j] = cmd.speed
-        return cmd
 
     # ------------------------------------------------------------------------------------- sink API
     def start(self, config: GameConfig, world: World) -> None:

@@ -1,0 +1,262 @@
+"""One episode: a game driven a decision at a time, scored step by step, optionally recorded.
+
+The game is ``soccerlog.game.Game``, the loop ``play_game`` runs: the same decision order and the same
+generators (``game.game_rngs`` of the episode's seed), so an episode equals the game ``play_game`` plays
+with a learning team taking the same actions. The controlled team is ``ExternalTeam``: each tick it plays
+the agents' current actions through ``soccerlog.learn.control.LearnerControl`` (the per-tick control the
+learning team uses). A step plays ``decision_ticks`` ticks, or fewer when a goal is scored in it: the
+step ends with the goal's tick, so the next decision is taken at the kick-off placement, as the learning
+team decides (``LearnerTeam``).
+
+Rewards come from the step's ticks through ``scoring.score_ticks_small`` (bit for bit
+``scoring.score_ticks``, what recording and rescoring use), the possession history carried from step to
+step: a step's reward is the sum of the team's total reward (immediate + delayed) over its ticks.
+"""
+
+from __future__ import annotations
+
+import itertools
+import re
+from dataclasses import dataclass
+from pathlib import Path
+from typing import Any
+
+import numpy as np
+
+from recorder.arrays import DecisionArrays
+from soccerlog.game import Game, GameConfig, GameResult
+from soccerlog.learn.actions import ACTION_NAMES
+from soccerlog.learn.control import LearnerControl
+from soccerlog.learn.games import LEARNER_NAME
+from soccerlog.learn.qlearning import LearnerSettings
+from soccerlog.learn.state import state_of
+from soccerlog.metrics import DEFAULT_PARAMS, METRIC_NAMES
+from soccerlog.recording import RecordingSink
+from soccerlog.reward import Goal
+from soccerlog.scoring import score_ticks_small
+from soccerlog.sim.types import Command, Observation, Side
+from soccerlog.teams import make_team
+
+from .settings import EnvSettings
+from .spaces import features
+
+EXTERNAL = "external"  # the learner mode of an environment's team in a log's config
+_EPISODE_NAME = re.compile(r"^episode-(\d+)-seed-\d+\.mcap$")
+
+
+class ExternalTeam:
+    """The controlled team: each tick it plays the actions last set (``set_actions`` / ``set_motors``)."""
+
+    name = LEARNER_NAME
+
+    def __init__(self, players: tuple[int, ...]) -> None:
+        self.control = LearnerControl(players)
+        n = len(players)
+        self.actions: list[int] = [0] * n
+        self.motors: list[Command] | None = None
+        self.states: list[int] = [-1] * n
+
+    def reset(self, side: Side, rng: np.random.Generator) -> None:
+        self.control.reset(rng)
+
+    def act(self, observations: list[Observation]) -> list[Command]:
+        if self.motors is not None:
+            return self.control.motor_commands(observations, self.motors, self.states)
+        return self.control.commands(observations, self.actions, self.states)
+
+
+@dataclass(frozen=True)
+class StepResult:
+    """What one step did: the team's reward over its ticks and what the infos report."""
+
+    tick: int  # the decision's tick (the step's first)
+    ticks: int  # ticks played
+    reward: float  # sum over the ticks of the team's total reward (immediate + delayed)
+    immediate: float
+    delayed: float
+    metrics: dict[str, float]  # the twelve metrics of the team's perspective, mean over the step's ticks
+    scored: int  # goals for and against in this step
+    conceded: int
+
+
+def learner_entry(settings: EnvSettings) -> dict[str, Any]:
+    """The ``learner`` entry of an episode log's config, shaped as ``learn.games.learner_config`` writes it."""
+    return {
+        settings.side: {
+            "mode": EXTERNAL,
+            "fixed_action": None,
+            "policy_source": EXTERNAL,
+            "policy_sha256": None,
+            # what `soccerlog learn --from` replays the decisions with (the env's decision interval)
+            "settings": LearnerSettings(decision_ticks=settings.decision_ticks).to_dict(),
+            "credit": "team",
+            "action_names": list(ACTION_NAMES) if settings.action_kind == "discrete" else [],
+            "weights": settings.weights.to_dict(),
+            "players": list(settings.players),
+            "action_kind": settings.action_kind,
+            "observation_kind": settings.observation_kind,
+        }
+    }
+
+
+def next_episode_index(record_dir: Path) -> int:
+    """The index after the highest ``episode-<n>-seed-<s>.mcap`` in `record_dir` (0 when none): an
+    environment never overwrites an episode log."""
+    found = [int(m.group(1)) for p in record_dir.glob("episode-*.mcap") if (m := _EPISODE_NAME.match(p.name))]
+    return max(found, default=-1) + 1
+
+
+def episode_path(record_dir: Path, index: int, seed: int) -> Path:
+    return record_dir / f"episode-{index:06d}-seed-{seed}.mcap"
+
+
+class Episode:
+    """One game of the controlled team of `settings` against its opponent, from game seed `seed`.
+
+    `log_path` records it (a ``RecordingSink`` with the ``/learner/decisions`` channel and the
+    config's ``learner`` and ``env`` entries); `index` is the episode's number in its environment.
+    """
+
+    def __init__(self, settings: EnvSettings, seed: int, log_path: Path | None = None, index: int = 0) -> None:
+        self.settings = settings
+        self.seed = seed
+        self.side: Side = settings.side
+        self.players = settings.players
+        side, opp = (LEARNER_NAME, settings.opponent) if self.side == "west" else (settings.opponent, LEARNER_NAME)
+        config = GameConfig(side, opp, seconds=settings.seconds, seed=seed)
+        self.team = ExternalTeam(self.players)
+        opponent = make_team(settings.opponent)
+        teams = (self.team, opponent) if self.side == "west" else (opponent, self.team)
+        self.log_path = log_path
+        self.sink: RecordingSink | None = None
+        sinks = []
+        if log_path is not None:
+            extra = {"learner": learner_entry(settings), "env": {**settings.to_dict(), "episode": index}}
+            self.sink = RecordingSink(
+                log_path, weights=settings.weights, weights_source="env", params=DEFAULT_PARAMS, extra_config=extra
+            )
+            sinks.append(self.sink)
+        self.game = Game(config, sinks, teams)
+        self.world = self.game.world
+        self._base = 0 if self.side == "west" else config.sim.players_per_team
+        self._own, self._opp = (Goal.WEST, Goal.EAST) if self.side == "west" else (Goal.EAST, Goal.WEST)
+        self._prev_has = (False, False)
+        self._need_states = settings.observation_kind == "discrete" or self.sink is not None
+        self._pending: list[tuple[Any, ...]] = []  # decision rows not yet handed to the sink
+        self._written_batches = 0
+        self._look()
+
+    # ------------------------------------------------------------------------------------------- state
+    @property
+    def over(self) -> bool:
+        return self.game.over
+
+    @property
+    def ticks_left(self) -> int:
+        return self.game.n_ticks - self.game.ticks_done
+
+    @property
+    def score(self) -> tuple[int, int]:
+        """(goals for, goals against) of the controlled team."""
+        w = self.world
+        return (w.score_west, w.score_east) if self.side == "west" else (w.score_east, w.score_west)
+
+    def _look(self) -> None:
+        """The controlled players' observations and states at the start of the next tick."""
+        observations = self.world.observations(self.side)
+        self.observations = [observations[p] for p in self.players]
+        if self._need_states:
+            self.states = [state_of(o) for o in self.observations]
+        else:
+            self.states = [-1] * len(self.players)
+
+    def observe(self) -> list[Any]:
+        """Each agent's observation now: a float32 feature row (``box``) or its state (``discrete``)."""
+        if self.settings.observation_kind == "discrete":
+            return list(self.states)
+        return list(features(self.world, self.side, self.players, self.ticks_left))
+
+    # -------------------------------------------------------------------------------------------- step
+    def step(self, actions: list[int] | list[Command]) -> StepResult:
+        """Play one step with one action per controlled player (ints, or motor ``Command``s)."""
+        if self.over:
+            raise RuntimeError("the episode is over; reset the environment to start a new one")
+        team, game, world = self.team, self.game, self.world
+        discrete = self.settings.action_kind == "discrete"
+        if discrete:
+            team.actions, team.motors = list(actions), None  # type: ignore[arg-type]
+        else:
+            team.motors = list(actions)  # type: ignore[arg-type]
+        team.states = self.states
+        decided = game.ticks_done
+        decision_obs = self.observations
+        rows = []
+        goals: list[tuple[int, str]] = []
+        robots = world.robots
+        for _ in range(self.settings.decision_ticks):
+            events = game.step()
+            rows.append([world.ball_x, world.ball_y, *itertools.chain.from_iterable((r.x, r.y) for r in robots)])
+            if events:
+                goals += [(e.tick, str(e.detail["side"])) for e in events if e.kind == "goal"]
+                if goals:
+                    break
+            if game.over:
+                break
+        n = len(rows)
+        table = np.array(rows)
+        codes = np.zeros(n, dtype=np.int8)
+        for tick, side in goals:
+            codes[tick - decided] = Goal.WEST if side == "west" else Goal.EAST
+        scored = score_ticks_small(
+            table[:, 2:].reshape(n, 10, 2), table[:, :2], codes, self.settings.weights, DEFAULT_PARAMS, self._prev_has
+        )
+        self._prev_has = scored.metrics.last_has
+        immediate = float(scored.immediate[self.side].sum())
+        delayed = float(scored.delayed[self.side].sum())
+        reward = float(scored.total(self.side).sum())
+        means = scored.metrics.values(self.side).mean(axis=0).tolist()
+        result = StepResult(
+            tick=decided,
+            ticks=n,
+            reward=reward,
+            immediate=immediate,
+            delayed=delayed,
+            metrics=dict(zip(METRIC_NAMES, means, strict=True)),
+            scored=int((codes == self._own).sum()),
+            conceded=int((codes == self._opp).sum()),
+        )
+        if self.sink is not None:
+            for j, p in enumerate(self.players):
+                action = int(actions[j]) if discrete else -1  # type: ignore[arg-type]
+                x, y = decision_obs[j].position
+                self._pending.append((decided, self._base + p, self.states[j], action, reward, x, y))
+            batch = game.ticks_done // self.sink.batch_ticks
+            if batch > self._written_batches or game.over:
+                self._write_decisions()
+                self._written_batches = batch
+        self._look()
+        return result
+
+    def _write_decisions(self) -> None:
+        if self.sink is None or not self._pending:
+            return
+        tick, robot, state, action, reward, x, y = (np.array(c) for c in zip(*self._pending, strict=True))
+        self._pending = []
+        self.sink.write_decisions(
+            DecisionArrays(
+                tick=tick.astype(np.int64),
+                robot=robot.astype(np.int64),
+                state=state.astype(np.int64),
+                action=action.astype(np.int32),
+                reward=reward.astype(np.float64),
+                epsilon=np.full(len(tick), np.nan),  # the env cannot know an external learner's exploration
+                x=x.astype(np.float64),
+                y=y.astype(np.float64),
+            )
+        )
+
+    def close(self) -> GameResult:
+        """End the game (an unfinished one is logged as interrupted); idempotent."""
+        if self.game.result is None:
+            self._write_decisions()
+        return self.game.end()

@@ -1,0 +1,130 @@
+"""Every setting of the environment, in one frozen dataclass (``EnvSettings``), checked when it is made.
+
+``soccerlog.env.parallel_env(**settings)``, ``soccerlog.env.env(**settings)`` and
+``gymnasium.make("soccerlog/SoccerBots-v0", **settings)`` all take these keyword arguments.
+
+>>> EnvSettings(opponent="brian", seconds=60.0).ticks
+1200
+>>> EnvSettings(weights={"nope": 1.0})
+Traceback (most recent call last):
+...
+soccerlog.errors.UserError: env weights: unknown key 'nope'; known: ballVicinityOccupancy, ...
+"""
+
+from __future__ import annotations
+
+import math
+import numbers
+from collections.abc import Mapping
+from dataclasses import asdict, dataclass, field
+from pathlib import Path
+from typing import Any, Literal
+
+import numpy as np
+
+from soccerlog.errors import UserError
+from soccerlog.learn.control import LEARNER_PLAYERS
+from soccerlog.reward import Weights, load_weights
+from soccerlog.sim.config import SimConfig
+from soccerlog.sim.types import SIDES, Side
+from soccerlog.teams import REGISTRY, team_names
+
+ActionKind = Literal["discrete", "box"]
+ObservationKind = Literal["box", "discrete"]
+ACTION_KINDS: tuple[str, ...] = ("discrete", "box")
+OBSERVATION_KINDS: tuple[str, ...] = ("box", "discrete")
+
+
+@dataclass(frozen=True)
+class EnvSettings:
+    """The environment's settings.
+
+    - opponent: the scripted opponent, any registry name (``soccerlog.teams``).
+    - side: the controlled team's side, ``west`` or ``east``.
+    - seconds: simulated length of an episode (one game), s.
+    - decision_ticks: ticks per step (50 ms each); a step ends early with a goal (see ``docs/env.md``).
+    - weights: the reward weights: ``Weights``, a mapping of the twelve metric names, or a weights file path.
+    - seed: the game seed of the first episode when ``reset()`` is given none (later ones are drawn from it).
+    - action_kind: ``discrete`` (the five Braitenberg actions) or ``box`` (heading, speed, kick).
+    - observation_kind: ``box`` (features in the attacking frame) or ``discrete`` (the learner's 1296 states).
+    - players: the controlled players, ascending; the others play SibHeteroG (player 0: its goalie).
+      ``(1, 2, 3, 4)`` by default, ``(0, 1, 2, 3, 4)`` for all five.
+    - record_dir: where each episode is written as a soccerlog log (None: no recording).
+    """
+
+    opponent: str = "schemademo"
+    side: Side = "west"
+    seconds: float = 600.0
+    decision_ticks: int = 10
+    weights: Weights = field(default_factory=Weights.equal)
+    seed: int = 0
+    action_kind: ActionKind = "discrete"
+    observation_kind: ObservationKind = "box"
+    players: tuple[int, ...] = LEARNER_PLAYERS
+    record_dir: str | None = None
+
+    def __post_init__(self) -> None:
+        if not isinstance(self.opponent, str) or self.opponent not in REGISTRY:
+            raise UserError(f"env opponent: unknown team {self.opponent!r}; known teams: {', '.join(team_names())}")
+        if self.side not in SIDES:
+            raise UserError(f"env side: must be 'west' or 'east', got {self.side!r}")
+        if not _number(self.seconds) or not math.isfinite(self.seconds) or self.ticks < 1:
+            raise UserError(f"env seconds: must be a finite number of at least one tick (0.05 s), got {self.seconds!r}")
+        if not _integer(self.decision_ticks) or self.decision_ticks < 1:
+            raise UserError(f"env decision_ticks: must be an integer >= 1, got {self.decision_ticks!r}")
+        if not _integer(self.seed) or self.seed < 0:
+            raise UserError(f"env seed: must be an integer >= 0, got {self.seed!r}")
+        object.__setattr__(self, "seed", int(self.seed))
+        object.__setattr__(self, "decision_ticks", int(self.decision_ticks))
+        object.__setattr__(self, "seconds", float(self.seconds))
+        if self.action_kind not in ACTION_KINDS:
+            raise UserError(f"env action_kind: must be one of {', '.join(ACTION_KINDS)}, got {self.action_kind!r}")
+        if self.observation_kind not in OBSERVATION_KINDS:
+            raise UserError(
+                f"env observation_kind: must be one of {', '.join(OBSERVATION_KINDS)}, got {self.observation_kind!r}"
+            )
+        players = tuple(self.players) if isinstance(self.players, tuple | list) else ()
+        if (
+            not players
+            or not all(_integer(p) and 0 <= p <= 4 for p in players)
+            or list(players) != sorted(set(players))
+        ):
+            raise UserError(f"env players: distinct player numbers 0..4 in ascending order, got {self.players!r}")
+        players = tuple(int(p) for p in players)
+        object.__setattr__(self, "players", players)
+        object.__setattr__(self, "weights", _weights(self.weights))
+        if self.record_dir is not None:
+            if not isinstance(self.record_dir, str | Path):
+                raise UserError(f"env record_dir: must be a folder path, got {self.record_dir!r}")
+            object.__setattr__(self, "record_dir", str(self.record_dir))
+
+    @property
+    def ticks(self) -> int:
+        """Ticks of one episode."""
+        return SimConfig().ticks_for(self.seconds)
+
+    def to_dict(self) -> dict[str, Any]:
+        """A JSON-ready copy (what an episode's log stores under ``env``, without ``record_dir``)."""
+        d = asdict(self)
+        d["weights"] = self.weights.to_dict()
+        d["players"] = list(self.players)
+        del d["record_dir"]
+        return d
+
+
+def _number(x: object) -> bool:
+    return isinstance(x, numbers.Real) and not isinstance(x, bool | np.bool_)
+
+
+def _integer(x: object) -> bool:
+    return isinstance(x, numbers.Integral) and not isinstance(x, bool | np.bool_)
+
+
+def _weights(w: object) -> Weights:
+    if isinstance(w, Weights):
+        return w
+    if isinstance(w, str | Path):
+        return load_weights(w)
+    if isinstance(w, Mapping):
+        return Weights.from_mapping(w, source="env weights")
+    raise UserError(f"env weights: a Weights, a mapping of the twelve metric names or a weights file, got {w!r}")

@@ -1,0 +1,135 @@
+"""The environment's spaces: what an agent observes and what it may do, and how either is read.
+
+Observations (per agent; ``observation_kind``):
+
+- ``box`` (the default): ``Box(N_FEATURES,)`` float32, ``FEATURE_NAMES`` in order, every position and
+  velocity in the team's *attacking frame* (x' = a*x, y' = a*y with a = +1 for west, which attacks +x,
+  and -1 for east: a half-turn of the field, so both sides see their play the same way), metres and m/s:
+  own position (x, y) and heading (cos, sin), the ball's position and velocity, the four teammates'
+  positions by player number, the five opponents' positions by player number, the own and the
+  opponent's goals so far and the time left in the episode (s).
+- ``discrete``: ``Discrete(1296)``, the learner's state ``soccerlog.learn.state.state_of``.
+
+Actions (per agent; ``action_kind``):
+
+- ``discrete`` (the default): ``Discrete(5)``, the five Braitenberg actions of ``soccerlog.learn.actions``
+  (0 attack, 1 support, 2 defend, 3 pass_closest, 4 pass_forward), played tick by tick until the next
+  step under the team rules of ``soccerlog.learn.control`` (one ball player, unstick).
+- ``box``: ``Box([-1, 0, 0], [1, 1, 1])`` float32 motor commands held for the step: heading (times pi,
+  in the attacking frame: 0 toward the opponent goal, counter-clockwise), speed (fraction of the top
+  speed) and kick (kicks, when the ball is in the kick zone, above 0.5).
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Sequence
+
+import numpy as np
+from gymnasium import spaces
+
+from soccerlog.learn.actions import N_ACTIONS
+from soccerlog.learn.state import N_STATES
+from soccerlog.sim.config import SimConfig
+from soccerlog.sim.types import Command, Side
+from soccerlog.sim.world import World
+
+FEATURE_NAMES: tuple[str, ...] = (
+    "x",
+    "y",
+    "heading_cos",
+    "heading_sin",
+    "ball_x",
+    "ball_y",
+    "ball_vx",
+    "ball_vy",
+    *(f"mate{k}_{c}" for k in range(4) for c in ("x", "y")),
+    *(f"opp{k}_{c}" for k in range(5) for c in ("x", "y")),
+    "goals_for",
+    "goals_against",
+    "time_left_s",
+)
+N_FEATURES = len(FEATURE_NAMES)  # 29
+MARGIN_M = 0.1  # the position bounds leave this much room around the field
+BALL_SPEED_BOUND_M_PER_S = 1.0  # a kick gives 0.5 m/s, a push the robot's 0.3 m/s; speed is never gained
+
+
+def attack_sign(side: Side) -> float:
+    """+1 for west (attacks toward +x), -1 for east."""
+    return 1.0 if side == "west" else -1.0
+
+
+def feature_space(seconds: float, sim: SimConfig | None = None) -> spaces.Box:
+    """The ``box`` observation space of one agent in an episode of `seconds`."""
+    c = sim or SimConfig()
+    ticks = c.ticks_for(seconds)
+    hx, hy = c.half_length_m + MARGIN_M, c.half_width_m + MARGIN_M
+    v = BALL_SPEED_BOUND_M_PER_S
+    low = [-hx, -hy, -1.0, -1.0, -hx, -hy, -v, -v, *[-hx, -hy] * 9, 0.0, 0.0, 0.0]
+    high = [hx, hy, 1.0, 1.0, hx, hy, v, v, *[hx, hy] * 9, float(ticks), float(ticks), ticks * c.tick_s]
+    return spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)
+
+
+def observation_space(kind: str, seconds: float) -> spaces.Space:
+    """One agent's observation space."""
+    return feature_space(seconds) if kind == "box" else spaces.Discrete(N_STATES)
+
+
+def action_space(kind: str) -> spaces.Space:
+    """One agent's action space."""
+    if kind == "discrete":
+        return spaces.Discrete(N_ACTIONS)
+    return spaces.Box(np.array([-1.0, 0.0, 0.0], np.float32), np.array([1.0, 1.0, 1.0], np.float32), dtype=np.float32)
+
+
+def features(world: World, side: Side, players: Sequence[int], ticks_left: int) -> np.ndarray:
+    """``(len(players), N_FEATURES)`` float32: the ``box`` observations of `players` of `side` now."""
+    a = attack_sign(side)
+    n = world.config.players_per_team
+    robots = world.robots
+    xy = np.array([(r.x, r.y) for r in robots], dtype=np.float64) * a  # (10, 2), attacking frame
+    heading = np.array([robots[p + (0 if side == "west" else n)].heading_rad for p in players])
+    own, opp = (xy[:n], xy[n:]) if side == "west" else (xy[n:], xy[:n])
+    goals_for, goals_against = (
+        (world.score_west, world.score_east) if side == "west" else (world.score_east, world.score_west)
+    )
+    common = [a * world.ball_x, a * world.ball_y, a * world.ball_vx, a * world.ball_vy]
+    tail = [goals_for, goals_against, ticks_left * world.config.tick_s]
+    out = np.empty((len(players), N_FEATURES), dtype=np.float32)
+    for row, p in enumerate(players):
+        mates = np.delete(own, p, axis=0).ravel()
+        h = heading[row]
+        out[row] = [*own[p], a * math.cos(h), a * math.sin(h), *common, *mates, *opp.ravel(), *tail]
+    return out
+
+
+def motor_command(action: np.ndarray, side: Side) -> Command:
+    """The command of a ``box`` action (heading in the attacking frame, speed, kick)."""
+    heading = math.pi * float(action[0]) + (0.0 if side == "west" else math.pi)
+    return Command(heading, float(action[1]), bool(action[2] > 0.5))
+
+
+def check_action(agent: str, action: object, kind: str) -> int | np.ndarray:
+    """`action` as the env plays it (an int, or a float64 (3,) motor array); ValueError when it lies
+    outside the agent's action space."""
+    if kind == "discrete":
+        value = action.item() if isinstance(action, np.ndarray) and action.shape == () else action
+        if isinstance(value, bool | np.bool_) or not isinstance(value, int | np.integer) or not 0 <= value < N_ACTIONS:
+            raise ValueError(
+                f"action of {agent}: {action!r} is outside Discrete({N_ACTIONS}) (an integer 0..{N_ACTIONS - 1})"
+            )
+        return int(value)
+    try:
+        motor = np.asarray(action, dtype=np.float64)
+    except (TypeError, ValueError):
+        motor = np.full(0, np.nan)
+    if (
+        motor.shape != (3,)
+        or not np.isfinite(motor).all()
+        or not (-1.0 <= motor[0] <= 1.0 and 0.0 <= motor[1] <= 1.0 and 0.0 <= motor[2] <= 1.0)
+    ):
+        raise ValueError(
+            f"action of {agent}: {action!r} is outside the motor Box: [heading, speed, kick] with heading in "
+            "[-1, 1] (times pi), speed and kick in [0, 1]"
+        )
+    return motor

@@ -1,0 +1,35 @@
+"""The per-tick control the learning team and the environment share."""
+
+from __future__ import annotations
+
+import numpy as np
+import pytest
+
+from soccerlog.learn.actions import Action
+from soccerlog.learn.control import LearnerControl, ball_player_of
+from soccerlog.sim import SimConfig, World
+from soccerlog.teams import sibhetero
+
+
+def test_goalie_and_learners():
+    world = World(SimConfig(), np.random.default_rng(0))
+    obs = world.observations("west")
+    control = LearnerControl()
+    control.reset(np.random.default_rng(1))
+    out = control.commands(obs, [int(Action.ATTACK)] * 4, [7, 8, 9, 10])
+    assert out[0] == sibhetero.decide(obs[0])  # player 0 is SibHeteroG's goalie, logged as no action
+    assert [c.action for c in out] == [-1, 0, 0, 0, 0] and [c.state for c in out] == [-1, 7, 8, 9, 10]
+    # one ball player: the attacker closest to the ball heads for it at full speed, the others hold off
+    ball_player = ball_player_of(obs[1:], [0] * 4)
+    assert ball_player == 2  # player 3 at (-0.15, 0) is closest to the centre
+    everyone = LearnerControl((0, 1, 2, 3, 4))
+    out = everyone.commands(obs, [int(Action.DEFEND)] * 5, [-1] * 5)
+    assert [c.action for c in out] == [2] * 5
+    motors = everyone.motor_commands(obs, [out[0]._replace(kick=True)] * 5, [1, 2, 3, 4, 5])
+    assert all(c.kick and c.action == -1 for c in motors) and motors[4].state == 5
+
+
+@pytest.mark.parametrize("players", [(), (2, 1), (1, 1), (1, 5)])
+def test_bad_players(players):
+    with pytest.raises(ValueError, match="learning players"):
+        LearnerControl(players)
