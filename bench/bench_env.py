@@ -28,29 +28,40 @@ from soccerlog.scoring import score_ticks, score_ticks_small
 from soccerlog.teams import make_team
 
 
-def env_run(opponent: str, seconds: float, seed: int, decision_ticks: int) -> tuple[float, int]:
+class Clock:
+    """Wall-clock and CPU seconds of a block (CPU time: this process only, less hit by other load)."""
+
+    def __enter__(self) -> Clock:
+        self.wall, self.cpu = time.perf_counter(), time.process_time()
+        return self
+
+    def __exit__(self, *exc: object) -> None:
+        self.wall, self.cpu = time.perf_counter() - self.wall, time.process_time() - self.cpu
+
+
+def env_run(opponent: str, seconds: float, seed: int, decision_ticks: int) -> tuple[Clock, int]:
     env = parallel_env(opponent=opponent, seconds=seconds, decision_ticks=decision_ticks)
     rng = np.random.default_rng(seed)
-    t0 = time.perf_counter()
-    env.reset(seed=seed)
-    while env.agents:
-        env.step({a: int(rng.integers(5)) for a in env.agents})
-    dt = time.perf_counter() - t0
+    with Clock() as clock:
+        env.reset(seed=seed)
+        while env.agents:
+            env.step({a: int(rng.integers(5)) for a in env.agents})
     assert env.episode is not None
-    return dt, env.episode.game.ticks_done
+    return clock, env.episode.game.ticks_done
 
 
-def game_run(west: str, east: str, seconds: float, seed: int) -> tuple[float, int]:
-    t0 = time.perf_counter()
-    result = play_game(GameConfig(west, east, seconds=seconds, seed=seed))
-    return time.perf_counter() - t0, result.ticks
+def game_run(west: str, east: str, seconds: float, seed: int) -> tuple[Clock, int]:
+    with Clock() as clock:
+        result = play_game(GameConfig(west, east, seconds=seconds, seed=seed))
+    return clock, result.ticks
 
 
-def learner_run(opponent: str, seconds: float, seed: int) -> tuple[float, int]:
+def learner_run(opponent: str, seconds: float, seed: int) -> tuple[Clock, int]:
     team = LearnerTeam(mode="random")
-    t0 = time.perf_counter()
-    result = play_game(GameConfig("learner", opponent, seconds=seconds, seed=seed), teams=(team, make_team(opponent)))
-    return time.perf_counter() - t0, result.ticks
+    config = GameConfig("learner", opponent, seconds=seconds, seed=seed)
+    with Clock() as clock:
+        result = play_game(config, teams=(team, make_team(opponent)))
+    return clock, result.ticks
 
 
 def scoring_cost(decision_ticks: int, calls: int = 200) -> tuple[float, float]:
@@ -82,7 +93,14 @@ def main() -> None:
     ap.add_argument("--decision-ticks", type=int, default=10)
     ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
-    runs: dict[str, list[float]] = {"env": [], "sibhetero": [], "brian": [], "learner": []}
+    names = {
+        "env": f"env: learners (random Discrete, {args.decision_ticks}-tick steps) v {args.opponent}",
+        "sibhetero": f"headless game: sibhetero v {args.opponent}",
+        "brian": "headless game: brian v brian",
+        "learner": f"headless game: LearnerTeam (random) v {args.opponent}",
+    }
+    wall: dict[str, list[float]] = {name: [] for name in names}
+    cpu: dict[str, list[float]] = {name: [] for name in names}
     for seed in range(args.repeats):
         timings = {
             "env": env_run(args.opponent, args.seconds, seed, args.decision_ticks),
@@ -90,22 +108,18 @@ def main() -> None:
             "brian": game_run("brian", "brian", args.seconds, seed),
             "learner": learner_run(args.opponent, args.seconds, seed),
         }
-        for name, (dt, ticks) in timings.items():
-            runs[name].append(ticks / dt)
-        print(f"repeat {seed}: " + ", ".join(f"{name} {rate[-1]:,.0f}" for name, rate in runs.items()) + " ticks/s")
-    best = {name: max(rates) for name, rates in runs.items()}
-    names = {
-        "env": f"env: learners (random Discrete, {args.decision_ticks}-tick steps) v {args.opponent}",
-        "sibhetero": f"headless game: sibhetero v {args.opponent}",
-        "brian": "headless game: brian v brian",
-        "learner": f"headless game: LearnerTeam (random) v {args.opponent}",
-    }
-    print(f"best of {args.repeats} ({args.seconds:g} s episodes/games):")
-    for name, rate in best.items():
-        print(f"  {names[name]:<62} {rate:>8,.0f} ticks/s")
+        for name, (clock, ticks) in timings.items():
+            wall[name].append(ticks / clock.wall)
+            cpu[name].append(ticks / clock.cpu)
+        print(f"repeat {seed}: " + ", ".join(f"{name} {rate[-1]:,.0f}" for name, rate in wall.items()) + " ticks/s")
+    print(f"best of {args.repeats} ({args.seconds:g} s episodes/games), ticks/s by wall clock and by CPU time:")
+    for name, label in names.items():
+        print(f"  {label:<62} {max(wall[name]):>8,.0f} {max(cpu[name]):>8,.0f}")
     for ref in ("sibhetero", "brian", "learner"):
-        paired = statistics.median(r / e for r, e in zip(runs[ref], runs["env"], strict=True))
-        print(f"  slowdown env vs {ref:<10} best {best[ref] / best['env']:.2f}x, median of paired runs {paired:.2f}x")
+        for clock, rates in (("wall", wall), ("cpu", cpu)):
+            best = max(rates[ref]) / max(rates["env"])
+            paired = statistics.median(r / e for r, e in zip(rates[ref], rates["env"], strict=True))
+            print(f"  slowdown env vs {ref:<10} ({clock}): best {best:.2f}x, median of paired runs {paired:.2f}x")
     full, small = scoring_cost(args.decision_ticks)
     print(
         f"scoring {args.decision_ticks} ticks: score_ticks {full * 1e3:.3f} ms, score_ticks_small "

@@ -36,7 +36,7 @@ from soccerlog.metrics import (
 _SEP_MAX = 50
 _BALL, _WEST_GOAL, _EAST_GOAL = 10, 11, 12  # point indices after the ten robots
 _OBJECTS = (_BALL, _WEST_GOAL, _EAST_GOAL)  # compute_metrics' object order
-_GOALS = np.array([WEST_GOAL_XY, EAST_GOAL_XY])
+_GOALS = np.array([WEST_GOAL_XY, EAST_GOAL_XY])  # points 11 and 12
 _NONE, _BOTH, _OWN, _GAINED, _LOST, _OPP = (int(p) for p in Possession)
 
 
@@ -167,38 +167,41 @@ def compute_metrics_small(
         empty = np.zeros((0, N_METRICS))
         none = np.zeros(0, dtype=np.int8)
         return TeamMetrics(empty, empty.copy(), none, none.copy(), (bool(prev_has[0]), bool(prev_has[1])))
-    pts = np.concatenate([xy, ball[:, None], np.broadcast_to(_GOALS, (t, 2, 2))], axis=1)  # (T, 13, 2)
+    pts = np.empty((t, 13, 2))  # the ten robots, the ball, the west and the east goal centre
+    pts[:, :10] = xy
+    pts[:, _BALL] = ball
+    pts[:, _WEST_GOAL:] = _GOALS
     px, py = pts[:, :, 0], pts[:, :, 1]
+    table = np.empty((t, 16))  # the per-tick values the twelve metrics of each perspective are read from
 
     # Occupancy and possession: robot minus point, dx*dx + dy*dy <= r*r (metrics.within), per point.
     dx = px[:, None, :10] - px[:, 10:, None]  # (T, 3 points, 10 robots)
     dy = py[:, None, :10] - py[:, 10:, None]
     d2 = dx * dx + dy * dy
     rb, rg = params.ball_vicinity_radius_m, params.goal_vicinity_radius_m
-    inside = d2 <= np.array([rb * rb, rg * rg, rg * rg])[None, :, None]
+    inside = d2 <= np.array([rb * rb, rg * rg, rg * rg])[:, None]
     counts = inside.reshape(t, 3, 2, 5).sum(axis=-1)  # (T, 3 points, west/east)
-    n = np.maximum(counts.sum(axis=-1), 1)[:, :, None]
+    n = np.maximum(counts[:, :, 0] + counts[:, :, 1], 1)
     diff = counts[:, :, 0] - counts[:, :, 1]
     # (a - b) / (a + b), and 0 with nobody: then a - b = 0 and 0 / max(0, 1) is the same 0.0
-    occ = np.stack([diff, -diff], axis=-1) / n  # (T, 3, west/east perspective)
+    np.divide(diff, n, out=table[:, 0:3])
+    np.divide(-diff, n, out=table[:, 3:6])
     rp = params.possession_radius_m
-    holds = d2[:, 0] <= rp * rp  # (T, 10): within possession radius of the ball
-    has = holds.reshape(t, 2, 5).any(axis=-1)
-    has_w, has_e = has[:, 0].tolist(), has[:, 1].tolist()
-    poss_w = np.array(_possession(has_w, has_e, bool(prev_has[0])), dtype=np.int8)
-    poss_e = np.array(_possession(has_e, has_w, bool(prev_has[1])), dtype=np.int8)
+    has = (d2[:, 0] <= rp * rp).reshape(t, 2, 5).any(axis=-1).tolist()  # (T, west/east) within possession radius
+    has_w, has_e = [h[0] for h in has], [h[1] for h in has]
+    codes = np.array([_possession(has_w, has_e, bool(prev_has[0])), _possession(has_e, has_w, bool(prev_has[1]))])
+    codes = codes.astype(np.int8)
+    table[:, 14:16] = POSSESSION_VALUES[codes.T]
 
-    sep = _separation_counts(px, py) / _SEP_MAX  # (T, 6)
+    table[:, 6:12] = _separation_counts(px, py) / _SEP_MAX
 
     area = params.field_area_m2
-    hulls = [[hull_area_m2(team) / area for team in (row[:5], row[5:])] for row in xy.tolist()]
+    table[:, 12:14] = [[hull_area_m2(team) / area for team in (row[:5], row[5:])] for row in xy.tolist()]
 
-    poss = POSSESSION_VALUES[np.stack([poss_w, poss_e], axis=1)]
-    table = np.concatenate([occ[:, :, 0], occ[:, :, 1], sep, np.array(hulls), poss], axis=1)
     return TeamMetrics(
         west=table[:, _WEST_COLUMNS],
         east=table[:, _EAST_COLUMNS],
-        west_possession=poss_w,
-        east_possession=poss_e,
+        west_possession=codes[0],
+        east_possession=codes[1],
         last_has=(has_w[-1], has_e[-1]),
     )

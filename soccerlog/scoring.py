@@ -6,7 +6,7 @@ States are in the log's robot order (index 0..4 west players, 5..9 east players)
 
 from __future__ import annotations
 
-from collections.abc import Iterable
+from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -73,17 +73,20 @@ def score_ticks_small(
     weights: Weights,
     params: MetricParams = DEFAULT_PARAMS,
     prev_has: tuple[bool, bool] = (False, False),
+    sides: Sequence[str] = SIDES,
 ) -> ScoredTicks:
     """``score_ticks`` bit for bit, at a fraction of its fixed cost for a few ticks (an environment step):
     the metrics through ``metrics_small.compute_metrics_small``, the rewards with the same operations in
-    the same order as ``reward.immediate_reward`` and ``reward.delayed_reward``."""
+    the same order as ``reward.immediate_reward`` and ``reward.delayed_reward``; rewards of `sides` only
+    (both by default)."""
     metrics = compute_metrics_small(robot_xy, ball_xy, params, prev_has)
     codes = np.asarray(goal_by)
     if codes.shape != (metrics.west.shape[0],):
         raise ValueError(f"goal_by must have shape (T,) with T = len(ball_xy), got {codes.shape}")
     w = weights.vector
     immediate, delayed = {}, {}
-    for side, own, opp in (("west", _WEST, _EAST), ("east", _EAST, _WEST)):
+    for side in sides:
+        own, opp = (_WEST, _EAST) if side == "west" else (_EAST, _WEST)
         terms = np.concatenate([np.zeros((len(codes), 1)), metrics.values(side) * w], axis=1)  # 0.0, w_i * m_i
         immediate[side] = np.add.accumulate(terms, axis=1)[:, -1]  # summed left to right (accumulate is serial)
         delayed[side] = (codes == own).astype(np.float64) - (codes == opp)

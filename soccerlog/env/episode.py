@@ -15,7 +15,6 @@ step: a step's reward is the sum of the team's total reward (immediate + delayed
 
 from __future__ import annotations
 
-import itertools
 import re
 from dataclasses import dataclass
 from pathlib import Path
@@ -41,6 +40,7 @@ from .settings import EnvSettings
 from .spaces import features
 
 EXTERNAL = "external"  # the learner mode of an environment's team in a log's config
+_WEST, _EAST = int(Goal.WEST), int(Goal.EAST)
 _EPISODE_NAME = re.compile(r"^episode-(\d+)-seed-\d+\.mcap$")
 
 
@@ -139,7 +139,6 @@ class Episode:
         self.game = Game(config, sinks, teams)
         self.world = self.game.world
         self._base = 0 if self.side == "west" else config.sim.players_per_team
-        self._own, self._opp = (Goal.WEST, Goal.EAST) if self.side == "west" else (Goal.EAST, Goal.WEST)
         self._prev_has = (False, False)
         self._need_states = settings.observation_kind == "discrete" or self.sink is not None
         self._pending: list[tuple[Any, ...]] = []  # decision rows not yet handed to the sink
@@ -162,12 +161,14 @@ class Episode:
         return (w.score_west, w.score_east) if self.side == "west" else (w.score_east, w.score_west)
 
     def _look(self) -> None:
-        """The controlled players' observations and states at the start of the next tick."""
-        observations = self.world.observations(self.side)
-        self.observations = [observations[p] for p in self.players]
+        """The controlled players' observations and states at the start of the next tick (only when the
+        observations are states or the decisions are recorded: box features read the world directly)."""
         if self._need_states:
+            observations = self.world.observations(self.side)
+            self.observations = [observations[p] for p in self.players]
             self.states = [state_of(o) for o in self.observations]
         else:
+            self.observations = []
             self.states = [-1] * len(self.players)
 
     def observe(self) -> list[Any]:
@@ -195,35 +196,41 @@ class Episode:
         robots = world.robots
         for _ in range(self.settings.decision_ticks):
             events = game.step()
-            rows.append([world.ball_x, world.ball_y, *itertools.chain.from_iterable((r.x, r.y) for r in robots)])
-            if events:
-                goals += [(e.tick, str(e.detail["side"])) for e in events if e.kind == "goal"]
-                if goals:
-                    break
+            rows.append([world.ball_x, world.ball_y, *[c for r in robots for c in (r.x, r.y)]])
+            if events and any(e.kind == "goal" for e in events):
+                goals = [(e.tick, str(e.detail["side"])) for e in events if e.kind == "goal"]
+                break  # the next decision is taken at the kick-off placement
             if game.over:
                 break
         n = len(rows)
         table = np.array(rows)
         codes = np.zeros(n, dtype=np.int8)
         for tick, side in goals:
-            codes[tick - decided] = Goal.WEST if side == "west" else Goal.EAST
+            codes[tick - decided] = _WEST if side == "west" else _EAST
+        side = self.side
         scored = score_ticks_small(
-            table[:, 2:].reshape(n, 10, 2), table[:, :2], codes, self.settings.weights, DEFAULT_PARAMS, self._prev_has
+            table[:, 2:].reshape(n, 10, 2),
+            table[:, :2],
+            codes,
+            self.settings.weights,
+            DEFAULT_PARAMS,
+            self._prev_has,
+            sides=(side,),
         )
         self._prev_has = scored.metrics.last_has
-        immediate = float(scored.immediate[self.side].sum())
-        delayed = float(scored.delayed[self.side].sum())
-        reward = float(scored.total(self.side).sum())
-        means = scored.metrics.values(self.side).mean(axis=0).tolist()
+        immediate, delayed = scored.immediate[side], scored.delayed[side]
+        reward = float((immediate + delayed).sum())
+        means = scored.metrics.values(side).mean(axis=0).tolist()
+        scored_for = sum(1 for _, by in goals if by == side)
         result = StepResult(
             tick=decided,
             ticks=n,
             reward=reward,
-            immediate=immediate,
-            delayed=delayed,
+            immediate=float(immediate.sum()),
+            delayed=float(delayed.sum()),
             metrics=dict(zip(METRIC_NAMES, means, strict=True)),
-            scored=int((codes == self._own).sum()),
-            conceded=int((codes == self._opp).sum()),
+            scored=scored_for,
+            conceded=len(goals) - scored_for,
         )
         if self.sink is not None:
             for j, p in enumerate(self.players):

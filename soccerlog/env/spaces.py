@@ -87,20 +87,23 @@ def features(world: World, side: Side, players: Sequence[int], ticks_left: int) 
     a = attack_sign(side)
     n = world.config.players_per_team
     robots = world.robots
-    xy = np.array([(r.x, r.y) for r in robots], dtype=np.float64) * a  # (10, 2), attacking frame
-    heading = np.array([robots[p + (0 if side == "west" else n)].heading_rad for p in players])
-    own, opp = (xy[:n], xy[n:]) if side == "west" else (xy[n:], xy[:n])
-    goals_for, goals_against = (
-        (world.score_west, world.score_east) if side == "west" else (world.score_east, world.score_west)
-    )
-    common = [a * world.ball_x, a * world.ball_y, a * world.ball_vx, a * world.ball_vy]
-    tail = [goals_for, goals_against, ticks_left * world.config.tick_s]
+    xy = np.array([c for r in robots for c in (r.x, r.y)]).reshape(2, n, 2) * a  # by side, attacking frame
+    own, opp = (xy[0], xy[1]) if side == "west" else (xy[1], xy[0])
+    base = 0 if side == "west" else n
+    headings = [robots[base + p].heading_rad for p in players]
+    scores = (world.score_west, world.score_east) if side == "west" else (world.score_east, world.score_west)
     out = np.empty((len(players), N_FEATURES), dtype=np.float32)
-    for row, p in enumerate(players):
-        mates = np.delete(own, p, axis=0).ravel()
-        h = heading[row]
-        out[row] = [*own[p], a * math.cos(h), a * math.sin(h), *common, *mates, *opp.ravel(), *tail]
+    out[:, 0:2] = own[list(players)]
+    out[:, 2] = [a * math.cos(h) for h in headings]
+    out[:, 3] = [a * math.sin(h) for h in headings]
+    out[:, 4:8] = [a * world.ball_x, a * world.ball_y, a * world.ball_vx, a * world.ball_vy]
+    out[:, 8:16] = own[_MATES[list(players)]].reshape(len(players), 8)
+    out[:, 16:26] = opp.reshape(1, 10)
+    out[:, 26:29] = [scores[0], scores[1], ticks_left * world.config.tick_s]
     return out
+
+
+_MATES = np.array([[m for m in range(5) if m != p] for p in range(5)])  # each player's teammates, in order
 
 
 def motor_command(action: np.ndarray, side: Side) -> Command:

@@ -233,6 +233,11 @@ BEHAVIOURS = {
 }
 
 
+_BY_INDEX = tuple(BEHAVIOURS[a] for a in Action)  # what `act` looks up: an enum call per robot and tick costs
+
+
 def act(action: int, o: Observation, ball_player: bool) -> Command:
     """The command of `action` for one robot this tick (its action and state fields left at -1)."""
-    return BEHAVIOURS[Action(action)](o, ball_player)
+    if not 0 <= action < N_ACTIONS:
+        raise ValueError(f"{action} is not an action (0..{N_ACTIONS - 1})")
+    return _BY_INDEX[action](o, ball_player)

@@ -78,8 +78,8 @@ class LearnerControl:
             if j < 0:
                 out.append(sibhetero.decide(o))
                 continue
-            cmd = self._unstick(j, o, act(actions[j], o, ball_player == j))
-            out.append(cmd._replace(action=actions[j], state=states[j]))
+            heading, speed, kick, _, _ = self._unstick(j, o, act(actions[j], o, ball_player == j))
+            out.append(Command(heading, speed, kick, actions[j], states[j]))
         return out
 
     def motor_commands(
@@ -90,7 +90,11 @@ class LearnerControl:
         out: list[Command] = []
         for p, o in enumerate(observations):
             j = self._slot[p]
-            out.append(sibhetero.decide(o) if j < 0 else motors[j]._replace(action=-1, state=states[j]))
+            if j < 0:
+                out.append(sibhetero.decide(o))
+            else:
+                heading, speed, kick, _, _ = motors[j]
+                out.append(Command(heading, speed, kick, -1, states[j]))
         return out
 
     def _unstick(self, j: int, o: Observation, cmd: Command) -> Command:
