@@ -98,6 +98,16 @@ def test_real_game_ticks_scored_step_by_step_equal_one_call(tmp_path):
             assert total.tobytes() == full.total(side).tobytes()
 
 
+def test_one_sides_rewards_only():
+    rng = np.random.default_rng(9)
+    xy, ball = random_ticks(rng, 12, 0)
+    goals = np.array([0] * 5 + [2] + [0] * 6, dtype=np.int8)
+    full = score_ticks(xy, ball, goals, PAPER_WEIGHTS)
+    east = score_ticks_small(xy, ball, goals, PAPER_WEIGHTS, sides=("east",))
+    assert set(east.immediate) == set(east.delayed) == {"east"}
+    assert east.total("east").tobytes() == full.total("east").tobytes() and east.delayed["east"][5] == 1.0
+
+
 def test_bad_shapes():
     with pytest.raises(ValueError, match=r"robot_xy must be \(T, 10, 2\)"):
         compute_metrics_small(np.zeros((3, 5, 2)), np.zeros((3, 2)))

@@ -81,3 +81,5 @@ def test_box_observations_read_the_world_in_the_attacking_frame():
     obs, *_ = west.step(dict.fromkeys(west.agents, 0))
     assert obs["player_1"][names.index("time_left_s")] == pytest.approx(1.5)
     assert np.all(west.observation_space("player_1").contains(obs["player_1"]))
+    state = west.state()
+    assert state.shape == (54,) and state[4 + 5 * 1] == pytest.approx(obs["player_1"][names.index("x")])
