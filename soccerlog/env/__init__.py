@@ -20,6 +20,7 @@ from typing import Any
 
 try:
     import gymnasium
+    from pettingzoo import AECEnv
     from pettingzoo.utils.conversions import parallel_to_aec
 except ImportError as exc:  # pragma: no cover - depends on the installation
     raise ImportError("soccerlog.env needs gymnasium and pettingzoo: pip install 'soccerlog[env]'") from exc
@@ -36,7 +37,7 @@ def parallel_env(**settings: Any) -> SoccerBotsParallelEnv:
     return SoccerBotsParallelEnv(**settings)
 
 
-def env(**settings: Any):  # -> pettingzoo AECEnv
+def env(**settings: Any) -> AECEnv:
     """The PettingZoo AEC environment (the parallel one through ``pettingzoo``'s ``parallel_to_aec``)."""
     return parallel_to_aec(SoccerBotsParallelEnv(**settings))
 

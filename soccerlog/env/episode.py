@@ -16,6 +16,7 @@ step: a step's reward is the sum of the team's total reward (immediate + delayed
 from __future__ import annotations
 
 import re
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -59,7 +60,7 @@ class ExternalTeam:
     def reset(self, side: Side, rng: np.random.Generator) -> None:
         self.control.reset(rng)
 
-    def act(self, observations: list[Observation]) -> list[Command]:
+    def act(self, observations: Sequence[Observation]) -> list[Command]:
         if self.motors is not None:
             return self.control.motor_commands(observations, self.motors, self.states)
         return self.control.commands(observations, self.actions, self.states)
@@ -118,6 +119,8 @@ class Episode:
     """
 
     def __init__(self, settings: EnvSettings, seed: int, log_path: Path | None = None, index: int = 0) -> None:
+        self.observations: list[Observation] = []
+        self.states: list[int] = []
         self.settings = settings
         self.seed = seed
         self.side: Side = settings.side

@@ -104,8 +104,8 @@ class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
         self._next_index += 1
         self.agents = list(self.possible_agents)
         observations = self._episode.observe()
-        info = {"tick": 0, "seed": game_seed, "log": str(path) if path is not None else None, "goals_for": 0}
-        info["goals_against"] = 0
+        log = str(path) if path is not None else None
+        info = {"tick": 0, "seed": game_seed, "log": log, "goals_for": 0, "goals_against": 0}
         return (
             dict(zip(self.agents, observations, strict=True)),
             {a: dict(info) for a in self.agents},
