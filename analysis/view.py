@@ -32,7 +32,7 @@ import math
 import os
 import sys
 import uuid
-from collections.abc import Callable, Iterable, Mapping, Sequence
+from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -206,11 +206,14 @@ class GameData:
         return f"{self.team('west')} v {self.team('east')}" + (f" (seed {seed})" if seed is not None else "")
 
 
-def open_log(path: str | os.PathLike[str]) -> GameData:
+def open_log(path: str | os.PathLike[str], *, verify: bool = False) -> GameData:
     """Read a soccerlog MCAP log for viewing. A log that cannot be read at all is a ``UserError``; a damaged
-    one gives what the reader recovered, with the reader's own warning (it is not suppressed here)."""
+    one gives what the reader recovered, with the reader's own warning (it is not suppressed here). With
+    ``verify`` every chunk is checked first (``Log.verify``)."""
     try:
         with recorder.open(path) as log:
+            if verify:
+                log.verify()
             return GameData.from_log(log)
     except recorder.LogError as exc:
         raise UserError(str(exc)) from None
@@ -687,18 +690,94 @@ def spawn_viewer(data: GameData) -> None:
     rec.flush()
 
 
-def serve_web(data: GameData, *, web_port: int = 9090, grpc_port: int = 9876,
-              on_ready: Callable[[str], None] | None = None) -> rr.RecordingStream:
-    """Serve the game to Rerun's web viewer on localhost; returns the stream (keep it alive) after calling
-    ``on_ready(url)``. The caller keeps the process running for as long as the viewer should be served."""
+def port_in_use(host: str, port: int) -> bool:
+    """Whether a TCP port cannot be listened on at ``host`` (another server holds it)."""
+    import socket
+
+    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    with socket.socket(family, socket.SOCK_STREAM) as s:
+        s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
+        try:
+            s.bind((host, port))
+        except OSError:
+            return True
+    return False
+
+
+def _url_host(bind: str) -> str:
+    host = "localhost" if bind in ("0.0.0.0", "::", "") else bind
+    return f"[{host}]" if ":" in host else host
+
+
+@dataclass
+class WebServer:
+    """Rerun's web viewer and its data server, running as a ``rerun`` process until ``stop``."""
+
+    url: str
+    process: Any  # subprocess.Popen
+    workdir: Any  # tempfile.TemporaryDirectory holding the .rrd served
+
+    def stop(self) -> None:
+        if self.process.poll() is None:
+            self.process.terminate()
+            try:
+                self.process.wait(timeout=10)
+            except Exception:  # noqa: BLE001 - a viewer that does not stop is killed
+                self.process.kill()
+                self.process.wait()
+        self.workdir.cleanup()
+
+
+def serve_web(data: GameData, *, web_port: int = 9090, grpc_port: int = 9876, bind: str = "127.0.0.1",
+              timeout_s: float = 60.0) -> WebServer:
+    """Serve the game to Rerun's web viewer, listening on ``bind`` only (localhost by default).
+
+    rerun-sdk 0.41's ``serve_grpc`` and ``serve_web_viewer`` take no bind address (they listen on every
+    interface), so the game is saved as an .rrd in a temporary folder and served by the ``rerun`` binary of
+    the wheel: ``rerun --serve-web --bind BIND --web-viewer-port W --port G game.rrd``. Returns once both
+    ports accept connections; ``OSError`` if the server ends first (with its last message)."""
+    import socket
+    import subprocess
+    import tempfile
+    import time
     from urllib.parse import quote
 
-    rec = new_recording(data)
-    uri = rec.serve_grpc(grpc_port=grpc_port, default_blueprint=game_blueprint(data))
-    send_game(data, rec)
-    rec.flush()
-    rr.serve_web_viewer(web_port=web_port, open_browser=False, connect_to=uri)
-    url = f"http://localhost:{web_port}/?url={quote(uri, safe='')}"
-    if on_ready is not None:
-        on_ready(url)
-    return rec
+    exe = viewer_executable()
+    if exe is None:
+        raise OSError("the rerun binary is not installed (rerun-sdk's rerun_cli)")
+    workdir = tempfile.TemporaryDirectory(prefix="soccerlog-view-")
+    rrd = save_rrd(data, Path(workdir.name) / "game.rrd")
+    cmd = [exe, "--serve-web", "--bind", bind, "--web-viewer-port", str(web_port), "--port", str(grpc_port),
+           str(rrd)]
+    env = dict(os.environ, RUST_LOG="warn")
+    log_path = Path(workdir.name) / "rerun.log"  # a file, not a pipe: a chatty server never blocks on it
+    with open(log_path, "w") as log_file:
+        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log_file, env=env)
+    host = _url_host(bind)
+    server = WebServer(
+        f"http://{host}:{web_port}/?url={quote(f'rerun+http://{host}:{grpc_port}/proxy', safe='')}", proc, workdir
+    )
+    probe = "::1" if ":" in bind else ("127.0.0.1" if bind in ("0.0.0.0", "") else bind)
+    deadline = time.monotonic() + timeout_s
+    pending = [web_port, grpc_port]
+    while pending:
+        if proc.poll() is not None:
+            err = log_path.read_text(errors="replace")
+            server.stop()
+            lines = [line for line in _strip_ansi(err).splitlines() if line.strip()]
+            raise OSError(f"the rerun web server ended: {lines[-1] if lines else f'exit code {proc.returncode}'}")
+        if time.monotonic() > deadline:
+            server.stop()
+            raise OSError(f"the rerun web server did not listen on ports {pending} within {timeout_s:g} s")
+        try:
+            with socket.create_connection((probe, pending[0]), timeout=0.5):
+                pending.pop(0)
+        except OSError:
+            time.sleep(0.1)
+    return server
+
+
+def _strip_ansi(text: str) -> str:
+    import re
+
+    return re.sub(r"\x1b\[[0-9;]*m", "", text)

@@ -8,11 +8,12 @@
 
 from recorder import schema
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
-from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open
+from recorder.reader import ChannelHealth, ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open
 from recorder.writer import LogWriter
 
 __all__ = [
     "ActionArrays",
+    "ChannelHealth",
     "ChannelInfo",
     "Event",
     "Log",

@@ -53,7 +53,7 @@ from recorder import _mcap, schema
 from recorder._codec import ChannelCodec, decode_event, decode_generic
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
 
-__all__ = ["ChannelInfo", "Log", "LogError", "MissingChannelWarning", "RecoveryWarning", "open"]
+__all__ = ["ChannelHealth", "ChannelInfo", "Log", "LogError", "MissingChannelWarning", "RecoveryWarning", "open"]
 
 
 class LogError(Exception):
@@ -75,6 +75,40 @@ class ChannelInfo:
     message_type: str  # the schema name, e.g. "soccerlog.v1.GameState"
     schema_version: int | None
     message_count: int | None  # None: unknown (no statistics)
+
+
+@dataclass(frozen=True)
+class ChannelHealth:
+    """What of one channel reads back (every chunk CRC-checked) against what the file says was written.
+
+    ``readable + lost == recorded`` when the file's summary gives the counts (``recorded`` is None without
+    one: an unfinished or truncated file, whose lost tail nobody can count). ``missing_ticks`` are the
+    (first, last) tick ranges absent between tick 0 and the channel's last readable tick (tick channels)."""
+
+    topic: str
+    readable: int
+    recorded: int | None
+    missing_ticks: tuple[tuple[int, int], ...] = ()
+
+    @property
+    def lost(self) -> int:
+        """Messages known to be lost: recorded - readable, else the ticks missing before the last one read."""
+        if self.recorded is not None:
+            return max(self.recorded - self.readable, 0)
+        return sum(b - a + 1 for a, b in self.missing_ticks)
+
+
+def tick_gaps(tick: np.ndarray) -> tuple[tuple[int, int], ...]:
+    """The (first, last) ranges missing from ``tick`` (sorted, from 0) up to its last value.
+
+    >>> tick_gaps(np.array([2, 3, 7]))
+    ((0, 1), (4, 6))
+    """
+    if len(tick) == 0:
+        return ()
+    starts = np.concatenate([[-1], tick])
+    out = [(int(a) + 1, int(b) - 1) for a, b in zip(starts[:-1], starts[1:], strict=True) if b - a > 1]
+    return tuple(out)
 
 
 @dataclass
@@ -673,6 +707,26 @@ class Log:
                 except _Damage as exc:
                     self._chunk_damaged(chunk, str(exc))
         return total
+
+    def channel_health(self) -> dict[str, ChannelHealth]:
+        """Topic -> what of that channel reads back and what is lost (reads and checks every chunk)."""
+        recorded = self._stats_counts
+        out = {}
+        for cid, ch in sorted(self._channels.items()):
+            spec = schema.CHANNELS_BY_TOPIC.get(ch.topic)
+            gaps: tuple[tuple[int, int], ...] = ()
+            if spec is None:
+                readable = self._counts().get(cid) or 0
+            elif spec.kind == "events":
+                readable = len(self.events)
+            else:
+                with warnings.catch_warnings():  # the gaps are reported here, not warned again
+                    warnings.simplefilter("ignore")
+                    tick = self._read_ticks(ch.topic, None).tick
+                readable, gaps = len(tick), tick_gaps(tick)
+            known = recorded.get(cid, 0) if recorded is not None else None
+            out[ch.topic] = ChannelHealth(ch.topic, readable, known, gaps)
+        return out
 
     def _verify_chunk(self, chunk: _ChunkRef, f: Any) -> bool:
         if chunk.offset not in self._chunk_status:

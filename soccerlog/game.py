@@ -4,16 +4,44 @@ sink among others, so a game without sinks pays nothing for them.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
 import numpy as np
 
+from soccerlog.errors import UserError
 from soccerlog.sim.config import SimConfig
 from soccerlog.sim.types import Command
 from soccerlog.sim.world import TickEvent, World
 from soccerlog.teams import Team, make_team
+
+#: Seeds are stored as int64 (game tables, parquet); numpy's SeedSequence takes any non-negative int.
+MAX_SEED = 2**63 - 1
+#: The longest game played: one simulated day (1,728,000 ticks) keeps tick counts and returns well in range.
+MAX_GAME_SECONDS = 86_400.0
+
+
+def check_game_values(
+    seconds: float, seed: int, tick_s: float = 0.05, *, names: tuple[str, str] = ("seconds", "seed")
+) -> None:
+    """A UserError (naming the option, e.g. --seconds) for a length or seed the game cannot take.
+
+    >>> check_game_values(0.01, 0)
+    Traceback (most recent call last):
+    ...
+    soccerlog.errors.UserError: seconds 0.01 is shorter than one tick (0.05 s)
+    """
+    s_name, seed_name = names
+    if not math.isfinite(seconds) or seconds <= 0:
+        raise UserError(f"{s_name} must be a positive number, got {seconds}")
+    if seconds > MAX_GAME_SECONDS:
+        raise UserError(f"{s_name} must be at most {MAX_GAME_SECONDS:g} (one simulated day), got {seconds:g}")
+    if round(seconds / tick_s) < 1:
+        raise UserError(f"{s_name} {seconds:g} is shorter than one tick ({tick_s:g} s)")
+    if not 0 <= seed <= MAX_SEED:
+        raise UserError(f"{seed_name} must be in 0..{MAX_SEED} (2**63 - 1), got {seed}")
 
 
 @dataclass(frozen=True)

@@ -5,6 +5,11 @@ Every batch of ticks (10 s of simulated time by default) is turned into arrays, 
 file as chunks, so a crash loses at most the batch being collected (10 s of game). Where processes can
 fork, the scoring and writing run in a child process fed through a pipe (the game loop only collects
 rows); the bytes of the log do not depend on where they were written.
+
+The log follows the output rules of `soccerlog.outputs`: it is written as ``OUT.partial`` (locked by the
+game process, so a second recording to the same output fails at once) and renamed onto ``OUT`` when the
+game ends and the log is finished, also after a clean interruption. A killed recording leaves
+``OUT.partial``, readable up to its last batch (``soccerlog info``, ``soccerlog recover``).
 """
 
 from __future__ import annotations
@@ -30,6 +35,7 @@ from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, Sta
 from soccerlog import __version__
 from soccerlog.game import GameConfig, GameResult, TickRecord
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.outputs import OutputLock, check_output, commit, lock_partial, partial_path
 from soccerlog.reward import SIDES, Weights
 from soccerlog.scoring import goal_codes, score_ticks
 from soccerlog.sim.world import World
@@ -216,6 +222,10 @@ class _BackgroundWriter:
             raise payload
         assert expected is not None and kind == expected, kind
 
+    @property
+    def failed(self) -> bool:
+        return self._failed
+
     def write(self, batch: _Batch) -> None:
         if self._failed:
             return
@@ -266,7 +276,8 @@ def _register_exit_hook() -> None:
 
 @dataclass(eq=False)
 class RecordingSink:
-    """A `game.Sink` that writes the game to an MCAP log at `path`.
+    """A `game.Sink` that writes the game to an MCAP log at `path` (as `path`.partial until it is finished;
+    an existing `path` is refused unless `force`, see `soccerlog.outputs`).
 
     Each batch of `batch_ticks` ticks (10 s of game) is scored, written and flushed; a crash loses at
     most the batch being collected. With `background` (the default where processes can fork) the scoring
@@ -287,6 +298,9 @@ class RecordingSink:
     batch_ticks: int = 200
     extra_config: dict[str, Any] = field(default_factory=dict)
     background: bool = field(default_factory=background_writing_available)
+    force: bool = False
+    _lock: OutputLock | None = None
+    _failed: bool = False
     _writer: _BatchWriter | _BackgroundWriter | None = None
     _rows: list[tuple[float, ...]] = field(default_factory=list)
     _commands: list[tuple[Any, ...]] = field(default_factory=list)
@@ -297,8 +311,17 @@ class RecordingSink:
     def start(self, config: GameConfig, world: World) -> None:
         self._config = config
         log_config = game_log_config(config, self.weights, self.weights_source, self.params, self.extra_config)
-        args = (self.path, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params)
-        self._writer = _BackgroundWriter(*args) if self.background else _BatchWriter(*args)
+        check_output(self.path, force=self.force)
+        partial = partial_path(self.path)
+        self._lock = lock_partial(self.path, force=self.force)
+        args = (partial, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params)
+        try:
+            self._writer = _BackgroundWriter(*args) if self.background else _BatchWriter(*args)
+        except BaseException:
+            self._lock.release()
+            with contextlib.suppress(OSError):
+                partial.unlink()
+            raise
         _register_exit_hook()  # after the writer process started, so it runs before multiprocessing's own
         _OPEN_SINKS.add(self)
 
@@ -325,7 +348,10 @@ class RecordingSink:
             return
         _OPEN_SINKS.discard(self)
         end_event = None
+        flushed = False
         try:
+            if self._failed:  # the error was raised already; close what the writer has
+                return
             self._flush(writer)
             if result is not None:
                 detail = {
@@ -335,8 +361,15 @@ class RecordingSink:
                     "east": result.score_east,
                 }
                 end_event = Event(max(result.ticks - 1, 0), "game_end", detail)
+            flushed = True
         finally:
-            writer.close(end_event)
+            try:
+                writer.close(end_event)
+                if flushed and not self._failed:  # every tick written: the log takes its name (else .partial)
+                    commit(partial_path(self.path), self.path)
+            finally:
+                if self._lock is not None:
+                    self._lock.release()
 
     def _flush(self, writer: _BatchWriter | _BackgroundWriter | None) -> None:
         if writer is None or not self._ticks:
@@ -349,12 +382,19 @@ class RecordingSink:
         state = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=n * width).reshape(n, width)
         flat = chain.from_iterable(chain.from_iterable(commands))
         cmds = np.fromiter(flat, dtype=np.float64, count=n * 10 * 5).reshape(n, 10, 5)
-        writer.write(
-            _Batch(
+        try:
+            self._write(writer, _Batch(
                 ticks=np.array(tick_list, dtype=np.int64),
                 state=state,
                 commands=cmds,
                 scores=np.array(scores, dtype=np.int64).reshape(n, 2),
                 events=events,
-            )
-        )
+            ))
+        except BaseException:
+            self._failed = True  # the log misses this batch: it is not finished cleanly, whatever comes next
+            raise
+
+    def _write(self, writer: _BatchWriter | _BackgroundWriter, batch: _Batch) -> None:
+        writer.write(batch)
+        if getattr(writer, "failed", False):  # a background writer that failed earlier drops batches
+            raise RecordingError("the log writer failed earlier; this batch was not written")

@@ -4,10 +4,12 @@ The metrics are recomputed from the states (not read from the logged metric chan
 with the log's own metric parameters unless others are given; then every weight vector is applied in
 one pass (`reward.immediate_rewards_exact`), which gives bit for bit what the recorder computed online.
 The metrics are computed from the whole game at once, starting from tick 0, as the recorder's batches do.
+A damaged log is rescored over the ticks that read back, with a warning that says so (`soccerlog.damage`).
 """
 
 from __future__ import annotations
 
+import warnings
 from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
@@ -16,8 +18,10 @@ from typing import Any
 import numpy as np
 
 import recorder
+from soccerlog.damage import Damage, damage_config, describe_damage
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams, TeamMetrics, compute_metrics
+from soccerlog.recover import copy_log
 from soccerlog.reward import SIDES, Weights, delayed_reward, immediate_rewards_exact, load_weights, score_rate
 from soccerlog.scoring import goal_codes
 
@@ -73,6 +77,7 @@ class Rescored:
     metrics: TeamMetrics
     delayed: dict[str, np.ndarray]  # side -> (T,)
     goals: dict[str, int]
+    damage: Damage | None = None
 
     @property
     def matrix(self) -> np.ndarray:
@@ -93,8 +98,10 @@ class Rescored:
         return self.matrix @ column_sums + self.delayed[side].sum()
 
     def summary(self) -> list[dict[str, Any]]:
-        """Per weight vector and side: shaped return, goals for and against, score rate."""
+        """Per weight vector and side: shaped return, goals for and against, score rate, the ticks the
+        return covers and how many of the game's were lost (damage)."""
         rows = []
+        lost = self.damage.ticks_lost if self.damage is not None else 0
         returns = {side: self.returns(side) for side in SIDES}
         for k, nw in enumerate(self.weights):
             for side, other in (("west", "east"), ("east", "west")):
@@ -107,6 +114,8 @@ class Rescored:
                         "goals_for": self.goals[side],
                         "goals_against": self.goals[other],
                         "score_rate": score_rate(self.goals[side], self.goals[other]),
+                        "ticks": int(len(self.tick)),
+                        "ticks_lost": lost,
                     }
                 )
         return rows
@@ -123,7 +132,29 @@ def rescore_log(log: recorder.Log, weights: Sequence[NamedWeights], params: Metr
     metrics = compute_metrics(states.robot_xy[:, :5], states.robot_xy[:, 5:], states.ball_xy, params)
     delayed = {side: delayed_reward(codes, side) for side in SIDES}
     counted = {side: sum(1 for _, s in goals if s == side) for side in SIDES}
-    return Rescored(str(log.path), list(weights), states.tick, metrics, delayed, counted)
+    _check_no_overflow(metrics, weights, len(states.tick))
+    damage = describe_damage(log, states.tick)
+    if damage.damaged:
+        warnings.warn(
+            f"{damage.note()}; the returns cover only the {damage.ticks_read} ticks read",
+            recorder.RecoveryWarning,
+            stacklevel=2,
+        )
+    return Rescored(str(log.path), list(weights), states.tick, metrics, delayed, counted, damage)
+
+
+def _check_no_overflow(metrics: TeamMetrics, weights: Sequence[NamedWeights], n_ticks: int) -> None:
+    """A UserError, before any reward is computed, if a reward or a return could overflow to inf (weights
+    within `MAX_WEIGHT_SUM` with metrics far beyond 1, e.g. under a tiny field_area parameter)."""
+    matrix = np.abs(np.array([nw.weights.vector for nw in weights], dtype=np.float64))
+    with np.errstate(over="ignore", invalid="ignore"):
+        for side in SIDES:
+            values = metrics.values(side)
+            bound = np.abs(values).max(axis=0) if len(values) else np.zeros(matrix.shape[1])
+            worst = (matrix @ bound + 1.0) * max(n_ticks, 1)
+            if not np.isfinite(worst).all() or not np.isfinite(values).all():
+                k = int(np.argmax(~np.isfinite(worst))) if len(worst) else 0
+                raise UserError(f"{weights[k].name}: the rewards of {side} would overflow (too large for a double)")
 
 
 def write_rescored_log(log: recorder.Log, rescored: Rescored, out: str | Path) -> None:
@@ -134,21 +165,13 @@ def write_rescored_log(log: recorder.Log, rescored: Rescored, out: str | Path) -
     if len(rescored.weights) != 1:
         raise UserError("a rescored log takes exactly one weight vector")
     nw = rescored.weights[0]
-    config = dict(log.config)
+    config = damage_config(log, rescored.damage or describe_damage(log, rescored.tick))
     config["weights"] = nw.weights.to_dict()
     config["weights_source"] = nw.name
     config["rescored_from"] = Path(log.path).name
-    with recorder.LogWriter(out, config=config, start_time_ns=log.start_time_ns, tick_ns=log.tick_ns) as writer:
-        writer.write_states(log.states())
-        if log.has(recorder.schema.TOPIC_ACTIONS):
-            writer.write_actions(log.actions())
-        for side in SIDES:
-            if log.has(recorder.schema.metrics_topic(side)):
-                writer.write_metrics(side, log.metrics(side))
-            immediate = rescored.immediate(side)[:, 0]
-            delayed = rescored.delayed[side]
-            writer.write_rewards(side, recorder.RewardArrays(rescored.tick, immediate, delayed, immediate + delayed))
-        for event in log.events:
-            writer.write_event(event)
-        for name, data in log.attachments.items():
-            writer.attach(name, data, "application/octet-stream")
+    rewards = {}
+    for side in SIDES:
+        immediate = rescored.immediate(side)[:, 0]
+        delayed = rescored.delayed[side]
+        rewards[side] = recorder.RewardArrays(rescored.tick, immediate, delayed, immediate + delayed)
+    copy_log(log, out, config, rewards)

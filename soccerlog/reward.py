@@ -23,6 +23,11 @@ from soccerlog.metrics import METRIC_NAMES, N_METRICS
 
 SIDES: tuple[str, ...] = ("west", "east")
 
+#: The largest sum of |weights| taken: every metric lies in [-1, 1] (at the default field area), so an
+#: immediate reward is at most this in size and a game's return (at most 1,728,000 ticks, one simulated
+#: day) stays far below the largest double (1.8e308); larger weights would overflow to inf.
+MAX_WEIGHT_SUM = 1e300
+
 
 class Goal(IntEnum):
     """Who scored at a tick (int8 per tick in arrays): nobody, the west team, the east team."""
@@ -52,6 +57,8 @@ class Weights:
             raise ValueError(f"Weights need a ({N_METRICS},) vector, got shape {vec.shape}")
         if not np.isfinite(vec).all():
             raise ValueError(f"Weights must be finite, got {vec.tolist()}")
+        if not np.abs(vec).sum() <= MAX_WEIGHT_SUM:
+            raise ValueError(f"Weights must sum to at most {MAX_WEIGHT_SUM:g} in absolute value, got {vec.tolist()}")
         vec.flags.writeable = False
         object.__setattr__(self, "vector", vec)
 
@@ -74,7 +81,8 @@ class Weights:
     def from_mapping(cls, d: Any, source: str = "weights") -> Weights:
         """Weights from ``{metric name: number}`` with exactly the twelve names. Raises ``UserError``
         (one line, prefixed by ``source``, naming the key) for a non-object, unknown or missing keys,
-        non-numbers (strings, booleans, null) and non-finite numbers."""
+        non-numbers (strings, booleans, null), non-finite numbers, and weights whose absolute values sum
+        past ``MAX_WEIGHT_SUM`` (the rewards would overflow)."""
         if not isinstance(d, Mapping):
             raise UserError(
                 f"{source}: expected a JSON object mapping the {N_METRICS} metric names to numbers, got {_json_type(d)}"
@@ -100,6 +108,12 @@ class Weights:
             if not math.isfinite(value):
                 raise UserError(f"{source}: {name!r} must be a finite number, got {_json_repr(raw)}")
             values.append(value)
+        total = math.fsum(abs(v) for v in values)
+        if not total <= MAX_WEIGHT_SUM:
+            raise UserError(
+                f"{source}: the weights sum to {total:g} in absolute value; the rewards cannot be computed "
+                f"beyond {MAX_WEIGHT_SUM:g} (they would overflow)"
+            )
         return cls(np.array(values))
 
     def to_dict(self) -> dict[str, float]:

@@ -22,13 +22,16 @@ from pathlib import Path
 import polars as pl
 
 from soccerlog.errors import UserError
-from soccerlog.game import GameConfig, play_game
+from soccerlog.game import MAX_SEED, GameConfig, play_game
+from soccerlog.outputs import locked_dir
 from soccerlog.teams import make_team
 
 GAMES_DIR = "games"
 GAMES_PARQUET = "games.parquet"
 TABLE_MD = "table.md"
 POINTS_WIN, POINTS_DRAW = 3, 1
+#: The most seeds one tournament takes (56 games per seed for 8 teams): more would not fit in memory or time.
+MAX_SEEDS = 100_000
 
 
 @dataclass(frozen=True)
@@ -64,7 +67,9 @@ class GameRecord:
 
 # ------------------------------------------------------------------------------------------ schedule
 def parse_seeds(text: str) -> list[int]:
-    """Seeds from "1-5" (inclusive range), "1,3,7" or a mix ("1-3,7"); sorted, without repeats.
+    """Seeds from "1-5" (inclusive range), "1,3,7" or a mix ("1-3,7"); sorted, without repeats. Each seed
+    is in 0..MAX_SEED (2**63 - 1, the int64 of the games table), at most MAX_SEEDS of them (checked before a
+    range is expanded).
 
     >>> parse_seeds("1-3,7")
     [1, 2, 3, 7]
@@ -76,15 +81,17 @@ def parse_seeds(text: str) -> list[int]:
             if "-" in part:
                 lo_text, hi_text = part.split("-", 1)
                 lo, hi = int(lo_text), int(hi_text)
-                if lo > hi:
-                    raise UserError(f"--seeds range {part!r} runs backwards")
-                seeds.update(range(lo, hi + 1))
             else:
-                seeds.add(int(part))
+                lo = hi = int(part)
         except ValueError:
             raise UserError(f"--seeds takes ranges and lists such as 1-5 or 1,3,7; got {text!r}") from None
-    if any(s < 0 for s in seeds):
-        raise UserError(f"--seeds must be >= 0, got {text!r}")
+        if lo > hi:
+            raise UserError(f"--seeds range {part!r} runs backwards")
+        if lo < 0 or hi > MAX_SEED:
+            raise UserError(f"--seeds must be in 0..{MAX_SEED} (2**63 - 1), got {part!r}")
+        if hi - lo + 1 + len(seeds) > MAX_SEEDS:
+            raise UserError(f"--seeds {text!r} gives more than {MAX_SEEDS} seeds")
+        seeds.update(range(lo, hi + 1))
     return sorted(seeds)
 
 
@@ -342,11 +349,22 @@ def run_tournament(
     """Play every game of the schedule not yet in `out_dir`, store each as it ends, rebuild the outputs.
 
     On KeyboardInterrupt the games finished so far stay stored, the outputs are rebuilt from them and the
-    interrupt is re-raised.
+    interrupt is re-raised. `out_dir` is locked for the run (`outputs.locked_dir`): a second tournament
+    writing to it fails at once with a UserError.
     """
     fixtures = schedule(teams, seeds)
+    with locked_dir(out_dir):
+        return _run_locked(fixtures, seconds, out_dir, workers, on_result)
+
+
+def _run_locked(
+    fixtures: list[Fixture],
+    seconds: float,
+    out_dir: Path,
+    workers: int | None,
+    on_result: Callable[[GameRecord], None] | None,
+) -> TournamentReport:
     todo, done_before = pending(fixtures, out_dir, seconds)
-    out_dir.mkdir(parents=True, exist_ok=True)
     played = 0
 
     def store(record: GameRecord) -> None:

@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -22,6 +24,12 @@ from soccerlog.metrics import (
     possession_states,
     separation_hits,
 )
+
+
+def examples(n: int) -> int:
+    """Hypothesis examples per property: fewer under mutation testing (mutmut sets MUTANT_UNDER_TEST)."""
+    return max(10, n // 10) if os.environ.get("MUTANT_UNDER_TEST") else n
+
 
 HULL_COLS = [METRIC_NAMES.index("ownAreaOfConvexHull"), METRIC_NAMES.index("oppAreaOfConvexHull")]
 EXACT_COLS = [i for i in range(len(METRIC_NAMES)) if i not in HULL_COLS]
@@ -274,7 +282,7 @@ def test_possession_codes_and_values():
 # ---------------------------------------------------------------------------------------- against reference
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_matches_reference_on_edge_case_states(state, prev_has):
     assert_matches_reference(*state, prev_has=prev_has)
@@ -390,7 +398,7 @@ def test_separation_edge_cases(a0, a1, b0, obj, hit):
     assert sep_case(a0, a1, b0, obj) is hit
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=3))
 def test_vectorised_separation_equals_brute_force(state):
     west, east, ball = state
@@ -427,7 +435,7 @@ def test_hull_known_areas():
     assert convex_hull_area_m2(two)[0] == 0.0
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(
     st.lists(st.integers(-8, 8), min_size=5, max_size=5),
     st.integers(-3, 3),
@@ -443,7 +451,7 @@ def test_hull_zero_for_collinear_team(ks, slope, offset, vertical):
     assert compute_metrics(*state).west[0, COL["ownAreaOfConvexHull"]] == 0.0
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=4))
 def test_hull_matches_monotone_chain_reference(state):
     west = state[0]
@@ -467,7 +475,7 @@ def in_field(state):
     return tuple(np.clip(a, -FIELD_HALF, FIELD_HALF) for a in state)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_ranges(state):
     m = compute_metrics(*in_field(state))
@@ -494,7 +502,7 @@ SAME_STATE_SWAP = {
 }
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_perspectives_swap_own_and_opp(state):
     m = compute_metrics(*state)
@@ -505,7 +513,7 @@ def test_perspectives_swap_own_and_opp(state):
         np.testing.assert_array_equal(np.isin(w, list(mine)), np.isin(e, list(theirs)))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
     # The west team of (A, B) is the east team of (B', A') with ' = mirrored in x: the mirror carries
@@ -521,7 +529,7 @@ def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
     assert s.last_has == m.last_has[::-1]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_y_mirror_leaves_metrics_unchanged(state, prev_has):
     west, east, ball = state
@@ -547,7 +555,7 @@ def test_possession_sequences():
     assert [Possession(c).name for c in possession_states([1, 1], [1, 0])] == ["BOTH", "OWN"]
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.integers(0, 2**32 - 1), st.lists(st.integers(0, 60), min_size=0, max_size=6))
 def test_batch_by_batch_equals_whole_game(seed, cuts):
     rng = np.random.default_rng(seed)

@@ -15,8 +15,10 @@ from polars.testing import assert_frame_equal
 import recorder
 from recorder import schema
 from soccerlog.cli.main import main
+from soccerlog.errors import UserError
 from soccerlog.game import GameConfig, play_game
 from soccerlog.metrics import METRIC_NAMES, Possession
+from soccerlog.outputs import partial_path
 from soccerlog.recording import RecordingSink, _BatchWriter, background_writing_available
 from soccerlog.reward import SIDES
 
@@ -65,12 +67,38 @@ def test_writer_process_writes_the_same_bytes(tmp_path: Path) -> None:
     assert multiprocessing.active_children() == []  # the writer process was joined
 
 
-@needs_fork
-def test_writer_process_that_cannot_open_the_file_fails_at_start(tmp_path: Path) -> None:
+def test_a_missing_output_folder_is_refused_before_the_game(tmp_path: Path) -> None:
     sink = RecordingSink(tmp_path / "missing-folder" / "g.mcap")
-    with pytest.raises(OSError):
+    with pytest.raises(UserError, match="does not exist"):
         play_game(GameConfig("brian", "null", seconds=2.0), sinks=[sink])
     assert multiprocessing.active_children() == []
+
+
+@needs_fork
+def test_writer_process_that_cannot_open_the_file_fails_at_start(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    def cannot_open(self: _BatchWriter, path: Path, *args: object) -> None:
+        raise OSError(13, "Permission denied", str(path))
+
+    monkeypatch.setattr(_BatchWriter, "__init__", cannot_open)  # the forked writer inherits the patch
+    out = tmp_path / "g.mcap"
+    with pytest.raises(PermissionError):
+        play_game(GameConfig("brian", "null", seconds=2.0), sinks=[RecordingSink(out)])
+    assert multiprocessing.active_children() == []
+    assert list(tmp_path.iterdir()) == []  # neither the log nor an empty partial file is left
+
+
+def test_a_finished_log_takes_its_name_and_an_existing_one_is_kept(tmp_path: Path) -> None:
+    out = tmp_path / "g.mcap"
+    play_game(GameConfig("brian", "null", seconds=2.0), sinks=[RecordingSink(out)])
+    assert out.exists() and not partial_path(out).exists()
+    before = out.read_bytes()
+    with pytest.raises(UserError, match="exists; pass --force"):
+        play_game(GameConfig("brian", "null", seconds=3.0), sinks=[RecordingSink(out)])
+    assert out.read_bytes() == before
+    play_game(GameConfig("brian", "null", seconds=3.0), sinks=[RecordingSink(out, force=True)])
+    assert recorder.open(out).n_ticks == 60
 
 
 @needs_fork

@@ -3,10 +3,13 @@
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
-from soccerlog.cli.logs import open_log, warnings_reported
+from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
+from soccerlog.damage import describe_damage
 from soccerlog.errors import UserError
+from soccerlog.outputs import atomic_output, check_output
 
 FORMATS = {".parquet": "parquet", ".pq": "parquet", ".csv": "csv"}
 
@@ -18,13 +21,17 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=(
             "Write the per-tick table of a soccerlog game log: one row per tick with tick, t, ball and "
             "robot positions and headings, score, goal, both teams' twelve metrics and possession state, "
-            "and both rewards (docs: spec/metrics.md, 'Per-tick table'). Channels the log lacks leave "
-            "their columns out (with a note); a damaged log exports what is readable, with warnings."
+            "and both rewards (the columns are listed in recorder/FORMAT.md, 'The per-tick table'). Channels "
+            "the log lacks leave their columns out (with a note). A damaged log exports what is readable: "
+            "ticks whose state is lost have no row, values of a damaged channel are empty (null) cells, and "
+            "a warning names the missing ticks."
         ),
     )
     p.add_argument("log", metavar="LOG", help="the .mcap game log")
     p.add_argument("-o", "--output", required=True, metavar="OUT", help="output file: .parquet or .csv")
     p.add_argument("--format", choices=("parquet", "csv"), help="output format (default: from the output's extension)")
+    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists (never the LOG)")
+    add_strict_option(p)
     p.set_defaults(func=run)
 
 
@@ -33,18 +40,25 @@ def run(args: argparse.Namespace) -> int:
     fmt = args.format or FORMATS.get(out.suffix.lower())
     if fmt is None:
         raise UserError(f"cannot tell the format of {out} from its extension; use .parquet or .csv, or --format")
-    if not out.parent.is_dir():
-        raise UserError(f"output directory {out.parent} does not exist")
-    if out.exists() and out.resolve() == Path(args.log).resolve():
-        raise UserError("the output would overwrite the log itself")
-    with warnings_reported("export"):
-        frame = open_log(args.log).steps_frame()
-    try:
+    out = check_output(out, force=args.force, inputs=[args.log])
+    with warnings_reported("export", strict=args.strict):
+        log = open_log(args.log, strict=args.strict)
+        frame = log.steps_frame()
+    damage = describe_damage(log, frame["tick"].to_numpy())
+    nulls = {c: n for c, n in zip(frame.columns, frame.null_count().row(0), strict=True) if n and c != "goal"}
+    with atomic_output(out, force=args.force) as tmp:
         if fmt == "parquet":
-            frame.write_parquet(out)
+            frame.write_parquet(tmp)
         else:
-            frame.write_csv(out)
-    except OSError as exc:
-        raise UserError(f"cannot write {out}: {exc.strerror or exc}") from exc
+            frame.write_csv(tmp)
     print(f"wrote {frame.height} rows x {frame.width} columns to {out}")
+    if damage.damaged:
+        print(f"soccerlog export: warning: {damage.note()}; those ticks have no row", file=sys.stderr)
+    if nulls:
+        worst = max(nulls.values())
+        print(
+            f"soccerlog export: warning: {len(nulls)} columns have empty cells (up to {worst} rows) where "
+            "their channel's ticks were lost",
+            file=sys.stderr,
+        )
     return 0

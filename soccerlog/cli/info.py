@@ -8,7 +8,9 @@ from collections import Counter
 from typing import Any
 
 import recorder
-from soccerlog.cli.logs import open_log, warnings_reported
+from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
+from soccerlog.damage import describe_damage
+from soccerlog.errors import UserError
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -18,12 +20,15 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=(
             "Describe a soccerlog game log (MCAP): teams, seed, recorded length, final score, channels "
             "and message counts, events, attachments, and whether the file was damaged or unfinished "
-            "(every chunk's CRC is checked). Damage is reported as warnings on stderr; the exit code "
-            "is 0 as long as the file is a soccerlog log."
+            "(every chunk's CRC is checked). Per channel it gives the messages that read back and, for a "
+            "damaged file, how many were lost and which ticks are missing; damage is also reported as "
+            "warnings on stderr. The exit code is 0 as long as the file is a soccerlog log (2 with --strict "
+            "if it is damaged). An unfinished recording (LOG.mcap.partial) is read up to its last batch."
         ),
     )
     p.add_argument("log", metavar="LOG", help="the .mcap game log")
     p.add_argument("--json", action="store_true", help="print one JSON object instead of text")
+    add_strict_option(p)
     p.set_defaults(func=run)
 
 
@@ -46,15 +51,22 @@ def describe(log: recorder.Log) -> dict[str, Any]:
     log.verify()
     states = log.states()
     score = states.score[-1].tolist() if len(states) else [0, 0]
-    channels = [
-        {
-            "topic": info.topic,
-            "type": info.message_type,
-            "schema_version": info.schema_version,
-            "messages": info.message_count,
-        }
-        for info in log.channels.values()
-    ]
+    health = log.channel_health()
+    damage = describe_damage(log, states.tick)
+    channels = []
+    for info in log.channels.values():
+        h = health[info.topic]
+        channels.append(
+            {
+                "topic": info.topic,
+                "type": info.message_type,
+                "schema_version": info.schema_version,
+                "messages": h.readable,  # that read back; + lost = recorded (when the summary says)
+                "recorded": h.recorded,
+                "lost": h.lost,
+                "missing_ticks": [list(r) for r in h.missing_ticks],
+            }
+        )
     attachments = [{"name": name, "bytes": len(data)} for name, data in log.attachments.items()]
     tick_s = log.tick_ns / 1e9
     return {
@@ -73,6 +85,7 @@ def describe(log: recorder.Log) -> dict[str, Any]:
         "events": dict(Counter(e.kind for e in log.events)),
         "attachments": attachments,
         "recovered": log.recovered,
+        "damage": damage.to_config() | {"damaged": damage.damaged, "note": damage.note()},
         "warnings": list(log.warnings),
         "config": log.config,
     }
@@ -83,7 +96,14 @@ def run(args: argparse.Namespace) -> int:
         info = describe(open_log(args.log))
     if args.json:
         print(json.dumps(info, indent=2))
-        return 0
+    else:
+        print_text(info)
+    if args.strict and info["damage"]["damaged"]:
+        raise UserError(f"{args.log} is damaged or unfinished (see the warnings); --strict refuses it")
+    return 0
+
+
+def print_text(info: dict[str, Any]) -> None:
     teams = info["teams"]
     planned = info["planned_ticks"]
     length = f"{info['ticks']} ticks = {info['seconds']:.2f} s"
@@ -97,16 +117,22 @@ def run(args: argparse.Namespace) -> int:
         f"length       {length}",
         f"score        {info['score']['west']} - {info['score']['east']} (west - east)",
         f"recovered    {'yes: damaged or unfinished file, see warnings' if info['recovered'] else 'no'}",
-        "channels",
     ]
+    if info["damage"]["note"]:
+        lines.append(f"damage       {info['damage']['note']}")
+    lines.append("channels")
     width = max((len(c["topic"]) for c in info["channels"]), default=0)
     type_width = max((len(c["type"]) for c in info["channels"]), default=0)
     for c in info["channels"]:
-        count = "?" if c["messages"] is None else str(c["messages"])
-        lines.append(f"  {c['topic']:<{width}}  {c['type']:<{type_width}}  {count:>7} messages")
+        line = f"  {c['topic']:<{width}}  {c['type']:<{type_width}}  {c['messages']:>7} messages"
+        if c["lost"] or (info["recovered"] and c["recorded"] is None):
+            known = f"{c['lost']} lost" + (f" of {c['recorded']} recorded" if c["recorded"] is not None else "")
+            gaps = ", ".join(f"{a}..{b}" for a, b in c["missing_ticks"])
+            line += f"  ({known}{': ticks ' + gaps if gaps else ''}"
+            line += "; the unfinished tail is not counted)" if c["recorded"] is None else ")"
+        lines.append(line)
     events = ", ".join(f"{kind} {n}" for kind, n in info["events"].items()) or "none"
     lines.append(f"events       {events}")
     atts = ", ".join(f"{a['name']} ({a['bytes']} bytes)" for a in info["attachments"]) or "none"
     lines.append(f"attachments  {atts}")
     print("\n".join(lines))
-    return 0

@@ -2,6 +2,16 @@
 
 Each subcommand module exposes ``register(subparsers)`` which adds its parser and sets
 ``func`` (a callable taking the parsed namespace and returning an exit code).
+
+Exit codes, the same for every command (README, "Exit codes"):
+
+- 0: done.
+- 2: bad input or usage (``UserError``, argparse): a one-line error, found before the work starts
+  (outputs are checked first too), and ``--strict`` on a damaged log.
+- 1: a failure of the machine during the work (``OSError``: a full disk, a writer process that died).
+- 130: interrupted (Ctrl-C, SIGTERM where the command handles it); what was finished is kept.
+
+Every warning, ours or a library's, reaches stderr as one line: ``soccerlog CMD: warning: message``.
 """
 
 from __future__ import annotations
@@ -9,13 +19,15 @@ from __future__ import annotations
 import argparse
 import importlib
 import sys
-from collections.abc import Sequence
+import warnings
+from collections.abc import Callable, Sequence
+from typing import TextIO
 
 from soccerlog import __version__
 from soccerlog.errors import UserError
 
 # One entry per subcommand module in soccerlog/cli/, in the order `--help` lists them.
-COMMANDS: tuple[str, ...] = ("play", "record", "rescore", "tournament", "info", "export", "view")
+COMMANDS: tuple[str, ...] = ("play", "record", "rescore", "tournament", "info", "export", "recover", "view")
 
 
 class _Parser(argparse.ArgumentParser):
@@ -38,12 +50,31 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+def one_line_warnings(command: str) -> Callable[..., None]:
+    """A ``warnings.showwarning`` that prints ``soccerlog CMD: warning: message`` (no source line or path)."""
+
+    def show(
+        message: Warning | str, category: type[Warning], filename: str, lineno: int,
+        file: TextIO | None = None, line: str | None = None,
+    ) -> None:
+        text = " ".join(str(message).split())
+        print(f"soccerlog {command}: warning: {text}", file=file or sys.stderr)
+
+    return show
+
+
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
+    with warnings.catch_warnings():
+        warnings.showwarning = one_line_warnings(args.command)
+        return _run(args)
+
+
+def _run(args: argparse.Namespace) -> int:
     try:
         return int(args.func(args) or 0)
     except UserError as exc:

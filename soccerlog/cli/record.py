@@ -5,13 +5,12 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
-from pathlib import Path
 
 from tqdm import tqdm
 
 from soccerlog.cli.options import add_game_options, game_config_from
-from soccerlog.errors import UserError
 from soccerlog.game import play_game
+from soccerlog.outputs import check_output, partial_path
 from soccerlog.recording import RecordingSink
 from soccerlog.reward import Weights, load_weights
 
@@ -22,7 +21,9 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="play a game and record it as an MCAP log",
         description="Play one game and record everything (states, actions, the twelve metrics of both teams, "
         "rewards, events, config) as an MCAP log. With no arguments: a full 10-minute game of sibhetero vs "
-        "kechze, seed 0, under equal weights, to game.mcap.",
+        "kechze, seed 0, under equal weights, to game.mcap. The log is written as LOG.mcap.partial and takes "
+        "its name when the game ends (also on Ctrl-C or SIGTERM); a killed recording leaves the .partial "
+        "file, which `soccerlog info` reads and `soccerlog recover` saves as a finished log.",
     )
     add_game_options(p, west="sibhetero", east="kechze")
     p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
@@ -63,12 +64,9 @@ class StopRequest:
 def run(args: argparse.Namespace) -> int:
     config = game_config_from(args)
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
-    out = Path(args.output)
-    if out.exists() and not args.force:
-        raise UserError(f"{out} exists; pass --force to overwrite it")
-    if not out.parent.is_dir():
-        raise UserError(f"output folder {out.parent} does not exist")
-    sink = RecordingSink(out, weights=weights, weights_source=str(source))
+    inputs = [args.weights] if args.weights else []
+    out = check_output(args.output, force=args.force, inputs=inputs)
+    sink = RecordingSink(out, weights=weights, weights_source=str(source), force=args.force)
     bar = tqdm(
         total=config.ticks,
         unit="tick",
@@ -81,6 +79,11 @@ def run(args: argparse.Namespace) -> int:
     try:
         with bar:
             result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n), stop=stop)
+    except OSError as exc:
+        partial = partial_path(out)
+        if partial.exists():  # the writer finished what it had: say where it is
+            raise OSError(exc.errno, f"{exc.strerror or exc}; the ticks written so far are in {partial}") from None
+        raise
     finally:
         stop.restore()
     if stop.requested:

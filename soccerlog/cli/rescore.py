@@ -8,11 +8,18 @@ from pathlib import Path
 
 import polars as pl
 
-from soccerlog.cli.logs import open_log, warnings_reported
+from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams
+from soccerlog.outputs import atomic_output, check_output
 from soccerlog.rescore import Rescored, load_weight_sets, rescore_log, write_rescored_log
 from soccerlog.reward import SIDES
+
+SCORE_RATE_HELP = (
+    "The score rate is the paper's Equation 3 from the team's goals for (s_own) and against (s_opp): "
+    "s_own * (s_own - s_opp) / (s_own + s_opp) when it wins, s_opp * (s_own - s_opp) / (s_own + s_opp) when "
+    "it loses, 0 for a draw (5-0 gives 5, 3-1 gives 1.5, 1-3 gives -1.5)."
+)
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -21,7 +28,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="recompute a log's rewards under other weights",
         description="Recompute the twelve metrics of each log from its logged states and apply each weight "
         "vector: per log, weights and team, print the shaped return (sum of rewards), the goals and the score "
-        "rate. Several --weights (files or folders of *.json) are applied in one pass over each log.",
+        "rate. Several --weights (files or folders of *.json) are applied in one pass over each log. "
+        + SCORE_RATE_HELP
+        + " A damaged log is rescored over the ticks that read back, with a warning; the JSON rows say how "
+        "many ticks each return covers (ticks) and how many were lost (ticks_lost).",
     )
     p.add_argument("logs", nargs="+", metavar="LOG", help="soccerlog MCAP logs")
     p.add_argument(
@@ -44,47 +54,75 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="use the default metric parameters instead of the ones each log was recorded with",
     )
-    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists")
+    p.add_argument("--force", action="store_true", help="overwrite OUT if it exists (never one of the LOGs)")
+    add_strict_option(p)
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     weights = load_weight_sets(args.weights)
-    out = Path(args.output) if args.output else None
-    if out is not None:
-        if out.suffix not in (".parquet", ".csv", ".mcap"):
-            raise UserError(f"-o {out}: unknown output type; use .parquet, .csv or .mcap")
-        if out.exists() and not args.force:
-            raise UserError(f"{out} exists; pass --force to overwrite it")
-        if out.suffix == ".mcap" and (len(args.logs) != 1 or len(weights) != 1):
+    out = None
+    if args.output:
+        suffix = Path(args.output).suffix
+        if suffix not in (".parquet", ".csv", ".mcap"):
+            raise UserError(f"-o {args.output}: unknown output type; use .parquet, .csv or .mcap")
+        if suffix == ".mcap" and (len(args.logs) != 1 or len(weights) != 1):
             raise UserError("-o out.mcap rewrites one log under one weights file")
+        inputs = [*args.logs, *(w.name for w in weights)]
+        out = check_output(args.output, force=args.force, inputs=inputs)
     params = MetricParams() if args.default_params else None
+    with warnings_reported("rescore", strict=args.strict):
+        logs = [open_log(path, strict=args.strict) for path in args.logs]  # every log checked before the work
     results: list[Rescored] = []
-    for path in args.logs:
-        with warnings_reported("rescore"):
-            log = open_log(path)
+    for log in logs:
+        with warnings_reported("rescore", strict=args.strict):
             results.append(rescore_log(log, weights, params))
-        if out is not None and out.suffix == ".mcap":
-            write_rescored_log(log, results[-1], out)
+    if out is not None:
+        with atomic_output(out, force=args.force) as tmp:
+            if out.suffix == ".mcap":
+                with warnings_reported("rescore"):
+                    write_rescored_log(logs[0], results[0], tmp)
+            else:
+                frame = rewards_frame(results, several_logs=len(results) > 1)
+                frame.write_parquet(tmp) if out.suffix == ".parquet" else frame.write_csv(tmp)
     rows = [row for r in results for row in r.summary()]
     if args.json:
-        print(json.dumps(rows, indent=2))
+        print(json.dumps(rows, indent=2, allow_nan=False))
     else:
         print_table(rows)
-    if out is not None and out.suffix in (".parquet", ".csv"):
-        frame = rewards_frame(results, several_logs=len(results) > 1)
-        frame.write_parquet(out) if out.suffix == ".parquet" else frame.write_csv(out)
     return 0
 
 
+def distinct_names(paths: list[str]) -> dict[str, str]:
+    """Each path's shortest trailing part that tells it from the others (its name when that is enough).
+
+    >>> distinct_names(["a/w.json", "b/w.json", "c/x.json"])
+    {'a/w.json': 'a/w.json', 'b/w.json': 'b/w.json', 'c/x.json': 'x.json'}
+    """
+    parts = {p: Path(p).parts for p in dict.fromkeys(paths)}
+    out = {}
+    for p, own in parts.items():
+        for n in range(1, len(own) + 1):
+            tail = own[-n:]
+            if all(other[-n:] != tail for q, other in parts.items() if q != p) or n == len(own):
+                out[p] = str(Path(*tail))
+                break
+    return out
+
+
 def print_table(rows: list[dict]) -> None:
-    header = f"{'log':<28} {'weights':<24} {'team':<5} {'return':>12} {'goals':>7} {'score rate':>11}"
-    print(header)
+    """The summary as a text table: whole log and weights names (told apart where two files share a name)."""
+    logs = distinct_names([r["log"] for r in rows])
+    weights = distinct_names([r["weights"] for r in rows])
+    log_w = max([3, *(len(v) for v in logs.values())])
+    w_w = max([7, *(len(v) for v in weights.values())])
+    print(f"{'log':<{log_w}}  {'weights':<{w_w}}  {'team':<5} {'return':>12} {'goals':>7} {'score rate':>11}")
     for r in rows:
-        log = Path(r["log"]).name
-        weights = Path(r["weights"]).name
         goals = f"{r['goals_for']}-{r['goals_against']}"
-        print(f"{log:<28.28} {weights:<24.24} {r['team']:<5} {r['return']:>12.3f} {goals:>7} {r['score_rate']:>11.3f}")
+        print(
+            f"{logs[r['log']]:<{log_w}}  {weights[r['weights']]:<{w_w}}  {r['team']:<5} {r['return']:>12.3f} "
+            f"{goals:>7} {r['score_rate']:>11.3f}"
+        )
 
 
 def rewards_frame(results: list[Rescored], several_logs: bool) -> pl.DataFrame:

@@ -3,15 +3,17 @@
 from __future__ import annotations
 
 import argparse
-import math
 import sys
 from pathlib import Path
 
 from tqdm import tqdm
 
 from soccerlog.errors import UserError
+from soccerlog.game import MAX_GAME_SECONDS, check_game_values
+from soccerlog.outputs import check_output_dir
 from soccerlog.teams import team_names
 from soccerlog.tournament import (
+    GAMES_DIR,
     GAMES_PARQUET,
     TABLE_MD,
     default_workers,
@@ -31,31 +33,38 @@ def register(sub: argparse._SubParsersAction) -> None:
             "Play a round robin: every ordered pair of distinct teams (so each team plays both sides) for "
             "each seed, in parallel processes. Each finished game is stored at once under DIR/games/; "
             f"DIR/{GAMES_PARQUET} and DIR/{TABLE_MD} (the cross table) are rebuilt from all stored games. "
-            "Run the same command again to resume an interrupted tournament: stored games are not replayed."
+            "Run the same command again to resume an interrupted tournament: stored games are not replayed. "
+            "DIR must be new, empty or a tournament's own folder (another folder needs --force); one "
+            "tournament at a time writes to it."
         ),
     )
     p.add_argument(
         "--teams", required=True, metavar="A,B,...", help=f"comma-separated team names ({', '.join(team_names())})"
     )
-    p.add_argument("--seeds", default="1-5", help="game seeds: a range 1-5 or a list 1,3,7 (default 1-5)")
-    p.add_argument("--seconds", type=float, default=600.0, help="simulated game length in s (default 600)")
+    p.add_argument(
+        "--seeds", default="1-5", help="game seeds, 0..2**63-1: a range 1-5 or a list 1,3,7 (default 1-5)"
+    )
+    p.add_argument(
+        "--seconds",
+        type=float,
+        default=600.0,
+        help=f"simulated game length in s, one tick (0.05) to {MAX_GAME_SECONDS:g} (default 600)",
+    )
     p.add_argument(
         "--workers", type=int, default=None, help=f"parallel game processes (default one per core: {default_workers()})"
     )
     p.add_argument("-o", "--out", required=True, type=Path, metavar="DIR", help="output directory")
+    p.add_argument("--force", action="store_true", help="write into DIR even if it holds other files")
     p.set_defaults(func=run)
 
 
 def run(args: argparse.Namespace) -> int:
     teams = parse_teams(args.teams)
     seeds = parse_seeds(args.seeds)
-    if not math.isfinite(args.seconds) or args.seconds <= 0:
-        raise UserError(f"--seconds must be a positive number, got {args.seconds}")
+    check_game_values(args.seconds, 0, names=("--seconds", "--seeds"))
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
-    out: Path = args.out
-    if out.exists() and not out.is_dir():
-        raise UserError(f"-o {out} exists and is not a directory")
+    out = check_output_dir(args.out, force=args.force, marker=GAMES_DIR)
     fixtures = schedule(teams, seeds)
     todo, done = pending(fixtures, out, args.seconds)
     bar = tqdm(total=len(fixtures), initial=done, unit="game", desc="tournament", file=sys.stderr, smoothing=0.1)

@@ -7,8 +7,9 @@ import sys
 import time
 from pathlib import Path
 
-from soccerlog.cli.logs import warnings_reported
+from soccerlog.cli.logs import add_strict_option, warnings_reported
 from soccerlog.errors import UserError
+from soccerlog.outputs import atomic_output, check_output
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -20,75 +21,80 @@ def register(sub: argparse._SubParsersAction) -> None:
             "robots (labelled with player number and action), the ball, both teams' convex hulls and the "
             "vicinity circles; events and the score; the twelve metrics of both teams and both rewards as "
             "time series; on a 'tick' and a 'sim_time' timeline. Without --save or --web it opens the Rerun "
-            "viewer; where there is no display it saves LOG.rrd next to the log instead. A damaged log is "
-            "shown up to the damage, with the reader's warnings."
+            "viewer; where there is no display it saves LOG.rrd next to the log instead (the same rules as "
+            "--save: an existing file is kept unless --force). A damaged log is shown up to the damage, with "
+            "the reader's warnings."
         ),
     )
     p.add_argument("log", metavar="LOG", help="the .mcap game log")
     p.add_argument("--save", metavar="OUT.rrd", help="write the recording (with its layout) to OUT.rrd")
-    p.add_argument("--web", action="store_true", help="serve Rerun's web viewer on localhost and print its URL "
-                   "(runs until interrupted)")
+    p.add_argument("--force", action="store_true", help="overwrite OUT.rrd (or LOG.rrd) if it exists")
+    p.add_argument("--web", action="store_true", help="serve Rerun's web viewer and print its URL (runs until "
+                   "interrupted); it listens on --bind only")
+    p.add_argument("--bind", default="127.0.0.1", metavar="ADDRESS",
+                   help="address the --web servers listen on (default 127.0.0.1: this machine only; 0.0.0.0 "
+                   "for every interface)")
     p.add_argument("--web-port", type=int, default=9090, metavar="PORT", help="web viewer port (default 9090)")
     p.add_argument("--grpc-port", type=int, default=9876, metavar="PORT",
                    help="port of the data server the web viewer reads from (default 9876)")
+    add_strict_option(p)
     p.set_defaults(func=run)
 
 
-def _rrd_path(value: str) -> Path:
-    out = Path(value)
-    if out.suffix != ".rrd":
+def _rrd_path(value: str, force: bool, log: str) -> Path:
+    if Path(value).suffix != ".rrd":
         raise UserError(f"--save {value}: the output must be an .rrd file")
-    if out.is_dir():
-        raise UserError(f"--save {value}: is a directory")
-    if not out.parent.is_dir():
-        raise UserError(f"--save {value}: folder {out.parent} does not exist")
-    return out
+    return check_output(value, force=force, inputs=[log])
 
 
-def _port(name: str, value: int) -> int:
+def _port(name: str, value: int, bind: str) -> int:
+    from analysis import view
+
     if not 0 < value < 65536:
         raise UserError(f"{name} must be a port number 1..65535, got {value}")
+    if view.port_in_use(bind, value):
+        raise UserError(f"{name} {value}: the port is in use on {bind} (another server holds it); choose another")
     return value
 
 
 def run(args: argparse.Namespace) -> int:
     from analysis import view  # rerun is imported only by this command
 
-    out = _rrd_path(args.save) if args.save else None
+    out = _rrd_path(args.save, args.force, args.log) if args.save else None
     if args.web:
-        _port("--web-port", args.web_port)
-        _port("--grpc-port", args.grpc_port)
-    with warnings_reported("view"):
-        data = view.open_log(args.log)
+        _port("--web-port", args.web_port, args.bind)
+        _port("--grpc-port", args.grpc_port, args.bind)
+        if args.web_port == args.grpc_port:
+            raise UserError("--web-port and --grpc-port must differ")
+    display = out is None and not args.web and view.has_display()
+    if out is None and not args.web and not display:
+        out = check_output(Path(args.log).with_suffix(".rrd"), force=args.force, inputs=[args.log])
+    with warnings_reported("view", strict=args.strict):
+        data = view.open_log(args.log, verify=args.strict)
     n = len(data.states)
     what = f"{data.title}, {n} ticks"
 
-    if out is None and not args.web:
-        if view.has_display():
-            view.spawn_viewer(data)
-            print(f"{args.log}: opened in the Rerun viewer ({what})")
-            return 0
-        out = Path(args.log).with_suffix(".rrd")
-        print(f"soccerlog view: no display here (DISPLAY is not set); saving {out} instead "
-              f"(open it with `rerun {out}`)", file=sys.stderr)
+    if display:
+        view.spawn_viewer(data)
+        print(f"{args.log}: opened in the Rerun viewer ({what})")
+        return 0
     if out is not None:
-        try:
-            view.save_rrd(data, out)
-        except OSError as exc:
-            raise UserError(f"cannot write {out}: {exc.strerror or exc}") from None
+        if not args.save:
+            print(f"soccerlog view: no display here (DISPLAY is not set); saving {out} instead "
+                  f"(open it with `rerun {out}`)", file=sys.stderr)
+        with atomic_output(out, force=args.force) as tmp:
+            view.save_rrd(data, tmp)
         print(f"{out}: {what}, {out.stat().st_size / 1e6:.1f} MB")
     if args.web:
+        server = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port, bind=args.bind)
+        print(f"serving {what} at {server.url}  (Ctrl-C to stop)", flush=True)
         try:
-            rec = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port,
-                                 on_ready=lambda url: print(f"serving {what} at {url}  (Ctrl-C to stop)",
-                                                            flush=True))
-        except Exception as exc:  # the bindings raise plain exceptions, e.g. for a port in use
-            raise UserError(f"cannot serve the web viewer: {exc}") from None
-        try:
-            while True:
-                time.sleep(3600)
+            while server.process.poll() is None:
+                time.sleep(0.5)
+            print(f"soccerlog view: the web server ended (exit code {server.process.returncode})", file=sys.stderr)
+            return 1
         except KeyboardInterrupt:
             print("soccerlog view: stopped serving", file=sys.stderr)
         finally:
-            rec.disconnect()
+            server.stop()
     return 0

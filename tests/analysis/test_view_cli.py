@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import os
+import signal
 import socket
 import subprocess
 import sys
@@ -102,22 +103,48 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def test_web_serves_the_viewer_and_prints_its_url(game_log: Path) -> None:
+def _listening_addresses(port: int) -> set[str]:
+    """The local IPv4 addresses (dotted) listening on TCP `port`, from /proc/net/tcp (Linux)."""
+    found = set()
+    for row in Path("/proc/net/tcp").read_text().splitlines()[1:]:
+        local, state = row.split()[1], row.split()[3]
+        address, hex_port = local.split(":")
+        if state == "0A" and int(hex_port, 16) == port:  # 0A: LISTEN
+            found.add(socket.inet_ntoa(bytes.fromhex(address)[::-1]))
+    return found
+
+
+@pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads /proc/net/tcp")
+def test_web_serves_the_viewer_on_localhost_only_and_prints_its_url(game_log: Path) -> None:
     web, grpc = _free_port(), _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     proc = subprocess.Popen(
         [sys.executable, "-m", "soccerlog.cli.main", "view", str(game_log), "--web", "--web-port", str(web),
          "--grpc-port", str(grpc)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env,
+        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True,
     )
     try:
         assert proc.stdout is not None
         line = proc.stdout.readline()
-        assert line.startswith("serving brian v basic (seed 1), 600 ticks at http://localhost:"), line
+        assert line.startswith("serving brian v basic (seed 1), 600 ticks at http://127.0.0.1:"), line
         url = line.split(" at ", 1)[1].split()[0]
-        assert url.startswith(f"http://localhost:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy")
+        assert url == f"http://127.0.0.1:{web}/?url=rerun%2Bhttp%3A%2F%2F127.0.0.1%3A{grpc}%2Fproxy"
         with urllib.request.urlopen(url, timeout=20) as resp:
             assert resp.status == 200 and b"<html" in resp.read(2000).lower()
+        assert _listening_addresses(web) == {"127.0.0.1"} and _listening_addresses(grpc) == {"127.0.0.1"}
     finally:
-        proc.terminate()
-        proc.wait(timeout=20)
+        os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: the CLI stops its rerun server
+        _, err = proc.communicate(timeout=30)
+    assert proc.returncode == 0 and "stopped serving" in err and "Traceback" not in err, err
+    assert _listening_addresses(web) == set() and _listening_addresses(grpc) == set()
+
+
+def test_web_on_a_busy_port_is_one_line_exit_2(game_log: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    with socket.socket() as busy:
+        busy.bind(("127.0.0.1", 0))
+        busy.listen()
+        port = busy.getsockname()[1]
+        assert main(["view", str(game_log), "--web", "--web-port", str(port), "--grpc-port", str(_free_port())]) == 2
+    line = one_line_error(capsys.readouterr().err)
+    assert line == f"soccerlog view: error: --web-port {port}: the port is in use on 127.0.0.1 (another server " \
+        "holds it); choose another"

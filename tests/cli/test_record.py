@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import json
 import os
 import signal
 import subprocess
@@ -16,6 +17,7 @@ import pytest
 import recorder
 from soccerlog.cli.main import main
 from soccerlog.game import GameConfig, TickRecord, play_game
+from soccerlog.outputs import partial_path
 from soccerlog.recording import background_writing_available
 from soccerlog.reward import PAPER_WEIGHTS, SIDES, Weights
 
@@ -81,25 +83,18 @@ def test_weights_file_and_no_overwrite(tmp_path: Path, capsys: pytest.CaptureFix
     assert "exists" in capsys.readouterr().err
 
 
-def _start_recording(out: Path) -> subprocess.Popen[bytes]:
-    cmd = [
-        sys.executable,
-        "-m",
-        "soccerlog.cli.main",
-        "record",
-        "--west",
-        "brian",
-        "--east",
-        "basic",
-        "--quiet",
-        "-o",
-        str(out),
-    ]
-    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+def _start_recording(out: Path, *, session: bool = False) -> subprocess.Popen[bytes]:
+    """A 10-minute recording in a subprocess (its own process group with `session`, as a shell job has),
+    returned once some chunks (10 s of game each) are on disk in OUT.partial."""
+    cmd = [sys.executable, "-m", "soccerlog.cli.main", "record", "--west", "brian", "--east", "basic", "--quiet"]
+    proc = subprocess.Popen(
+        [*cmd, "-o", str(out)], stdout=subprocess.PIPE, stderr=subprocess.PIPE, start_new_session=session
+    )
+    partial = partial_path(out)
     deadline = time.monotonic() + 60
-    # Wait until some chunks (10 s of game each) are on disk.
-    while (not out.exists() or out.stat().st_size < 400_000) and time.monotonic() < deadline:
+    while (not partial.exists() or partial.stat().st_size < 400_000) and time.monotonic() < deadline:
         time.sleep(0.05)
+    assert partial.exists() and not out.exists()
     return proc
 
 
@@ -117,7 +112,69 @@ def _ended(pid: int) -> bool:
         return True
 
 
-def test_killed_recording_is_read_up_to_the_damage(tmp_path: Path) -> None:
+# The game process kills itself (SIGKILL) right after handing tick KILL_AT to the recording sink: it has
+# played exactly KILL_AT + 1 ticks. 2398 is the worst case: 199 ticks of the 12th batch are still in the
+# game process, so the log keeps 2200 ticks and loses 9.95 s of game.
+KILL_AT = 2398
+_KILL_ITSELF = """
+import os, signal, sys
+import soccerlog.cli.record as record
+
+real_play = record.play_game
+
+class KillAt:
+    def start(self, config, world): pass
+    def tick(self, rec):
+        if rec.tick == {kill_at}:
+            os.kill(os.getpid(), signal.SIGKILL)
+    def end(self, result): pass
+
+def play(config, sinks=(), **kw):
+    return real_play(config, sinks=[*sinks, KillAt()], **kw)
+
+record.play_game = play
+from soccerlog.cli.main import main
+main(["record", "--west", "brian", "--east", "basic", "--quiet", "-o", sys.argv[1]])
+"""
+
+
+def _read_when_settled(path: Path, at_least: int) -> recorder.Log:
+    """The log at `path` once the writer process (which outlives a killed game briefly) wrote `at_least`."""
+    deadline = time.monotonic() + 20
+    while True:
+        with warnings.catch_warnings():
+            warnings.simplefilter("ignore")
+            n = recorder.open(path).n_ticks
+        if n >= at_least or time.monotonic() > deadline:
+            return recorder.open(path)
+        time.sleep(0.1)
+
+
+def test_killed_recording_loses_at_most_10_s(tmp_path: Path) -> None:
+    out = tmp_path / "killed.mcap"
+    script = _KILL_ITSELF.replace("{kill_at}", str(KILL_AT))
+    proc = subprocess.run([sys.executable, "-c", script, str(out)], capture_output=True, timeout=120)
+    assert proc.returncode == -signal.SIGKILL, proc.stderr.decode()[-2000:]
+    partial = partial_path(out)
+    assert not out.exists() and partial.exists()  # an unfinished log keeps the name that says so
+    played = KILL_AT + 1
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        log = _read_when_settled(partial, played // 200 * 200)
+        states = log.states()
+    assert log.recovered and any(issubclass(w.category, recorder.RecoveryWarning) for w in caught)
+    lost_s = (played - len(states)) * 0.05
+    assert len(states) == 2200 and 0 < lost_s <= 10.0, (len(states), lost_s)
+    assert np.array_equal(states.tick, np.arange(len(states)))
+    # What was recovered is exactly the start of the same game played in full.
+    full = tmp_path / "full.mcap"
+    assert main(["record", "--west", "brian", "--east", "basic", "--seconds", "110", "--quiet", "-o", str(full)]) == 0
+    assert recorder.open(full).states().equals(states)
+
+
+def test_killed_recording_leaves_no_writer_and_a_partial_log_info_reads(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     out = tmp_path / "killed.mcap"
     proc = _start_recording(out)
     writers = _children(proc.pid)
@@ -129,40 +186,63 @@ def test_killed_recording_is_read_up_to_the_damage(tmp_path: Path) -> None:
     while not all(_ended(pid) for pid in writers) and time.monotonic() < deadline:
         time.sleep(0.05)
     assert all(_ended(pid) for pid in writers)
-    with warnings.catch_warnings(record=True) as caught:
-        warnings.simplefilter("always")
-        log = recorder.open(out)
-        states = log.states()
-    assert log.recovered and any(issubclass(w.category, recorder.RecoveryWarning) for w in caught)
-    assert "recovered" in log.warnings[0]
-    n = len(states)
-    assert 0 < n < 12000 and np.array_equal(states.tick, np.arange(n))
-    # What was recovered is exactly the start of the same game played in full.
-    full = tmp_path / "full.mcap"
-    sink_log = recorder.open(record_full_prefix(full, seconds=n * 0.05))
-    assert sink_log.states().equals(states)
+    partial = partial_path(out)
+    assert not out.exists() and partial.exists()
+    assert main(["info", str(partial), "--json"]) == 0
+    captured = capsys.readouterr()
+    info = json.loads(captured.out)
+    assert info["recovered"] and 0 < info["ticks"] < 12000 and info["ticks"] % 200 == 0
+    assert f"recovered {info['ticks']} ticks" in captured.err
+    assert info["damage"]["ticks_expected"] == 12000 and "the file ends before the game's end" in info["damage"]["note"]
+    # The lock died with the process, but the unfinished log is kept: replacing it takes --force.
+    assert main(["record", "--seconds", "1", "--quiet", "-o", str(out)]) == 2
+    assert "unfinished output of an earlier run" in capsys.readouterr().err
+    assert main(["recover", str(partial), "-o", str(tmp_path / "clean.mcap")]) == 0
+    clean = recorder.open(tmp_path / "clean.mcap")
+    assert not clean.recovered and clean.n_ticks == info["ticks"]
+    assert clean.config["damaged_source"]["ticks_read"] == info["ticks"]
 
 
-def record_full_prefix(out: Path, seconds: float) -> Path:
-    assert (
-        main(["record", "--west", "brian", "--east", "basic", "--seconds", f"{seconds}", "--quiet", "-o", str(out)])
-        == 0
-    )
-    return out
-
-
-@pytest.mark.parametrize("sig", [signal.SIGINT, signal.SIGTERM], ids=["ctrl-c", "sigterm"])
-def test_interrupt_finishes_the_log_cleanly(tmp_path: Path, sig: signal.Signals) -> None:
+@pytest.mark.parametrize(
+    ("sig", "group"),
+    [(signal.SIGINT, True), (signal.SIGINT, False), (signal.SIGTERM, True), (signal.SIGTERM, False)],
+    ids=["ctrl-c-to-the-process-group", "sigint-to-the-game-process", "sigterm-to-the-group", "sigterm"],
+)
+def test_interrupt_finishes_the_log_cleanly(tmp_path: Path, sig: signal.Signals, group: bool) -> None:
     out = tmp_path / "interrupted.mcap"
-    proc = _start_recording(out)
-    proc.send_signal(sig)
+    proc = _start_recording(out, session=True)
+    writers = _children(proc.pid)
+    if group:  # as Ctrl-C in a terminal does: every process of the job, the writer process too
+        os.killpg(proc.pid, sig)
+    else:
+        proc.send_signal(sig)
     _, err = proc.communicate(timeout=60)
     assert proc.returncode == 130 and b"Traceback" not in err, err.decode()[-2000:]
+    assert all(_ended(pid) for pid in writers)
+    assert out.exists() and not partial_path(out).exists()  # finished: renamed into place
     log = recorder.open(out)
     assert not log.recovered and log.warnings == []
     end = log.events[-1]
     assert end.kind == "game_end" and end.detail["reason"] == "interrupted"
     assert end.detail["ticks"] == log.n_ticks > 0
+
+
+def test_two_recordings_to_the_same_output_second_fails_clearly(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "same.mcap"
+    first = _start_recording(out)
+    try:
+        for extra in ([], ["--force"]):
+            assert main(["record", "--seconds", "1", "--quiet", "-o", str(out), *extra]) == 2
+            err = capsys.readouterr().err.strip()
+            assert err == f"soccerlog record: error: {out}: another process is writing it (same.mcap.partial is locked)"
+    finally:
+        first.send_signal(signal.SIGINT)
+        first.communicate(timeout=60)
+    assert first.returncode == 130
+    log = recorder.open(out)  # the first recording's log, whole
+    assert not log.recovered and log.events[-1].kind == "game_end"
 
 
 def test_a_failing_disk_is_a_one_line_error(
@@ -177,6 +257,10 @@ def test_a_failing_disk_is_a_one_line_error(
     out = tmp_path / "g.mcap"
     assert main(["record", "--seconds", "30", "--quiet", "-o", str(out)]) == 1
     err = capsys.readouterr().err
-    assert err.strip() == "soccerlog record: error: [Errno 28] No space left on device"
-    log = recorder.open(out)  # the writer finished the file it had begun
+    partial = partial_path(out)
+    assert err.strip() == (
+        f"soccerlog record: error: [Errno 28] No space left on device; the ticks written so far are in {partial}"
+    )
+    assert not out.exists()  # not a finished recording: it keeps the unfinished name
+    log = recorder.open(partial)  # the writer finished the file it had begun
     assert log.n_ticks == 0 and not log.recovered

@@ -1,0 +1,234 @@
+"""The rules every command that writes a file follows, in one place.
+
+Use them in this order, so that bad outputs are refused before any work is done and a result appears
+under its name only once it is whole:
+
+    out = check_output(args.output, force=args.force, inputs=[args.log])   # UserError before the work
+    ... the work (read the inputs, compute) ...
+    with atomic_output(out, force=args.force) as tmp:                       # OUT.partial, locked
+        write(tmp)                                                          # renamed to OUT at the end
+
+- ``check_output(path, *, force, inputs=())`` -> ``Path``: raises ``UserError`` (exit code 2) when the output
+  folder is missing, is not a folder or cannot be written in; when the output is a folder; when the output
+  (or its ``.partial``) is one of the inputs, by whatever path it is named (``./LOG``, a symlink, a hard
+  link: ``os.path.samefile``), with or without ``force``; when the output exists and ``force`` is false; when
+  another process is writing it (its ``.partial`` is locked) or an earlier run left an unfinished
+  ``.partial`` behind (kept unless ``force``: it may hold a recoverable log).
+- ``atomic_output(path, *, force, keep_partial=False)`` -> context manager yielding ``OUT.partial`` (the
+  same folder, a name that says the file is unfinished), locked (``flock``) for the whole write so that a
+  second writer of the same output gets a ``UserError`` naming the other writer. When the block ends
+  normally the partial file is renamed onto ``OUT`` (``os.replace``: readers see the old file or the new
+  one, never half of one). When it raises, the partial file is removed, unless ``keep_partial`` (logs: a
+  partial log is read by ``soccerlog info`` and ``soccerlog recover``).
+- ``check_output_dir(path, *, force, marker)`` and ``locked_dir(path)``: the same for a command whose output
+  is a folder of files (``tournament``): a folder holding ``marker`` is the command's own and is resumed;
+  any other non-empty folder is refused unless ``force``; ``locked_dir`` holds ``DIR/.soccerlog.lock``.
+- ``partial_path(path)``: ``OUT.partial``, the name an unfinished output has.
+
+Logs follow the same convention through ``soccerlog.recording.RecordingSink``: the log is written as
+``OUT.partial`` (the lock is taken in the game process, the forked writer writes to it by name) and renamed
+onto ``OUT`` when the game ends, also when it was interrupted and finished cleanly; a killed process leaves
+``OUT.partial``, which ``info`` and ``recover`` read.
+"""
+
+from __future__ import annotations
+
+import contextlib
+import os
+import tempfile
+from collections.abc import Iterator, Sequence
+from pathlib import Path
+
+from soccerlog.errors import UserError
+
+try:  # POSIX; elsewhere the lock is an exclusive create of the partial file
+    import fcntl
+except ImportError:  # pragma: no cover
+    fcntl = None  # type: ignore[assignment]
+
+PARTIAL_SUFFIX = ".partial"
+LOCK_NAME = ".soccerlog.lock"
+
+PathLike = str | os.PathLike[str]
+
+
+def partial_path(path: PathLike) -> Path:
+    """The name of ``path`` while it is being written.
+
+    >>> partial_path("runs/game.mcap").as_posix()
+    'runs/game.mcap.partial'
+    """
+    p = Path(path)
+    return p.with_name(p.name + PARTIAL_SUFFIX)
+
+
+def same_file(a: PathLike, b: PathLike) -> bool:
+    """Whether two existing paths name the same file (symlinks and hard links included)."""
+    try:
+        return os.path.samefile(a, b)
+    except OSError:
+        return os.path.realpath(a) == os.path.realpath(b)
+
+
+def _check_folder(folder: Path, what: str) -> None:
+    if not folder.exists():
+        raise UserError(f"{what}: folder {folder} does not exist")
+    if not folder.is_dir():
+        raise UserError(f"{what}: {folder} is not a folder")
+    try:  # the one test that tells (permissions, a read-only file system, an immutable folder; also as root)
+        fd, probe = tempfile.mkstemp(prefix=".soccerlog-probe-", dir=folder)
+    except OSError as exc:
+        raise UserError(f"{what}: cannot write in {folder} ({exc.strerror or exc})") from None
+    os.close(fd)
+    os.unlink(probe)
+
+
+def _is_locked(path: Path) -> bool:
+    """Whether another process holds the write lock of ``path`` (a partial file or a lock file)."""
+    if fcntl is None:  # pragma: no cover
+        return path.exists()
+    try:
+        fd = os.open(path, os.O_RDONLY)
+    except OSError:
+        return False
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except BlockingIOError:
+        return True
+    finally:
+        os.close(fd)  # closing drops the lock we may just have taken
+    return False
+
+
+def check_output(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = ()) -> Path:
+    """``path`` as a Path once it is fit to be written; a ``UserError`` (one line) otherwise. Call it before
+    any work. See the module docstring for the rules."""
+    out = Path(path)
+    partial = partial_path(out)
+    for source in inputs:
+        for target in (out, partial):
+            if os.path.lexists(target) and same_file(target, source):
+                raise UserError(f"{path}: is the input {source} itself; write to another path")
+    if out.is_dir():
+        raise UserError(f"{path}: is a folder")
+    _check_folder(out.parent, str(path))
+    if os.path.lexists(out) and not force:
+        raise UserError(f"{path} exists; pass --force to overwrite it")
+    if partial.exists():
+        if _is_locked(partial):
+            raise UserError(f"{path}: another process is writing it ({partial.name} is locked)")
+        if not force:
+            raise UserError(
+                f"{partial} exists: the unfinished output of an earlier run (a log in it can be read with "
+                "`soccerlog info` and saved with `soccerlog recover`); pass --force to replace it"
+            )
+    return out
+
+
+class OutputLock:
+    """An exclusive, non-blocking lock on an open file (flock); released by ``release`` or process exit."""
+
+    def __init__(self, path: Path, fd: int) -> None:
+        self.path, self._fd = path, fd
+
+    @classmethod
+    def acquire(cls, path: Path, busy: str) -> OutputLock:
+        """Open (creating) and lock ``path``; ``UserError(busy)`` if another process holds it."""
+        for _ in range(5):
+            fd = os.open(path, os.O_RDWR | os.O_CREAT, 0o666)
+            if fcntl is not None:
+                try:
+                    fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+                except BlockingIOError:
+                    os.close(fd)
+                    raise UserError(busy) from None
+            # the file may have been renamed away (its writer finished) between open and lock: retry
+            try:
+                if os.path.samestat(os.fstat(fd), os.stat(path)):
+                    return cls(path, fd)
+            except FileNotFoundError:
+                pass
+            os.close(fd)
+        raise UserError(busy)  # pragma: no cover - five races in a row
+
+    @property
+    def fd(self) -> int:
+        return self._fd
+
+    def release(self) -> None:
+        if self._fd >= 0:
+            os.close(self._fd)  # drops the flock (forked children holding the descriptor keep it until they end)
+            self._fd = -1
+
+
+def lock_partial(path: PathLike, *, force: bool) -> OutputLock:
+    """Create and lock ``path``'s partial file, empty; a ``UserError`` if another process writes it, or an
+    earlier run left one with content and ``force`` is false."""
+    out = Path(path)
+    partial = partial_path(out)
+    lock = OutputLock.acquire(partial, f"{out}: another process is writing it ({partial.name} is locked)")
+    if os.fstat(lock.fd).st_size and not force:
+        lock.release()
+        raise UserError(
+            f"{partial} exists: the unfinished output of an earlier run; pass --force to replace it"
+        )
+    os.ftruncate(lock.fd, 0)
+    return lock
+
+
+def commit(partial: PathLike, path: PathLike) -> None:
+    """Move a finished partial file onto its final name (atomically, on the same file system)."""
+    os.replace(partial, path)
+
+
+@contextlib.contextmanager
+def atomic_output(path: PathLike, *, force: bool, keep_partial: bool = False) -> Iterator[Path]:
+    """Yield ``path``'s partial name to write to, locked; rename it onto ``path`` when the block ends
+    normally; on an exception remove it (or, with ``keep_partial``, leave it) and re-raise."""
+    out = Path(path)
+    partial = partial_path(out)
+    lock = lock_partial(out, force=force)
+    try:
+        try:
+            yield partial
+        except BaseException:
+            if not keep_partial:
+                with contextlib.suppress(OSError):
+                    partial.unlink()
+            raise
+        if not force and os.path.lexists(out):
+            raise UserError(f"{out} appeared while this command ran; the result is kept in {partial}")
+        commit(partial, out)
+    finally:
+        lock.release()
+
+
+def check_output_dir(path: PathLike, *, force: bool, marker: str) -> Path:
+    """A folder output: new (its parent must be writable), empty, or the command's own (holds ``marker``:
+    it is resumed); another non-empty folder is a ``UserError`` unless ``force``; so is a file."""
+    out = Path(path)
+    if out.exists() and not out.is_dir():
+        raise UserError(f"{path} exists and is not a folder")
+    if not out.exists():
+        _check_folder(out.parent, str(path))
+        return out
+    _check_folder(out, str(path))
+    if _is_locked(out / LOCK_NAME):
+        raise UserError(f"{path}: another process is writing in it ({LOCK_NAME} is locked)")
+    others = [p for p in out.iterdir() if p.name != LOCK_NAME]
+    if others and not (out / marker).exists() and not force:
+        raise UserError(f"{path} holds other files; pass --force to write into it anyway")
+    return out
+
+
+@contextlib.contextmanager
+def locked_dir(path: PathLike) -> Iterator[Path]:
+    """Create ``path`` if needed and hold ``path/.soccerlog.lock`` for the block: a second writer of the same
+    folder gets a ``UserError``."""
+    out = Path(path)
+    out.mkdir(parents=True, exist_ok=True)
+    lock = OutputLock.acquire(out / LOCK_NAME, f"{path}: another process is writing in it ({LOCK_NAME} is locked)")
+    try:
+        yield out
+    finally:
+        lock.release()
