@@ -3,7 +3,7 @@ VENV := .venv
 BIN := $(VENV)/bin
 STAMP := $(VENV)/.installed
 
-.PHONY: demo test lint bench clean
+.PHONY: demo test lint bench mutate clean
 
 $(STAMP): pyproject.toml
 	$(PY) -m venv $(VENV)
@@ -11,12 +11,17 @@ $(STAMP): pyproject.toml
 	$(BIN)/pip install --quiet -e ".[dev]"
 	touch $(STAMP)
 
-# The main job on its defaults: record a full 10-minute game (sibhetero vs kechze, seed 0) to game.mcap,
-# then show what the log holds and rescore it under the paper's learned weights.
+# The main job on its defaults: record a full 10-minute game (sibhetero vs kechze, seed 0) to game.mcap
+# (replacing the game.mcap of an earlier demo), describe the log, save its Rerun view as game.rrd and rescore
+# it under equal and the paper's learned weights.
 demo: $(STAMP)
-	rm -f game.mcap
-	$(BIN)/soccerlog record
+	@echo "== record a 10-minute game to game.mcap (--force: replaces the game.mcap of an earlier demo)"
+	$(BIN)/soccerlog record --force
+	@echo "== what the log holds"
 	$(BIN)/soccerlog info game.mcap
+	@echo "== its Rerun view, saved as game.rrd (open it with: $(BIN)/rerun game.rrd)"
+	$(BIN)/soccerlog view game.mcap --save game.rrd --force
+	@echo "== rescored under equal and the paper's weights"
 	$(BIN)/soccerlog rescore --weights sample_logs/weights/equal.json --weights sample_logs/weights/paper.json game.mcap
 
 test: $(STAMP)
@@ -26,8 +31,13 @@ test: $(STAMP)
 lint: $(STAMP)
 	$(BIN)/ruff check .
 
+# Mutation testing (docs/testing.md): long; prints the survivors at the end.
+mutate: $(STAMP)
+	$(BIN)/mutmut run --max-children 2
+	$(BIN)/mutmut results
+
 bench: $(STAMP)
 	$(BIN)/python bench/bench_game.py
 
 clean:
-	rm -rf $(VENV) build *.egg-info
+	rm -rf $(VENV) build *.egg-info mutants

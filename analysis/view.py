@@ -752,7 +752,8 @@ def serve_web(data: GameData, *, web_port: int = 9090, grpc_port: int = 9876, bi
     env = dict(os.environ, RUST_LOG="warn")
     log_path = Path(workdir.name) / "rerun.log"  # a file, not a pipe: a chatty server never blocks on it
     with open(log_path, "w") as log_file:
-        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log_file, env=env)
+        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log_file, env=env,
+                                preexec_fn=_die_with_parent)
     host = _url_host(bind)
     server = WebServer(
         f"http://{host}:{web_port}/?url={quote(f'rerun+http://{host}:{grpc_port}/proxy', safe='')}", proc, workdir
@@ -775,6 +776,17 @@ def serve_web(data: GameData, *, web_port: int = 9090, grpc_port: int = 9876, bi
         except OSError:
             time.sleep(0.1)
     return server
+
+
+def _die_with_parent() -> None:
+    """In the server's process before it starts (Linux): be sent SIGTERM when the process that started it
+    ends, however it ends (killed included), so no server is left listening behind a dead command."""
+    if sys.platform.startswith("linux"):
+        import ctypes
+        import signal
+
+        pr_set_pdeathsig = 1
+        ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, int(signal.SIGTERM))
 
 
 def _strip_ansi(text: str) -> str:

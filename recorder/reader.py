@@ -825,7 +825,7 @@ class Log:
     # -- the per-tick table -----------------------------------------------------------------------
 
     def steps_frame(self, t_range_ns: tuple[int, int] | None = None) -> pl.DataFrame:
-        """The per-tick table of docs/spec metrics.md ("Per-tick table"), one row per state tick.
+        """The per-tick table of recorder/FORMAT.md ("The per-tick table"), one row per state tick.
 
         Metric and reward columns of channels the log lacks are absent (a MissingChannelWarning says
         which); ticks a channel lacks (damage) are null."""

@@ -108,7 +108,7 @@ class Weights:
             if not math.isfinite(value):
                 raise UserError(f"{source}: {name!r} must be a finite number, got {_json_repr(raw)}")
             values.append(value)
-        total = math.fsum(abs(v) for v in values)
+        total = sum(abs(v) for v in values)  # inf when it overflows (math.fsum would raise)
         if not total <= MAX_WEIGHT_SUM:
             raise UserError(
                 f"{source}: the weights sum to {total:g} in absolute value; the rewards cannot be computed "

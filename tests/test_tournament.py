@@ -3,6 +3,13 @@
 from __future__ import annotations
 
 import json
+import multiprocessing
+import os
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
 
 import polars as pl
 import pytest
@@ -10,18 +17,36 @@ import pytest
 from soccerlog.cli.main import main
 from soccerlog.errors import UserError
 from soccerlog.tournament import (
+    MAX_SEEDS,
     GameRecord,
     cross_stats,
     load_games,
     parse_seeds,
     parse_teams,
     render_table,
+    run_fixtures,
     run_tournament,
     schedule,
     standings,
 )
 
-SHORT_S = 1.0  # a few seconds of sim time keep these fast
+SHORT_S = 1.0  # for the storage and resume tests, whose results do not matter
+# 20-s games of aik, brian and null, seed 1: wins, a draw and goals on both sides (golden results below)
+TEAMS, SEEDS, GAME_S = ["aik", "brian", "null"], [1], 20.0
+RESULTS = {
+    ("aik", "brian"): (1, 0),
+    ("aik", "null"): (1, 0),
+    ("brian", "aik"): (0, 1),
+    ("brian", "null"): (1, 0),
+    ("null", "aik"): (0, 2),
+    ("null", "brian"): (0, 0),
+}
+TABLE_ROWS = [
+    "| team | aik | brian | null | points/game | W-D-L | goals/game for-against |",
+    "| aik |  | +1.0 (2-0-0) | +1.5 (2-0-0) | 3.00 | 4-0-0 | 1.2-0.0 |",
+    "| brian | -1.0 (0-0-2) |  | +0.5 (1-1-0) | 1.00 | 1-1-2 | 0.2-0.5 |",
+    "| null | -1.5 (0-0-2) | -0.5 (0-1-1) |  | 0.25 | 0-1-3 | 0.0-1.0 |",
+]
 
 
 def test_parse_seeds_ranges_and_lists():
@@ -31,6 +56,22 @@ def test_parse_seeds_ranges_and_lists():
     for bad in ("", "a", "5-2", "1-", "-3"):
         with pytest.raises(UserError):
             parse_seeds(bad)
+
+
+@pytest.mark.parametrize(
+    ("text", "says"),
+    [
+        ("9223372036854775808", "0..9223372036854775807"),  # 2**63: no int64 column holds it
+        ("0-9223372036854775807", "more than 100000 seeds"),  # refused before the range is expanded
+        ("1-100000,100001", "more than 100000 seeds"),
+    ],
+)
+def test_seeds_the_generator_or_the_table_cannot_take_are_refused_up_front(text: str, says: str) -> None:
+    start = time.perf_counter()
+    with pytest.raises(UserError, match=says):
+        parse_seeds(text)
+    assert time.perf_counter() - start < 1.0  # nothing was expanded
+    assert len(parse_seeds(f"0-{MAX_SEEDS - 1}")) == MAX_SEEDS
 
 
 def test_parse_teams_checks_names():
@@ -62,7 +103,10 @@ def test_cross_table_and_standings_from_hand_made_results():
     assert [t for t, _, _ in order] == ["a", "c", "b"]
     assert order[0][1] == pytest.approx((3 + 1 + 3 + 1) / 4)
     table = render_table(records)
-    assert "| a |  | +0.5 (1-1-0) | +1.0 (1-1-0) | 2.00 | 2-2-0 |"  # columns in standings order: a, c, b in table
+    assert "| team | a | c | b |" in table  # columns in standings order
+    assert "| a |  | +0.5 (1-1-0) | +1.0 (1-1-0) | 2.00 | 2-2-0 | 1.5-0.8 |" in table
+    assert "| c | -0.5 (0-1-1) |  | +0.5 (1-1-0) | 1.25 | 1-2-1 | 0.5-0.5 |" in table
+    assert "| b | -1.0 (0-1-1) | -0.5 (0-1-1) |  | 0.50 | 0-2-2 | 1.0-1.8 |" in table
     assert "Goals per game: 2.00 (1.17 by the west side, 0.83 by the east side)." in table
 
 
@@ -116,15 +160,93 @@ def test_a_damaged_game_file_is_a_user_error(tmp_path):
         load_games(out)
 
 
-def test_parallel_workers_give_the_same_results_as_one(tmp_path):
-    one = run_tournament(["null", "basic", "kechze"], [3], 2.0, tmp_path / "one", workers=1)
-    two = run_tournament(["null", "basic", "kechze"], [3], 2.0, tmp_path / "two", workers=2)
-    assert one.played == two.played == 6
+def _results(out: Path) -> dict[tuple[str, str], tuple[int, int]]:
+    return {(r.west, r.east): (r.goals_west, r.goals_east) for r in load_games(out)}
 
-    def results(d):
-        return [(r.west, r.east, r.seed, r.goals_west, r.goals_east, r.ticks) for r in load_games(d)]
 
-    assert results(tmp_path / "one") == results(tmp_path / "two")
+@pytest.fixture(scope="module")
+def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """The same 6-game tournament played in this process and in a pool of two workers."""
+    one = tmp_path_factory.mktemp("one") / "t"
+    two = tmp_path_factory.mktemp("two") / "t"
+    assert run_tournament(TEAMS, SEEDS, GAME_S, one, workers=1).played == 6
+    assert run_tournament(TEAMS, SEEDS, GAME_S, two, workers=2).played == 6
+    return one, two
+
+
+def test_games_have_real_results_and_the_pool_gives_the_same(played: tuple[Path, Path]) -> None:
+    one, two = played
+    assert _results(one) == RESULTS  # wins both ways, a draw, goals by both sides
+    assert _results(two) == RESULTS
+
+
+def test_games_table_holds_the_goals_of_every_game(played: tuple[Path, Path]) -> None:
+    for out in played:
+        frame = pl.read_parquet(out / "games.parquet").sort("west", "east")
+        got = {(w, e): (gw, ge) for w, e, gw, ge in frame.select("west", "east", "goals_west", "goals_east").rows()}
+        assert got == RESULTS
+        assert set(frame["ticks"]) == {400} and set(frame["seconds"]) == {GAME_S}
+
+
+def test_points_and_cross_table_from_real_results(played: tuple[Path, Path]) -> None:
+    for out in played:
+        table = (out / "table.md").read_text()
+        for row in TABLE_ROWS:
+            assert row in table
+        assert "Goals per game: 1.00 (0.50 by the west side, 0.50 by the east side)." in table
+        order = standings(cross_stats(load_games(out)))
+        assert [(t, ppg, s.wins, s.draws, s.losses, s.goal_diff) for t, ppg, s in order] == [
+            ("aik", 3.0, 4, 0, 0, 5),
+            ("brian", 1.0, 1, 1, 2, -1),
+            ("null", 0.25, 0, 1, 3, -4),
+        ]
+
+
+def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Ctrl-C while the pool plays: the pool is terminated (games under way dropped, not waited for)."""
+    import multiprocessing.pool
+
+    terminated = []
+    real_terminate = multiprocessing.pool.Pool.terminate
+
+    def terminate(pool: multiprocessing.pool.Pool) -> None:
+        terminated.append(len(multiprocessing.active_children()))
+        real_terminate(pool)
+
+    monkeypatch.setattr(multiprocessing.pool.Pool, "terminate", terminate)
+    fixtures = schedule(TEAMS, [1, 2, 3, 4])  # 24 games
+    seen = []
+
+    def interrupt(record: GameRecord) -> None:
+        seen.append(record)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_fixtures(fixtures, 30.0, 2, interrupt)
+    assert len(seen) == 1
+    assert terminated == [2]  # the pool's two workers were running games when it was terminated
+    assert multiprocessing.active_children() == []  # and they were stopped and joined
+
+
+def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resumable_folder(tmp_path: Path) -> None:
+    out = tmp_path / "t"
+    cmd = [sys.executable, "-m", "soccerlog.cli.main", "tournament", "--teams", ",".join(TEAMS), "--seeds", "1-3",
+           "--seconds", "120", "--workers", "2", "-o", str(out)]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while len(list((out / "games").glob("*.json"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    workers = [int(p) for p in Path(f"/proc/{proc.pid}/task/{proc.pid}/children").read_text().split()]
+    os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal: the parent and every worker
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    lines = [line for line in err.splitlines() if "interrupted" in line]
+    assert len(lines) == 1 and "run the same command again to resume" in lines[0] and "Traceback" not in err
+    assert all(not Path(f"/proc/{pid}").exists() or "State:\tZ" in Path(f"/proc/{pid}/status").read_text()
+               for pid in workers)
+    stored = load_games(out)
+    assert 2 <= len(stored) < 18 and pl.read_parquet(out / "games.parquet").height == len(stored)
+    assert f"{len(stored)} games" in (out / "table.md").read_text()
 
 
 def test_cli_tournament(tmp_path, capsys):

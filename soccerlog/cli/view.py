@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import signal
 import sys
 import time
 from pathlib import Path
@@ -86,15 +87,24 @@ def run(args: argparse.Namespace) -> int:
             view.save_rrd(data, tmp)
         print(f"{out}: {what}, {out.stat().st_size / 1e6:.1f} MB")
     if args.web:
-        server = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port, bind=args.bind)
-        print(f"serving {what} at {server.url}  (Ctrl-C to stop)", flush=True)
+        previous = signal.signal(signal.SIGTERM, _interrupt)  # SIGTERM stops serving as Ctrl-C does
         try:
-            while server.process.poll() is None:
-                time.sleep(0.5)
-            print(f"soccerlog view: the web server ended (exit code {server.process.returncode})", file=sys.stderr)
-            return 1
-        except KeyboardInterrupt:
-            print("soccerlog view: stopped serving", file=sys.stderr)
+            server = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port, bind=args.bind)
+            try:
+                print(f"serving {what} at {server.url}  (Ctrl-C to stop)", flush=True)
+                while server.process.poll() is None:
+                    time.sleep(0.5)
+                print(f"soccerlog view: the web server ended (exit code {server.process.returncode})",
+                      file=sys.stderr)
+                return 1
+            except KeyboardInterrupt:
+                print("soccerlog view: stopped serving", file=sys.stderr)
+            finally:
+                server.stop()
         finally:
-            server.stop()
+            signal.signal(signal.SIGTERM, previous)
     return 0
+
+
+def _interrupt(signum: int, frame: object) -> None:
+    raise KeyboardInterrupt

@@ -121,10 +121,10 @@ class World:
     Robots are indexed 0..9: west players 0..4, then east players 0..4.
 
     >>> w = World(SimConfig(), np.random.default_rng(0))
-    >>> w.step([Command()] * 10)
-    []
-    >>> w.tick
-    1
+    >>> w.step([Command()] * 10)  # the first tick is the kick-off
+    [TickEvent(tick=0, kind='kickoff', detail={'side': 'west'})]
+    >>> w.step([Command()] * 10), w.tick
+    ([], 2)
     """
 
     config: SimConfig

@@ -7,6 +7,7 @@ import signal
 import socket
 import subprocess
 import sys
+import time
 import urllib.request
 from pathlib import Path
 
@@ -114,8 +115,18 @@ def _listening_addresses(port: int) -> set[str]:
     return found
 
 
+def _wait_closed(*ports: int, timeout_s: float = 15.0) -> bool:
+    deadline = time.monotonic() + timeout_s
+    while any(_listening_addresses(p) for p in ports):
+        if time.monotonic() > deadline:
+            return False
+        time.sleep(0.1)
+    return True
+
+
 @pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads /proc/net/tcp")
-def test_web_serves_the_viewer_on_localhost_only_and_prints_its_url(game_log: Path) -> None:
+@pytest.mark.parametrize("stop", ["ctrl-c-to-the-group", "sigterm", "sigkill"])
+def test_web_serves_the_viewer_on_localhost_only_and_leaves_no_server_behind(game_log: Path, stop: str) -> None:
     web, grpc = _free_port(), _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     proc = subprocess.Popen(
@@ -133,10 +144,14 @@ def test_web_serves_the_viewer_on_localhost_only_and_prints_its_url(game_log: Pa
             assert resp.status == 200 and b"<html" in resp.read(2000).lower()
         assert _listening_addresses(web) == {"127.0.0.1"} and _listening_addresses(grpc) == {"127.0.0.1"}
     finally:
-        os.killpg(proc.pid, signal.SIGINT)  # Ctrl-C: the CLI stops its rerun server
+        if stop == "ctrl-c-to-the-group":
+            os.killpg(proc.pid, signal.SIGINT)
+        else:  # the command only: its server must not outlive it
+            proc.send_signal(signal.SIGTERM if stop == "sigterm" else signal.SIGKILL)
         _, err = proc.communicate(timeout=30)
-    assert proc.returncode == 0 and "stopped serving" in err and "Traceback" not in err, err
-    assert _listening_addresses(web) == set() and _listening_addresses(grpc) == set()
+    if stop != "sigkill":
+        assert proc.returncode == 0 and "stopped serving" in err and "Traceback" not in err, err
+    assert _wait_closed(web, grpc)
 
 
 def test_web_on_a_busy_port_is_one_line_exit_2(game_log: Path, capsys: pytest.CaptureFixture[str]) -> None:

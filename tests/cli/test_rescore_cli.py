@@ -123,3 +123,57 @@ def test_bad_logs_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[
         assert main(["rescore", "--weights", str(EQUAL), str(path)]) == 2
         err = capsys.readouterr().err
         assert path.name in err and len(err.strip().splitlines()) == 1, err
+
+
+@pytest.fixture(scope="module")
+def two_one(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """kechze v aik, seed 1, 90 s: 2-1, a result with goals on both sides and a winner."""
+    from soccerlog.game import GameConfig, play_game
+    from soccerlog.recording import RecordingSink
+
+    path = tmp_path_factory.mktemp("rescore") / "kechze-aik-2-1.mcap"
+    result = play_game(GameConfig("kechze", "aik", seconds=90.0, seed=1), sinks=[RecordingSink(path)])
+    assert (result.score_west, result.score_east) == (2, 1)
+    return path
+
+
+def test_rescore_reports_the_goals_and_score_rate_of_each_team(
+    two_one: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["rescore", "--weights", str(EQUAL), str(two_one), "--json"]) == 0
+    rows = {r["team"]: r for r in json.loads(capsys.readouterr().out)}
+    assert (rows["west"]["goals_for"], rows["west"]["goals_against"]) == (2, 1)
+    assert (rows["east"]["goals_for"], rows["east"]["goals_against"]) == (1, 2)
+    # Equation 3: the winner 2 * (2 - 1) / 3, the loser the winner's goals times (1 - 2) / 3
+    assert rows["west"]["score_rate"] == 2 * (2 - 1) / (2 + 1)
+    assert rows["east"]["score_rate"] == 2 * (1 - 2) / (1 + 2)
+    assert rows["west"]["ticks"] == 1800 and rows["west"]["ticks_lost"] == 0
+    log = recorder.open(two_one)
+    assert rows["west"]["return"] == pytest.approx(log.rewards("west").total.sum(), rel=1e-12)
+    assert main(["rescore", "--weights", str(EQUAL), str(two_one)]) == 0
+    table = capsys.readouterr().out.splitlines()
+    assert table[1].split()[-4:] == ["west", f"{rows['west']['return']:.3f}", "2-1", "0.667"]
+    assert table[2].split()[-4:] == ["east", f"{rows['east']['return']:.3f}", "1-2", "-0.667"]
+
+
+def test_rescore_table_shows_whole_log_names_and_tells_same_named_weights_apart(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    long_name = tmp_path / ("a-log-name-much-longer-than-twenty-eight-characters" + ".mcap")
+    long_name.write_bytes(SAMPLE.read_bytes())
+    for folder, source in (("old", EQUAL), ("new", PAPER)):
+        (tmp_path / folder).mkdir()
+        (tmp_path / folder / "w.json").write_bytes(source.read_bytes())
+    argv = ["rescore", "--weights", str(tmp_path / "old" / "w.json"), "--weights", str(tmp_path / "new" / "w.json")]
+    assert main([*argv, str(long_name)]) == 0
+    lines = capsys.readouterr().out.splitlines()
+    assert all(line.startswith(long_name.name) for line in lines[1:])
+    weights = [line.split()[1] for line in lines[1:]]
+    assert weights == ["old/w.json", "old/w.json", "new/w.json", "new/w.json"]
+
+
+def test_rescore_help_explains_the_score_rate(capsys: pytest.CaptureFixture[str]) -> None:
+    with pytest.raises(SystemExit):
+        main(["rescore", "--help"])
+    text = " ".join(capsys.readouterr().out.split())
+    assert "The score rate is the paper's Equation 3" in text and "3-1 gives 1.5" in text

@@ -5,9 +5,9 @@ intact, and never raise a traceback; files that are not soccerlog logs raise Log
 
 from __future__ import annotations
 
-import os
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import textwrap
@@ -369,14 +369,15 @@ def test_errors_are_one_line(tmp_path):
     assert "\n" not in str(err.value)
 
 
-def test_os_error_is_a_log_error(tmp_path, good):
+@pytest.mark.skipif(not hasattr(socket, "AF_UNIX"), reason="needs a Unix socket")
+def test_os_error_is_a_log_error_also_as_root(tmp_path):
+    """A path that exists but cannot be opened for reading, by root too (CI runs as root, which reads any
+    file whatever its mode): a Unix socket, whose open() fails with ENXIO."""
     path = tmp_path / "unreadable.mcap"
-    shutil.copyfile(good, path)
-    os.chmod(path, 0)
-    if os.access(path, os.R_OK):  # root reads anything
-        pytest.skip("running as root")
-    with pytest.raises(recorder.LogError, match="cannot read"):
-        recorder.open(path)
+    with socket.socket(socket.AF_UNIX) as sock:
+        sock.bind(str(path))
+        with pytest.raises(recorder.LogError, match=r"unreadable\.mcap: cannot read \(No such device or address\)"):
+            recorder.open(path)
 
 
 _UNCLOSED_WRITER = textwrap.dedent(

@@ -1,0 +1,108 @@
+"""Values the arithmetic cannot hold are bad input (exit code 2, one line, before the work): weights whose
+rewards would overflow, seeds outside int64 / SeedSequence, games shorter than a tick or longer than a day."""
+
+from __future__ import annotations
+
+import json
+import math
+from pathlib import Path
+
+import pytest
+
+from soccerlog.cli.main import main
+from soccerlog.errors import UserError
+from soccerlog.metrics import MetricParams
+from soccerlog.rescore import NamedWeights, rescore_log
+from soccerlog.reward import MAX_WEIGHT_SUM, Weights
+
+ROOT = Path(__file__).parent.parent.parent
+SAMPLE = ROOT / "sample_logs" / "brian-null-30s.mcap"
+
+
+def one_line(err: str) -> str:
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+def weights_file(tmp_path: Path, value: float) -> Path:
+    path = tmp_path / "huge.json"
+    path.write_text(json.dumps(dict.fromkeys(Weights.equal().to_dict(), value)))
+    return path
+
+
+@pytest.mark.parametrize("value", [1e308, -1e300, 1e299])
+@pytest.mark.parametrize("command", ["record", "rescore"])
+def test_weights_so_large_the_reward_overflows_are_refused(
+    command: str, value: float, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    w = weights_file(tmp_path, value)
+    if command == "record":
+        argv = ["record", "--seconds", "1", "--quiet", "--weights", str(w), "-o", str(tmp_path / "g.mcap")]
+    else:
+        argv = ["rescore", "--weights", str(w), str(SAMPLE), "--json"]
+    assert main(argv) == 2
+    captured = capsys.readouterr()
+    assert "would overflow" in one_line(captured.err) and "huge.json" in captured.err
+    assert captured.out == "" and not (tmp_path / "g.mcap").exists()
+
+
+def test_weights_just_within_the_bound_give_finite_json(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    w = weights_file(tmp_path, MAX_WEIGHT_SUM / 12)
+    assert main(["rescore", "--weights", str(w), str(SAMPLE), "--json"]) == 0
+    text = capsys.readouterr().out
+    assert "Infinity" not in text and "NaN" not in text
+    assert all(math.isfinite(r["return"]) for r in json.loads(text))
+
+
+def test_metrics_beyond_one_that_would_overflow_are_refused_before_any_reward() -> None:
+    import recorder
+
+    log = recorder.open(SAMPLE)
+    big = NamedWeights("big.json", Weights(__import__("numpy").full(12, MAX_WEIGHT_SUM / 12)))
+    with pytest.raises(UserError, match="big.json: the rewards of west would overflow"):
+        rescore_log(log, [big], params=MetricParams(field_area_m2=1e-300))  # hull metrics of ~1e300
+
+
+@pytest.mark.parametrize(
+    ("args", "says"),
+    [
+        (["--seed", "-1"], "--seed must be in 0..9223372036854775807"),
+        (["--seed", str(2**63)], "--seed must be in 0..9223372036854775807"),
+        (["--seconds", "0.01"], "--seconds 0.01 is shorter than one tick (0.05 s)"),
+        (["--seconds", "0.024"], "shorter than one tick"),
+        (["--seconds", "1e9"], "--seconds must be at most 86400"),
+        (["--seconds", "inf"], "--seconds must be a positive number"),
+        (["--seconds", "nan"], "--seconds must be a positive number"),
+    ],
+)
+@pytest.mark.parametrize("command", ["play", "record"])
+def test_seeds_and_lengths_the_game_cannot_take_are_refused(
+    command: str, args: list[str], says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    extra = ["--quiet", "-o", str(tmp_path / "g.mcap")] if command == "record" else []
+    assert main([command, *args, *extra]) == 2
+    line = one_line(capsys.readouterr().err)
+    assert line.startswith(f"soccerlog {command}: error: ") and says in line
+    assert list(tmp_path.iterdir()) == []
+
+
+def test_the_largest_seed_plays(capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["play", "--seed", str(2**63 - 1), "--seconds", "0.05", "--json"]) == 0
+    assert json.loads(capsys.readouterr().out)["ticks"] == 1
+
+
+@pytest.mark.parametrize(
+    ("args", "says"),
+    [
+        (["--seeds", "0-99999999999"], "more than 100000 seeds"),
+        (["--seeds", str(2**63)], "--seeds must be in 0..9223372036854775807"),
+        (["--seconds", "0.01"], "shorter than one tick"),
+    ],
+)
+def test_tournament_refuses_seeds_and_lengths_up_front(
+    args: list[str], says: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    assert main(["tournament", "--teams", "null,brian", *args, "-o", str(tmp_path / "t")]) == 2
+    assert says in one_line(capsys.readouterr().err)
+    assert not (tmp_path / "t").exists()

@@ -1,0 +1,89 @@
+"""What every command prints: warnings as one line each, whatever raised them; help texts that point at
+files that exist and say what they do; the one exit-code rule."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import sys
+import warnings
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import soccerlog.cli.play as play_cli
+from soccerlog.cli.main import COMMANDS, main
+
+ROOT = Path(__file__).parent.parent.parent
+
+
+def test_library_warnings_reach_the_user_as_one_line_each(
+    monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    real_play = play_cli.play_game
+
+    def noisy_play(config):  # noqa: ANN001, ANN202
+        np.array([1e308]) * 10  # numpy's RuntimeWarning, raised outside any warnings_reported block
+        warnings.warn("a library says\nsomething on two lines", UserWarning, stacklevel=1)
+        return real_play(config)
+
+    monkeypatch.setattr(play_cli, "play_game", noisy_play)
+    with warnings.catch_warnings():
+        warnings.simplefilter("always")  # as a fresh interpreter shows each once
+        assert main(["play", "--seconds", "0.1"]) == 0
+    err = capsys.readouterr().err.splitlines()
+    assert err == [
+        "soccerlog play: warning: overflow encountered in multiply",
+        "soccerlog play: warning: a library says something on two lines",
+    ]
+
+
+def test_warnings_are_one_line_in_a_real_process(tmp_path: Path) -> None:
+    code = (
+        "import warnings, sys\n"
+        "import soccerlog.cli.info as info\n"
+        "real = info.describe\n"
+        "def describe(log):\n"
+        "    warnings.warn('deprecated thing', DeprecationWarning)\n"
+        "    return real(log)\n"
+        "info.describe = describe\n"
+        "from soccerlog.cli.main import main\n"
+        "sys.exit(main(['info', sys.argv[1]]))\n"
+    )
+    log = ROOT / "sample_logs" / "brian-null-30s.mcap"
+    proc = subprocess.run([sys.executable, "-W", "always", "-c", code, str(log)], capture_output=True, text=True)
+    assert proc.returncode == 0
+    assert proc.stderr.splitlines() == ["soccerlog info: warning: deprecated thing"]  # no file path, no source line
+
+
+def _help(capsys: pytest.CaptureFixture[str], *argv: str) -> str:
+    with pytest.raises(SystemExit) as exit_:
+        main([*argv, "--help"])
+    assert exit_.value.code == 0
+    return " ".join(capsys.readouterr().out.split())
+
+
+@pytest.mark.parametrize("command", COMMANDS)
+def test_help_mentions_only_files_that_exist(command: str, capsys: pytest.CaptureFixture[str]) -> None:
+    text = _help(capsys, command)
+    for path in re.findall(r"(?<![\w/])(?:[a-z]\w*/)*[a-z][\w.-]*\.md\b", text):  # not DIR/table.md
+        assert (ROOT / path).is_file(), f"{command} --help points at {path}, which does not exist"
+
+
+def test_export_help_points_at_the_columns_in_the_format_doc(capsys: pytest.CaptureFixture[str]) -> None:
+    assert "recorder/FORMAT.md, 'The per-tick table'" in _help(capsys, "export")
+    assert "## The per-tick table" in (ROOT / "recorder" / "FORMAT.md").read_text()
+    assert "spec/metrics.md" not in _help(capsys, "export")
+
+
+def test_web_help_says_where_it_listens(capsys: pytest.CaptureFixture[str]) -> None:
+    text = _help(capsys, "view")
+    assert "--bind ADDRESS" in text and "default 127.0.0.1: this machine only" in text
+
+
+def test_the_exit_code_rule_is_written_down() -> None:
+    readme = (ROOT / "README.md").read_text()
+    assert "## Exit codes" in readme
+    for line in ("| 0 |", "| 1 |", "| 2 |", "| 130 |"):
+        assert line in readme

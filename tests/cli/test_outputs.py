@@ -1,0 +1,175 @@
+"""One output rule for every command that writes a file (record, rescore -o, export, view --save and its
+no-display fallback, recover, tournament): checked before the work, exit code 2 and one line when refused,
+never over an input, one writer at a time."""
+
+from __future__ import annotations
+
+import os
+import shutil
+from collections.abc import Callable
+from pathlib import Path
+
+import pytest
+
+from soccerlog.cli.main import main
+from soccerlog.outputs import lock_partial, partial_path
+
+ROOT = Path(__file__).parent.parent.parent
+SAMPLE = ROOT / "sample_logs" / "brian-null-30s.mcap"
+EQUAL = ROOT / "sample_logs" / "weights" / "equal.json"
+
+# command -> (suffix of its output, argv given the input log and the output)
+COMMANDS: dict[str, tuple[str, Callable[[Path, Path], list[str]]]] = {
+    "record": (".mcap", lambda log, out: ["record", "--seconds", "1", "--quiet", "-o", str(out)]),
+    "rescore-parquet": (".parquet", lambda log, out: ["rescore", "--weights", str(EQUAL), str(log), "-o", str(out)]),
+    "rescore-mcap": (".mcap", lambda log, out: ["rescore", "--weights", str(EQUAL), str(log), "-o", str(out)]),
+    "export": (".csv", lambda log, out: ["export", str(log), "-o", str(out)]),
+    "view-save": (".rrd", lambda log, out: ["view", str(log), "--save", str(out)]),
+    "recover": (".mcap", lambda log, out: ["recover", str(log), "-o", str(out)]),
+}
+READERS = [c for c in COMMANDS if c != "record"]
+
+
+@pytest.fixture
+def log(tmp_path: Path) -> Path:
+    path = tmp_path / "in" / "game.mcap"
+    path.parent.mkdir()
+    shutil.copyfile(SAMPLE, path)
+    return path
+
+
+def one_line(err: str) -> str:
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_an_existing_output_is_refused_unless_force(
+    command: str, log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    suffix, argv = COMMANDS[command]
+    out = tmp_path / f"out{suffix}"
+    out.write_bytes(b"precious")
+    assert main(argv(log, out)) == 2
+    assert one_line(capsys.readouterr().err).endswith(f"error: {out} exists; pass --force to overwrite it")
+    assert out.read_bytes() == b"precious"
+    assert main([*argv(log, out), "--force"]) == 0
+    assert out.read_bytes() != b"precious" and not partial_path(out).exists()
+
+
+@pytest.mark.parametrize("alias", ["dot", "symlink", "hardlink"])
+@pytest.mark.parametrize("command", READERS)
+def test_no_command_writes_over_the_log_it_reads(
+    command: str, alias: str, log: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    suffix, argv = COMMANDS[command]
+    before = log.read_bytes()
+    monkeypatch.chdir(log.parent)
+    if alias == "dot":
+        named = log.parent / f"game{suffix}"
+        if named != log:  # the log under the name the command's output needs
+            log.rename(named)
+            log = named
+        out: Path = Path(".") / log.name
+        given = Path(log.name)
+    else:
+        out = log.parent / f"alias{suffix}"
+        out.symlink_to(log) if alias == "symlink" else os.link(log, out)
+        given = log
+    assert main([*argv(given, out), "--force"]) == 2
+    assert "is the input" in one_line(capsys.readouterr().err)
+    assert log.read_bytes() == before
+
+
+def test_record_does_not_write_over_its_weights_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    weights = tmp_path / "w.mcap"
+    shutil.copyfile(EQUAL, weights)
+    argv = ["record", "--seconds", "1", "--quiet", "--weights", str(weights), "-o", str(weights), "--force"]
+    assert main(argv) == 2
+    assert "is the input" in one_line(capsys.readouterr().err)
+    assert weights.read_bytes() == EQUAL.read_bytes()
+
+
+@pytest.mark.parametrize("place", ["missing-folder", "under-a-file", "unwritable-folder"])
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_an_output_that_cannot_be_written_is_exit_2_before_the_work(
+    command: str, place: str, log: Path, tmp_path: Path, request: pytest.FixtureRequest,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    suffix, argv = COMMANDS[command]
+    if place == "missing-folder":
+        out, says = tmp_path / "nowhere" / f"out{suffix}", "does not exist"
+    elif place == "under-a-file":
+        (tmp_path / "file").write_text("")
+        out, says = tmp_path / "file" / f"out{suffix}", "is not a folder"
+    else:  # a folder nobody can write in, root included (CI runs as root)
+        out, says = request.getfixturevalue("unwritable_dir") / f"out{suffix}", "cannot write in"
+    assert main(argv(log, out)) == 2
+    captured = capsys.readouterr()
+    assert says in one_line(captured.err) and captured.out == ""  # refused before any work or output
+
+
+@pytest.mark.parametrize("command", list(COMMANDS))
+def test_a_second_writer_of_the_same_output_gets_a_clear_error(
+    command: str, log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    suffix, argv = COMMANDS[command]
+    out = tmp_path / f"out{suffix}"
+    lock = lock_partial(out, force=False)  # another writer at work (a lock of another open file: flock)
+    try:
+        for extra in ([], ["--force"]):
+            assert main([*argv(log, out), *extra]) == 2
+            line = one_line(capsys.readouterr().err)
+            assert line.endswith(f"error: {out}: another process is writing it ({out.name}.partial is locked)")
+    finally:
+        lock.release()
+    assert not out.exists()
+
+
+def test_view_without_display_keeps_an_existing_rrd_unless_force(
+    log: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    rrd = log.with_suffix(".rrd")
+    rrd.write_bytes(b"an earlier view")
+    assert main(["view", str(log)]) == 2
+    assert one_line(capsys.readouterr().err).endswith(f"error: {rrd} exists; pass --force to overwrite it")
+    assert rrd.read_bytes() == b"an earlier view"
+    assert main(["view", str(log), "--force"]) == 0
+    assert rrd.read_bytes() != b"an earlier view"
+
+
+def test_view_without_display_next_to_a_log_in_a_read_only_folder_is_exit_2(
+    log: Path, make_unwritable: Callable[[Path], Path], monkeypatch: pytest.MonkeyPatch,
+    capsys: pytest.CaptureFixture[str],
+) -> None:
+    monkeypatch.delenv("DISPLAY", raising=False)
+    monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
+    make_unwritable(log.parent)
+    assert main(["view", str(log)]) == 2
+    captured = capsys.readouterr()
+    assert "cannot write in" in one_line(captured.err) and captured.out == ""
+
+
+def test_rescore_checks_its_output_before_printing_anything(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    assert main(["rescore", "--weights", str(EQUAL), str(SAMPLE), "-o", str(tmp_path / "no" / "r.parquet")]) == 2
+    captured = capsys.readouterr()
+    assert captured.out == "" and "does not exist" in one_line(captured.err)
+
+
+def test_tournament_folder_rules(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+    other = tmp_path / "mine"
+    other.mkdir()
+    (other / "thesis.tex").write_text("do not touch")
+    argv = ["tournament", "--teams", "null,brian", "--seeds", "1", "--seconds", "1", "--workers", "1"]
+    assert main([*argv, "-o", str(other)]) == 2
+    assert "holds other files; pass --force" in one_line(capsys.readouterr().err)
+    assert sorted(p.name for p in other.iterdir()) == ["thesis.tex"]
+    (tmp_path / "file").write_text("")
+    assert main([*argv, "-o", str(tmp_path / "file" / "t")]) == 2
+    assert "is not a folder" in one_line(capsys.readouterr().err)
+    assert main([*argv, "-o", str(tmp_path / "t")]) == 0
+    assert main([*argv, "-o", str(tmp_path / "t")]) == 0  # its own folder: resumed, not refused
+    assert "0 games played, 2 already" in capsys.readouterr().out
