@@ -23,6 +23,7 @@ from soccerlog.metrics import (
     pairwise_separation,
     possession_states,
     separation_hits,
+    vicinity_occupancy,
 )
 
 
@@ -581,3 +582,47 @@ def test_last_has_reports_the_last_tick():
     assert m.last_has == (True, False)
     nxt = compute_metrics(far_team(0.0), east, np.zeros((1, 2)) + [0.0, -0.3], prev_has=m.last_has)
     assert nxt.west_possession[0] == Possession.NONE and nxt.last_has == (False, False)
+
+
+def test_vicinity_occupancy_counts_robots_within_the_radius():
+    point = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]])
+    own = np.zeros((3, 5, 2)) + 5.0  # far away
+    opp = np.zeros((3, 5, 2)) + 5.0
+    own[0, :2] = [[0.5, 0.0], [0.0, 0.25]]  # tick 0: two own on/inside the radius, one opp inside
+    opp[0, 0] = [0.0, -0.25]
+    own[1, 0] = [1.0, 0.51]  # tick 1: own just outside, two opp exactly on the radius (counted)
+    opp[1, :2] = [[1.5, 0.0], [0.5, 0.0]]
+    got = vicinity_occupancy(own, opp, point, 0.5)
+    assert got.tolist() == [(2 - 1) / 3, -1.0, 0.0]
+
+
+def test_separation_is_computed_in_double_whatever_the_input_dtype():
+    """float32 positions (exact in double) give the double result: the spec's predicate is in IEEE double.
+    This nearly collinear case (the ball on a west pair's segment) differs in float32 arithmetic."""
+    a = np.array([[0.507026195526123, 0.07628662884235382], [-0.34053656458854675, 0.5768573880195618],
+                  [-0.3936103284358978, -0.09300421923398972], [-0.731916606426239, -0.1937740296125412],
+                  [-0.5930895209312439, -0.4753733277320862]], dtype=np.float32)
+    b = np.array([[0.24036845564842224, -0.407042920589447], [0.6889321208000183, 0.8948889970779419],
+                  [0.0934087410569191, -0.09391344338655472], [-0.2268781065940857, -0.24982255697250366],
+                  [0.7282668948173523, 0.4242338240146637]], dtype=np.float32)
+    o = np.array([-0.33975669741630554, 0.5763968229293823], dtype=np.float32)
+    double = separation_hits(a.astype(np.float64), b.astype(np.float64), o.astype(np.float64))
+    for args in ((a, b.astype(np.float64), o.astype(np.float64)), (a.astype(np.float64), b, o.astype(np.float64)),
+                 (a.astype(np.float64), b.astype(np.float64), o), (a, b, o)):
+        assert np.array_equal(separation_hits(*args), double)
+
+
+def test_separation_broadcasts_each_argument_s_leading_axes():
+    rng = np.random.default_rng(3)
+    a, b, o = rng.uniform(-1, 1, (3, 5, 2)), rng.uniform(-1, 1, (3, 5, 2)), rng.uniform(-1, 1, (3, 2))
+    full = separation_hits(a, b, o)
+    assert full.shape == (3, 10, 5)
+    for k in range(3):
+        assert np.array_equal(separation_hits(a, b[k], o[k]), np.stack([separation_hits(a[t], b[k], o[k])
+                                                                        for t in range(3)]))
+        assert np.array_equal(separation_hits(a[k], b[k], o)[k], separation_hits(a[k], b[k], o[k]))
+        assert np.array_equal(separation_hits(a[k], b, o[k]), np.stack([separation_hits(a[k], b[t], o[k])
+                                                                        for t in range(3)]))
+    grid = separation_hits(a[:, None], b[None, :], o[0])  # (3, 3, 10, 5): every a against every b
+    assert grid.shape == (3, 3, 10, 5)
+    assert np.array_equal(grid[2, 1], separation_hits(a[2], b[1], o[0]))

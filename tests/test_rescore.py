@@ -72,3 +72,30 @@ def test_many_weights_in_one_pass_equal_one_at_a_time() -> None:
         for side in SIDES:
             assert np.array_equal(together.reward(side)[:, k], alone.reward(side)[:, 0])
             assert together.returns(side)[k] == pytest.approx(alone.reward(side)[:, 0].sum(), rel=1e-12, abs=1e-9)
+
+
+def test_rescore_counts_goals_and_score_rate_from_the_goal_events(tmp_path: Path) -> None:
+    """A 2-1 log (synthetic: goals by west, east, west): goals for/against, the score rate of Equation 3,
+    the delayed rewards at the goal ticks and the returns they enter."""
+    from tests.recorder.synth import synth_game, write_game
+
+    game = synth_game(400, seed=6)
+    path = tmp_path / "two-one.mcap"
+    write_game(path, game)
+    goals = [(e.tick, e.detail["side"]) for e in game.events if e.kind == "goal"]
+    assert [side for _, side in goals] == ["west", "east", "west"]
+    r = rescore_log(recorder.open(path), [NamedWeights("equal", Weights.equal())])
+    assert r.goals == {"west": 2, "east": 1}
+    for side, sign in (("west", 1.0), ("east", -1.0)):
+        expected = np.zeros(400)
+        for tick, scorer in goals:
+            expected[tick] = sign if scorer == "west" else -sign
+        assert np.array_equal(r.delayed[side], expected)
+        assert r.returns(side)[0] == pytest.approx(r.metrics.values(side).sum() + expected.sum(), rel=1e-12)
+    rows = {row["team"]: row for row in r.summary()}
+    assert (rows["west"]["goals_for"], rows["west"]["goals_against"]) == (2, 1)
+    assert (rows["east"]["goals_for"], rows["east"]["goals_against"]) == (1, 2)
+    assert rows["west"]["score_rate"] == 2 * (2 - 1) / 3 and rows["east"]["score_rate"] == 2 * (1 - 2) / 3
+    assert rows["west"]["log"] == str(path) and rows["west"]["weights"] == "equal"
+    assert rows["west"]["ticks"] == 400 and rows["west"]["ticks_lost"] == 0
+    assert rows["west"]["return"] == r.returns("west")[0] and rows["east"]["return"] == r.returns("east")[0]

@@ -19,6 +19,7 @@ from soccerlog.reward import (
     delayed_reward,
     immediate_reward,
     immediate_rewards,
+    immediate_rewards_exact,
     load_weights,
     score_rate,
     total_reward,
@@ -199,3 +200,42 @@ def test_score_rate_rejects_bad_goals():
         with pytest.raises(ValueError):
             score_rate(*bad)
     assert score_rate(np.int64(3), np.int64(1)) == 1.5
+
+
+@pytest.mark.parametrize(
+    ("value", "described"),
+    [(None, "null"), (True, "a boolean"), (3, "a number"), (2.5, "a number"), ("w", "a string"),
+     ([1], "an array"), ((1,), "an array"), (object(), "object")],
+)
+def test_a_non_object_weights_value_is_named_by_its_json_type(value, described):
+    with pytest.raises(UserError) as err:
+        Weights.from_mapping(value, source="w.json")
+    assert str(err.value) == f"w.json: expected a JSON object mapping the 12 metric names to numbers, got {described}"
+
+
+def test_a_non_number_weight_is_shown_as_json_would_spell_it():
+    base = Weights.equal().to_dict()
+    for raw, shown in ((None, "null"), (True, "true"), ("high", '"high"'), ([1], "[1]")):
+        with pytest.raises(UserError) as err:
+            Weights.from_mapping(base | {"ballPossession": raw}, source="w.json")
+        assert str(err.value) == f"w.json: 'ballPossession' must be a number, got {shown}"
+    thing = object()  # not JSON at all (a mapping built in Python): its repr
+    with pytest.raises(UserError) as err:
+        Weights.from_mapping(base | {"ballPossession": thing}, source="w.json")
+    assert str(err.value) == f"w.json: 'ballPossession' must be a number, got {thing!r}"
+
+
+def test_weights_hash_by_value():
+    assert hash(Weights.equal()) == hash(Weights(np.ones(12)))
+    assert hash(Weights.equal()) != hash(PAPER_WEIGHTS)
+    assert len({Weights.equal(), Weights(np.ones(12)), PAPER_WEIGHTS}) == 2
+
+
+def test_weight_matrix_of_the_wrong_shape_is_named():
+    values = np.zeros((3, 12))
+    with pytest.raises(ValueError, match=r"weight matrix must have shape \(K, 12\), got \(2, 11\)"):
+        immediate_rewards(values, np.zeros((2, 11)))
+    with pytest.raises(ValueError, match=r"weight matrix must have shape \(K, 12\), got \(12,\)"):
+        immediate_rewards_exact(values, np.zeros(12))
+    with pytest.raises(ValueError, match=r"metric values must have shape \(T, 12\), got \(3, 11\)"):
+        immediate_reward(np.zeros((3, 11)), Weights.equal())

@@ -202,6 +202,17 @@ def test_points_and_cross_table_from_real_results(played: tuple[Path, Path]) -> 
         ]
 
 
+def test_workers_leave_ctrl_c_to_the_parent() -> None:
+    from soccerlog.tournament import _ignore_sigint
+
+    previous = signal.getsignal(signal.SIGINT)
+    try:
+        _ignore_sigint()
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+    finally:
+        signal.signal(signal.SIGINT, previous)
+
+
 def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch) -> None:
     """Ctrl-C while the pool plays: the pool is terminated (games under way dropped, not waited for)."""
     import multiprocessing.pool

@@ -19,7 +19,7 @@ from tests.recorder.test_damage import _chunks
 pytestmark = pytest.mark.filterwarnings("ignore::recorder.RecoveryWarning")  # the tests read damaged logs
 
 ROOT = Path(__file__).parent.parent.parent
-SAMPLE = ROOT / "sample_logs" / "sibhetero-kechze-30s-paper.mcap"  # 600 ticks, 1-0
+SAMPLE = ROOT / "sample_logs" / "sibhetero-kechze-30s-paper.mcap"  # 600 ticks
 PAPER = ROOT / "sample_logs" / "weights" / "paper.json"
 
 

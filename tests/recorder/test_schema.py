@@ -137,3 +137,22 @@ def test_log_written_by_a_standard_encoder_is_read(tmp_path):
     n = log.n_ticks
     assert 0 < n < 250 and log.recovered
     assert log.states().equals(game.states.select(slice(0, n)))
+
+
+def test_the_schema_built_from_code_is_the_one_in_the_golden_logs():
+    """The FileDescriptorSet built afresh (not the cached one, built at import) is byte for byte the one the
+    sample logs carry: the format's one definition has not drifted from the logs written with it."""
+    from pathlib import Path
+
+    from mcap.reader import make_reader
+
+    fds = descriptor_pb2.FileDescriptorSet()
+    fds.file.append(schema.file_descriptor_proto.__wrapped__())
+    fresh = fds.SerializeToString(deterministic=True)
+    sample = Path(__file__).resolve().parents[2] / "sample_logs" / "brian-null-30s.mcap"
+    with sample.open("rb") as f:
+        schemas = make_reader(f).get_summary().schemas
+    assert {s.name for s in schemas.values()} == {f"{schema.PACKAGE}.{m}" for m in
+                                                  ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent")}
+    for s in schemas.values():
+        assert s.encoding == "protobuf" and s.data == fresh

@@ -1,0 +1,30 @@
+"""The project files: a license setuptools takes without a deprecation warning, a demo that says what it does."""
+
+from __future__ import annotations
+
+import re
+import subprocess
+import tomllib
+from pathlib import Path
+
+ROOT = Path(__file__).parent.parent
+
+
+def test_license_is_an_spdx_string_with_a_setuptools_that_takes_it() -> None:
+    project = tomllib.loads((ROOT / "pyproject.toml").read_text())
+    assert project["project"]["license"] == "MIT"  # a table here is what setuptools >= 77 warns about
+    requires = project["build-system"]["requires"]
+    (setuptools,) = [r for r in requires if r.startswith("setuptools")]
+    assert tuple(int(x) for x in re.search(r">=\s*([\d.]+)", setuptools).group(1).split(".")) >= (77,)
+
+
+def test_mutmut_is_pinned_in_dev() -> None:
+    dev = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]["dev"]
+    assert any(re.fullmatch(r"mutmut==[\d.]+", d) for d in dev)
+
+
+def test_make_demo_replaces_game_mcap_openly_and_shows_the_game() -> None:
+    plan = subprocess.run(["make", "-n", "demo"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    assert "rm -f game.mcap" not in plan
+    assert "soccerlog record --force" in plan and "replaces the game.mcap of an earlier demo" in plan
+    assert "soccerlog view game.mcap --save game.rrd --force" in plan
