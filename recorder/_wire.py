@@ -138,10 +138,6 @@ class RecordLayout:
 
     # -- encoding ------------------------------------------------------------------------------------
 
-    def new_batch(self, n: int) -> np.ndarray:
-        """An (n * size,) byte buffer holding n copies of the template."""
-        return np.tile(self.template, n)
-
     def view(self, buf: np.ndarray, n: int, path: str, *, record_size: int | None = None) -> np.ndarray:
         """A writable (or read-only, for read-only ``buf``) strided view of one field over n records:
         shape (n,) for a scalar field, (n, count) for a field of a repeated message."""

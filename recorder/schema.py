@@ -187,8 +187,8 @@ _SCALARS = {
 }
 
 
-def _message(file: descriptor_pb2.FileDescriptorProto | descriptor_pb2.DescriptorProto, name: str, fields):
-    msg = file.message_type.add() if isinstance(file, descriptor_pb2.FileDescriptorProto) else (file.nested_type.add())
+def _message(file: descriptor_pb2.FileDescriptorProto, name: str, fields):
+    msg = file.message_type.add()  # every message is top level (enums may nest: _enum)
     msg.name = name
     for number, (fname, ftype, *rest) in enumerate(fields, start=1):
         repeated = "repeated" in rest

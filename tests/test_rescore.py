@@ -99,3 +99,67 @@ def test_rescore_counts_goals_and_score_rate_from_the_goal_events(tmp_path: Path
     assert rows["west"]["log"] == str(path) and rows["west"]["weights"] == "equal"
     assert rows["west"]["ticks"] == 400 and rows["west"]["ticks_lost"] == 0
     assert rows["west"]["return"] == r.returns("west")[0] and rows["east"]["return"] == r.returns("east")[0]
+
+
+def test_weight_sets_from_files_and_folders_in_order(tmp_path: Path) -> None:
+    from soccerlog.errors import UserError
+    from soccerlog.rescore import load_weight_sets
+
+    folder = tmp_path / "ws"
+    folder.mkdir()
+    for name, value in (("b.json", 2.0), ("a.json", 1.0), ("notes.txt", 0.0)):
+        (folder / name).write_text(__import__("json").dumps(dict.fromkeys(Weights.equal().to_dict(), value)))
+    single = tmp_path / "c.json"
+    single.write_text((folder / "a.json").read_text())
+    sets = load_weight_sets([single, folder])
+    assert [Path(s.name).name for s in sets] == ["c.json", "a.json", "b.json"]  # folder: *.json, sorted
+    assert [s.weights["ballPossession"] for s in sets] == [1.0, 1.0, 2.0]
+    assert sets[1].name == str(folder / "a.json")
+    with pytest.raises(UserError, match="the same weights file is given twice"):
+        load_weight_sets([folder / "a.json", folder])
+    (tmp_path / "empty").mkdir()
+    with pytest.raises(UserError, match=r"empty: folder has no \*\.json weights files"):
+        load_weight_sets([tmp_path / "empty"])
+
+
+def test_log_params_and_goals_default_sensibly(tmp_path: Path) -> None:
+    from recorder.arrays import Event
+    from soccerlog.rescore import log_goals
+
+    path = tmp_path / "bare.mcap"
+    log0 = recorder.open(SAMPLES[0])
+    with recorder.LogWriter(path, config={}) as w:
+        w.write_states(log0.states())
+        w.write_event(Event(3, "goal", {"side": "east"}))
+        w.write_event(Event(5, "goal", {"team": "west"}))  # no "side": not counted
+        w.write_event(Event(7, "kickoff", {"side": "west"}))
+    log = recorder.open(path)
+    assert log_metric_params(log) == MetricParams()
+    assert log_goals(log) == [(3, "east")]
+    r = rescore_log(log, [NamedWeights("e", Weights.equal())])
+    assert r.goals == {"west": 0, "east": 1} and r.matrix.shape == (1, 12)
+    assert r.delayed["east"][3] == 1.0 and r.delayed["west"][3] == -1.0 and r.delayed["west"].sum() == -1.0
+
+
+def test_rescore_needs_weights_and_a_copy_takes_one(tmp_path: Path) -> None:
+    from soccerlog.errors import UserError
+    from soccerlog.rescore import write_rescored_log
+
+    log = recorder.open(SAMPLES[0])
+    with pytest.raises(UserError, match="no weights to rescore with"):
+        rescore_log(log, [])
+    two = rescore_log(log, [NamedWeights("a", Weights.equal()), NamedWeights("b", PAPER_WEIGHTS)])
+    with pytest.raises(UserError, match="exactly one weight vector"):
+        write_rescored_log(log, two, tmp_path / "x.mcap")
+    assert not (tmp_path / "x.mcap").exists()
+    one = rescore_log(log, [NamedWeights("paper.json", PAPER_WEIGHTS)])
+    write_rescored_log(log, one, tmp_path / "y.mcap")
+    copy = recorder.open(tmp_path / "y.mcap")
+    assert copy.config["weights_source"] == "paper.json" and copy.config["rescored_from"] == SAMPLES[0].name
+    assert Weights.from_mapping(copy.config["weights"]) == PAPER_WEIGHTS
+    assert "damaged_source" not in copy.config
+    for side in SIDES:
+        assert np.array_equal(copy.rewards(side).total, one.reward(side)[:, 0])
+        assert np.array_equal(copy.rewards(side).immediate, one.immediate(side)[:, 0])
+        assert np.array_equal(copy.rewards(side).delayed, one.delayed[side])
+    assert copy.attachments == log.attachments and copy.events == log.events

@@ -298,3 +298,72 @@ def test_cli_interrupt_prints_one_line_and_exits_130(tmp_path, capsys, monkeypat
     assert main(["tournament", "--teams", "null,brian", "--seconds", "1", "-o", str(tmp_path / "t")]) == 130
     err = [line for line in capsys.readouterr().err.splitlines() if "interrupted" in line]
     assert len(err) == 1 and "run the same command again to resume" in err[0]
+
+
+def test_a_fixture_plays_into_a_full_game_record() -> None:
+    from soccerlog.tournament import Fixture, play_fixture
+
+    record = play_fixture(Fixture("aik", "null", 1), 20.0)
+    assert (record.west, record.east, record.seed, record.seconds) == ("aik", "null", 1, 20.0)
+    assert (record.goals_west, record.goals_east, record.ticks) == (*RESULTS[("aik", "null")], 400)
+    assert record.wall_s > 0 and record.fixture == Fixture("aik", "null", 1)
+    assert Fixture("aik", "null", 1).key == "aik__null__1"
+
+
+def test_stored_games_round_trip_sorted_and_damage_is_named(tmp_path: Path) -> None:
+    from soccerlog.tournament import games_frame, save_game
+
+    records = [rec("b", "a", 1, 0, seed=2), rec("a", "b", 2, 2, seed=1), rec("b", "a", 0, 3, seed=1)]
+    for r in records:
+        save_game(tmp_path, r)
+    stored = tmp_path / "games" / "a__b__1.json"
+    assert json.loads(stored.read_text()) == {
+        "west": "a", "east": "b", "seed": 1, "seconds": 600.0, "goals_west": 2, "goals_east": 2,
+        "ticks": 12000, "wall_s": 1.0,
+    }
+    assert stored.read_text().endswith("\n") and list(json.loads(stored.read_text())) == sorted(
+        json.loads(stored.read_text()))
+    assert [(r.seed, r.west) for r in load_games(tmp_path)] == [(1, "a"), (1, "b"), (2, "b")]
+    frame = games_frame(load_games(tmp_path))
+    assert frame.schema == {"west": pl.Utf8, "east": pl.Utf8, "seed": pl.Int64, "seconds": pl.Float64,
+                            "goals_west": pl.Int64, "goals_east": pl.Int64, "ticks": pl.Int64, "wall_s": pl.Float64}
+    assert games_frame([]).height == 0 and games_frame([]).width == 8
+    (tmp_path / "games" / "x__y__1.json").write_text('{"west": "x"}')  # valid JSON, not a record
+    with pytest.raises(UserError, match=r"x__y__1\.json is not a game record .*; delete it to replay that game"):
+        load_games(tmp_path)
+    assert load_games(tmp_path / "nothing-here") == []
+
+
+def test_an_empty_tournament_folder_rebuilds_an_empty_table(tmp_path: Path) -> None:
+    from soccerlog.tournament import rebuild
+
+    assert rebuild(tmp_path / "t") == []
+    table = (tmp_path / "t" / "table.md").read_text()
+    assert "0 games; seeds -; game length - s." in table and "Goals per game" not in table
+    assert pl.read_parquet(tmp_path / "t" / "games.parquet").height == 0
+    assert sorted(p.name for p in (tmp_path / "t").iterdir()) == ["games.parquet", "table.md"]
+
+
+def test_rebuild_holds_off_ctrl_c_and_gives_it_back(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import threading
+
+    import soccerlog.tournament as t
+
+    seen = []
+    monkeypatch.setattr(t, "rebuild", lambda out: seen.append(signal.getsignal(signal.SIGINT)))
+    before = signal.getsignal(signal.SIGINT)
+    t._rebuild_uninterrupted(tmp_path)
+    assert seen == [signal.SIG_IGN] and signal.getsignal(signal.SIGINT) is before
+    thread = threading.Thread(target=t._rebuild_uninterrupted, args=(tmp_path,))  # not the main thread
+    thread.start()
+    thread.join()
+    assert len(seen) == 2 and seen[1] is before
+
+
+def test_standings_break_ties_by_goal_difference_then_name() -> None:
+    records = [rec("a", "x", 1, 0), rec("x", "c", 0, 3), rec("b", "y", 1, 0)]
+    rows = standings(cross_stats(records))
+    # c, a, b: 3 points a game; c by goal difference (+3), a before b by name (+1 each); then y (-1 a
+    # game) before x (-2 a game), both without points
+    assert [(t, ppg) for t, ppg, _ in rows] == [("c", 3.0), ("a", 3.0), ("b", 3.0), ("y", 0.0), ("x", 0.0)]
+    assert [s.points for _, _, s in rows] == [3, 3, 3, 0, 0]

@@ -77,3 +77,13 @@ def test_mcap_stream_reader_validates_the_whole_file(tmp_path):
     with path.open("rb") as f:
         records = list(StreamReader(f, validate_crcs=True).records)
     assert type(records[-1]).__name__ == "Footer"
+
+
+def test_the_library_string_names_the_mcap_version():
+    from importlib.metadata import version
+
+    from recorder import writer
+
+    assert writer._package_version("mcap") == version("mcap")
+    assert writer._package_version("no-such-package-soccerlog") == "unknown"
+    assert f"soccerlog-recorder/1 (mcap-python {version('mcap')})" == writer.LIBRARY
