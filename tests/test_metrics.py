@@ -626,3 +626,15 @@ def test_separation_broadcasts_each_argument_s_leading_axes():
     grid = separation_hits(a[:, None], b[None, :], o[0])  # (3, 3, 10, 5): every a against every b
     assert grid.shape == (3, 3, 10, 5)
     assert np.array_equal(grid[2, 1], separation_hits(a[2], b[1], o[0]))
+
+
+def test_vicinity_occupancy_takes_any_leading_axes():
+    rng = np.random.default_rng(8)
+    own, opp = rng.uniform(-0.6, 0.6, (2, 3, 5, 2)), rng.uniform(-0.6, 0.6, (2, 3, 5, 2))
+    point = np.zeros((2, 3, 2))
+    got = vicinity_occupancy(own, opp, point, 0.5)
+    assert got.shape == (2, 3)
+    for i in range(2):
+        for j in range(3):
+            assert got[i, j] == vicinity_occupancy(own[i, j], opp[i, j], point[i, j], 0.5)
+    assert len(set(got.ravel().tolist())) > 1

@@ -2,13 +2,16 @@
 
 from __future__ import annotations
 
+import contextlib
 import json
 import multiprocessing
 import os
+import resource
 import signal
 import subprocess
 import sys
 import time
+from collections.abc import Iterator
 from pathlib import Path
 
 import polars as pl
@@ -68,7 +71,7 @@ def test_parse_seeds_ranges_and_lists():
 )
 def test_seeds_the_generator_or_the_table_cannot_take_are_refused_up_front(text: str, says: str) -> None:
     start = time.perf_counter()
-    with pytest.raises(UserError, match=says):
+    with memory_capped(), pytest.raises(UserError, match=says):  # a check that failed would expand 2**63 seeds
         parse_seeds(text)
     assert time.perf_counter() - start < 1.0  # nothing was expanded
     assert len(parse_seeds(f"0-{MAX_SEEDS - 1}")) == MAX_SEEDS
@@ -158,6 +161,20 @@ def test_a_damaged_game_file_is_a_user_error(tmp_path):
     (out / "games" / "null__brian__1.json").write_text("{not json")
     with pytest.raises(UserError, match="delete it"):
         load_games(out)
+
+
+@contextlib.contextmanager
+def memory_capped(extra_bytes: int = 1 << 30) -> Iterator[None]:
+    """Cap this process's address space at what it uses plus `extra_bytes` for the block (Linux), so code that
+    would exhaust the machine's memory fails with MemoryError instead."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    used = int(Path("/proc/self/statm").read_text().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    cap = used + extra_bytes if hard == resource.RLIM_INFINITY else min(used + extra_bytes, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
 
 
 def _results(out: Path) -> dict[tuple[str, str], tuple[int, int]]:
