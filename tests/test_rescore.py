@@ -149,7 +149,7 @@ def test_rescore_needs_weights_and_a_copy_takes_one(tmp_path: Path) -> None:
     with pytest.raises(UserError, match="no weights to rescore with"):
         rescore_log(log, [])
     two = rescore_log(log, [NamedWeights("a", Weights.equal()), NamedWeights("b", PAPER_WEIGHTS)])
-    with pytest.raises(UserError, match="exactly one weight vector"):
+    with pytest.raises(UserError, match="^a rescored log takes exactly one weight vector$"):
         write_rescored_log(log, two, tmp_path / "x.mcap")
     assert not (tmp_path / "x.mcap").exists()
     one = rescore_log(log, [NamedWeights("paper.json", PAPER_WEIGHTS)])
@@ -163,3 +163,8 @@ def test_rescore_needs_weights_and_a_copy_takes_one(tmp_path: Path) -> None:
         assert np.array_equal(copy.rewards(side).immediate, one.immediate(side)[:, 0])
         assert np.array_equal(copy.rewards(side).delayed, one.delayed[side])
     assert copy.attachments == log.attachments and copy.events == log.events
+    # a Rescored made by hand, without the damage rescore_log records: described from the log
+    import dataclasses
+
+    write_rescored_log(log, dataclasses.replace(one, damage=None), tmp_path / "z.mcap")
+    assert recorder.open(tmp_path / "z.mcap").config == copy.config

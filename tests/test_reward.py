@@ -225,7 +225,9 @@ def test_a_non_number_weight_is_shown_as_json_would_spell_it():
     assert str(err.value) == f"w.json: 'ballPossession' must be a number, got {thing!r}"
 
 
-def test_weights_hash_by_value():
+def test_weights_hash_and_compare_by_value():
+    assert Weights.equal() == Weights(np.ones(12)) and Weights.equal() != PAPER_WEIGHTS
+    assert Weights.equal() != np.ones(12) and Weights.equal() != "equal"
     assert hash(Weights.equal()) == hash(Weights(np.ones(12)))
     assert hash(Weights.equal()) != hash(PAPER_WEIGHTS)
     assert len({Weights.equal(), Weights(np.ones(12)), PAPER_WEIGHTS}) == 2

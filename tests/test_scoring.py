@@ -55,15 +55,18 @@ def test_score_ticks_batch_by_batch_equals_whole(log: recorder.Log) -> None:
     whole = score_ticks(states.robot_xy, states.ball_xy, codes, weights)
     prev = (False, False)
     parts = {"west": [], "east": []}
-    for k in range(0, len(states)):  # one tick a batch: every possession state needs the tick before
-        sl = slice(k, k + 1)
+    carried = 0
+    for k in range(0, len(states), 7):  # the possession state at a batch's first tick needs the tick before
+        sl = slice(k, k + 7)
         part = score_ticks(states.robot_xy[sl], states.ball_xy[sl], codes[sl], weights, prev_has=prev)
+        carried += any(prev)
         prev = part.metrics.last_has
         for side in parts:
             parts[side].append(part.total(side))
             assert np.array_equal(part.metrics.possession(side), whole.metrics.possession(side)[sl])
     for side in parts:
         assert np.array_equal(np.concatenate(parts[side]), whole.total(side))
+    assert carried > 5  # batches that began with a team holding the ball
 
 
 def test_score_ticks_uses_the_params_and_weights_given(log: recorder.Log) -> None:

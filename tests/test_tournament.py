@@ -75,6 +75,29 @@ def test_seeds_the_generator_or_the_table_cannot_take_are_refused_up_front(text:
         parse_seeds(text)
     assert time.perf_counter() - start < 1.0  # nothing was expanded
     assert len(parse_seeds(f"0-{MAX_SEEDS - 1}")) == MAX_SEEDS
+    assert parse_seeds("99990-100000") == list(range(99990, 100001))  # a few large seeds are fine
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("x", "--seeds takes ranges and lists such as 1-5 or 1,3,7; got 'x'"),
+        ("1-2-3", "--seeds takes ranges and lists such as 1-5 or 1,3,7; got '1-2-3'"),
+        ("1, 5-2", "--seeds range '5-2' runs backwards"),
+    ],
+)
+def test_bad_seeds_say_what_is_wrong(text: str, message: str) -> None:
+    with pytest.raises(UserError) as err:
+        parse_seeds(text)
+    assert str(err.value) == message
+
+
+def test_bad_teams_say_what_is_wrong() -> None:
+    for text, message in (("null,brian,null", "--teams lists a team twice: 'null,brian,null'"),
+                          ("null", "--teams needs at least two teams, got 'null'")):
+        with pytest.raises(UserError) as err:
+            parse_teams(text)
+        assert str(err.value) == message
 
 
 def test_parse_teams_checks_names():

@@ -432,3 +432,57 @@ def test_flush_interrupted_mid_write_leaves_a_consistent_file(tmp_path, game):
         with pytest.warns(recorder.RecoveryWarning, match="ticks 200..399 are missing"):
             s = log.states()
     assert s.equals(game.states.select(np.r_[0:200, 400:500]))
+
+
+def test_channel_health_of_a_whole_log(good, game):
+    log = recorder.open(good)
+    health = log.channel_health()
+    assert list(health) == [spec.topic for spec in schema.CHANNELS]
+    for topic, h in health.items():
+        expected = len(game.events) if topic == schema.TOPIC_EVENTS else N
+        assert h == recorder.ChannelHealth(topic, expected, expected, ()) and h.lost == 0
+
+
+def test_channel_health_counts_what_a_corrupt_chunk_lost(tmp_path, game):
+    path = tmp_path / "flip.mcap"
+    write_game(path, game)
+    _, offset, length = [c for c in _chunks(path) if c[0] == schema.TOPIC_STATE][2]  # ticks 400..599
+    data = bytearray(path.read_bytes())
+    data[offset + length // 2] ^= 0x10
+    path.write_bytes(bytes(data))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        health = recorder.open(path).channel_health()
+    state = health[schema.TOPIC_STATE]
+    assert state == recorder.ChannelHealth(schema.TOPIC_STATE, N - 200, N, ((400, 599),)) and state.lost == 200
+    assert health[schema.TOPIC_ACTIONS] == recorder.ChannelHealth(schema.TOPIC_ACTIONS, N, N, ())
+
+
+def test_channel_health_of_an_unfinished_file_counts_gaps_only(tmp_path, good):
+    path = tmp_path / "cut.mcap"
+    data = good.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        log = recorder.open(path)
+        health = log.channel_health()
+    state = health[schema.TOPIC_STATE]
+    assert state.recorded is None and state.readable == log.n_ticks and state.missing_ticks == ()
+    assert state.lost == 0  # the lost tail cannot be counted without a summary
+    gappy = recorder.ChannelHealth("/x", 5, None, ((0, 1), (7, 9)))
+    assert gappy.lost == 5
+    assert recorder.ChannelHealth("/x", 5, 8, ((0, 1),)).lost == 3
+
+
+def test_log_repr_and_a_missing_attachment(good, tmp_path):
+    log = recorder.open(good)
+    assert repr(log) == "<recorder.Log good.mcap: 7 channels>"
+    with pytest.raises(KeyError) as err:
+        log.attachment("nope.bin")
+    assert err.value.args == ("nope.bin",)
+    assert log.attachment("qtable.bin") == bytes(range(256)) * 4
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(good.read_bytes()[:-100])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert repr(recorder.open(cut)) == "<recorder.Log cut.mcap: 7 channels, recovered>"

@@ -156,3 +156,45 @@ def test_the_schema_built_from_code_is_the_one_in_the_golden_logs():
                                                   ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent")}
     for s in schemas.values():
         assert s.encoding == "protobuf" and s.data == fresh
+
+
+def test_our_fixed_layout_messages_in_mixed_chunks_are_read(tmp_path):
+    """Messages in our fixed layout but in chunks that mix channels (the mcap package's writer, a foreign
+    channel among ours): decoded by layout from the payloads; the foreign channel is counted, not decoded."""
+    from mcap.well_known import MessageEncoding
+    from mcap.writer import Writer
+
+    game = synth_game(120, seed=2)
+    path = tmp_path / "mixed.mcap"
+    codecs = {c.topic: ChannelCodec(c) for c in schema.CHANNELS if c.kind != "events"}
+    with path.open("wb") as f:
+        w = Writer(f, chunk_size=50_000)
+        w.start(profile="", library="someone-else")
+        w.add_metadata(schema.METADATA_FORMAT, {"format": "soccerlog", "format_version": "1", "tick_ns": "50000000"})
+        w.add_metadata(schema.METADATA_CONFIG, {})
+        ids = {}
+        for spec in schema.CHANNELS:
+            sid = w.register_schema(spec.full_type, "protobuf", schema.file_descriptor_set())
+            ids[spec.topic] = w.register_channel(spec.topic, MessageEncoding.Protobuf, sid)
+        debug = w.register_channel("/debug", "json", w.register_schema("debug", "jsonschema", b"{}"))
+        batches = {"/game/state": game.states, "/game/actions": game.actions}
+        for side in SIDES:
+            batches[schema.metrics_topic(side)] = game.metrics[side]
+        for k in range(game.n):
+            for topic, batch in batches.items():
+                raw, times = codecs[topic].encode(batch.select(slice(k, k + 1)), sequence0=k, start_time_ns=0,
+                                                  tick_ns=50_000_000)
+                w.add_message(ids[topic], int(times[0]), raw[_wire.MESSAGE_HEADER_SIZE:], int(times[0]), k)
+            if k % 40 == 0:
+                w.add_message(debug, (k + 1) * 50_000_000, b"{}", (k + 1) * 50_000_000, k)
+        w.finish()
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")
+        log = recorder.open(path)
+        assert log.states().equals(game.states) and log.actions().equals(game.actions)
+        assert log.metrics("east").equals(game.metrics["east"])
+        health = log.channel_health()
+    assert health["/debug"] == recorder.ChannelHealth("/debug", 3, 3, ())
+    assert health["/game/state"] == recorder.ChannelHealth("/game/state", 120, 120, ())
+    assert set(health) == {spec.topic for spec in schema.CHANNELS} | {"/debug"}
+    assert health["/reward/west"] == recorder.ChannelHealth("/reward/west", 0, 0, ())  # registered, no messages
