@@ -728,14 +728,13 @@ class Log:
             out[ch.topic] = ChannelHealth(ch.topic, readable, known, gaps)
         return out
 
-    def _verify_chunk(self, chunk: _ChunkRef, f: Any) -> bool:
+    def _verify_chunk(self, chunk: _ChunkRef, f: Any) -> None:
         if chunk.offset not in self._chunk_status:
             try:
                 self._chunk_data(chunk, f)
                 self._chunk_status[chunk.offset] = None
             except _Damage as exc:
                 self._chunk_damaged(chunk, str(exc))
-        return self._chunk_status[chunk.offset] is None
 
     def verify(self) -> list[str]:
         """Read every chunk and attachment and check its CRC; returns (and warns) what is damaged."""

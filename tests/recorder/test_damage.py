@@ -5,6 +5,7 @@ intact, and never raise a traceback; files that are not soccerlog logs raise Log
 
 from __future__ import annotations
 
+import re
 import shutil
 import signal
 import socket
@@ -486,3 +487,78 @@ def test_log_repr_and_a_missing_attachment(good, tmp_path):
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
         assert repr(recorder.open(cut)) == "<recorder.Log cut.mcap: 7 channels, recovered>"
+
+
+def _flip_state_chunk(path: Path, index: int) -> int:
+    """Flip a byte inside the index-th /game/state chunk; returns the chunk's offset."""
+    _, offset, length = [c for c in _chunks(path) if c[0] == schema.TOPIC_STATE][index]
+    data = bytearray(path.read_bytes())
+    data[offset + length // 2] ^= 0x10
+    path.write_bytes(bytes(data))
+    return offset
+
+
+def test_a_corrupt_chunk_is_described_exactly(tmp_path, game):
+    """The warning names the file, the chunk's byte, its channel, its ticks (from a log time that does not
+    start at 0) and the reason; with the summary intact the count per chunk is not known."""
+    path = tmp_path / "late.mcap"
+    write_game(path, game, start_time_ns=7_000_000_000)
+    offset = _flip_state_chunk(path, 2)  # ticks 400..599
+    log = recorder.open(path)
+    with pytest.warns(recorder.RecoveryWarning) as caught:
+        log.states()
+    (message,) = {str(w.message) for w in caught if "corrupt chunk" in str(w.message)}
+    assert re.fullmatch(
+        rf"late\.mcap: corrupt chunk at byte {offset} \(/game/state, ticks 400\.\.599\): CRC mismatch "
+        r"\(stored [0-9a-f]{8}, computed [0-9a-f]{8}\); its messages were skipped",
+        message,
+    ), message
+
+
+def test_a_corrupt_chunk_of_a_scanned_file_counts_its_lost_messages(tmp_path, game):
+    """Without a summary (cut off) the chunks are indexed by scanning: a corrupt one's messages are counted
+    as skipped and left out of the channel's message count."""
+    path = tmp_path / "scanned.mcap"
+    write_game(path, game)
+    offset = _flip_state_chunk(path, 1)  # ticks 200..399
+    path.write_bytes(path.read_bytes()[:-200])  # the summary's end: the file is scanned
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        log = recorder.open(path)
+        problems = log.verify()
+    assert log.recovered
+    assert f"scanned.mcap: corrupt chunk at byte {offset} (/game/state, ticks 200..399): " in " ".join(problems)
+    assert any(m.endswith("its 200 messages were skipped") for m in problems)
+    assert log.message_counts["/game/state"] == N - 200 and log.message_counts["/game/actions"] == N
+    assert len({str(w.message) for w in caught}) == len(problems)
+
+
+def test_verify_checks_attachments_too_and_names_their_damage(tmp_path, game):
+    path = tmp_path / "att.mcap"
+    write_game(path, game)
+    raw = path.read_bytes()
+    i = raw.index(bytes(range(256)))
+    path.write_bytes(raw[:i] + b"\xff" + raw[i + 1 :])
+    log = recorder.open(path)
+    with pytest.warns(recorder.RecoveryWarning):
+        problems = log.verify()
+    assert problems == ["att.mcap: attachment 'qtable.bin' is damaged (CRC mismatch); skipped"]
+    assert log.recovered
+
+
+def test_a_misplaced_attachment_is_damage_not_data(tmp_path, game):
+    """The summary points at an attachment whose record is not one (its opcode byte changed)."""
+    from mcap.reader import make_reader
+
+    path = tmp_path / "moved.mcap"
+    write_game(path, game)
+    with path.open("rb") as f:
+        index = next(a for a in make_reader(f).get_summary().attachment_indexes if a.name == "config.json")
+    data = bytearray(path.read_bytes())
+    data[index.offset] = 0x0F  # no longer an Attachment record (0x09)
+    path.write_bytes(bytes(data))
+    log = recorder.open(path)
+    with pytest.warns(recorder.RecoveryWarning):
+        atts = log.attachments
+    assert set(atts) == {"qtable.bin"}
+    assert log.warnings == ["moved.mcap: attachment 'config.json' is damaged (cut off or misplaced); skipped"]
