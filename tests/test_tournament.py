@@ -375,13 +375,33 @@ def test_stored_games_round_trip_sorted_and_damage_is_named(tmp_path: Path) -> N
 
 
 def test_an_empty_tournament_folder_rebuilds_an_empty_table(tmp_path: Path) -> None:
-    from soccerlog.tournament import rebuild
+    from soccerlog.tournament import rebuild, save_game
 
-    assert rebuild(tmp_path / "t") == []
-    table = (tmp_path / "t" / "table.md").read_text()
+    out = tmp_path / "runs" / "t"  # folders made as needed
+    assert rebuild(out) == []
+    table = (out / "table.md").read_text()
     assert "0 games; seeds -; game length - s." in table and "Goals per game" not in table
-    assert pl.read_parquet(tmp_path / "t" / "games.parquet").height == 0
-    assert sorted(p.name for p in (tmp_path / "t").iterdir()) == ["games.parquet", "table.md"]
+    assert pl.read_parquet(out / "games.parquet").height == 0
+    assert sorted(p.name for p in out.iterdir()) == ["games.parquet", "table.md"]
+    save_game(tmp_path / "other" / "t", rec("a", "b", 1, 0))
+    assert (tmp_path / "other" / "t" / "games" / "a__b__1.json").is_file()
+
+
+def test_one_worker_plays_in_this_process_and_reports_each_game(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import soccerlog.tournament as t
+
+    def no_pool(method: str) -> None:
+        raise AssertionError("a process pool was started for one worker")
+
+    monkeypatch.setattr(t.multiprocessing, "get_context", no_pool)
+    reported: list[GameRecord] = []
+    start = time.perf_counter()
+    report = run_tournament(["null", "brian"], [1], SHORT_S, tmp_path / "t", workers=1, on_result=reported.append)
+    elapsed = time.perf_counter() - start
+    assert sorted(reported, key=lambda r: (r.seed, r.west)) == load_games(tmp_path / "t")
+    assert 0 < report.wall_s <= elapsed
 
 
 def test_rebuild_holds_off_ctrl_c_and_gives_it_back(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
@@ -390,14 +410,14 @@ def test_rebuild_holds_off_ctrl_c_and_gives_it_back(tmp_path: Path, monkeypatch:
     import soccerlog.tournament as t
 
     seen = []
-    monkeypatch.setattr(t, "rebuild", lambda out: seen.append(signal.getsignal(signal.SIGINT)))
+    monkeypatch.setattr(t, "rebuild", lambda out: seen.append((out, signal.getsignal(signal.SIGINT))))
     before = signal.getsignal(signal.SIGINT)
     t._rebuild_uninterrupted(tmp_path)
-    assert seen == [signal.SIG_IGN] and signal.getsignal(signal.SIGINT) is before
+    assert seen == [(tmp_path, signal.SIG_IGN)] and signal.getsignal(signal.SIGINT) is before
     thread = threading.Thread(target=t._rebuild_uninterrupted, args=(tmp_path,))  # not the main thread
     thread.start()
     thread.join()
-    assert len(seen) == 2 and seen[1] is before
+    assert seen[1] == (tmp_path, before)
 
 
 def test_standings_break_ties_by_goal_difference_then_name() -> None:
