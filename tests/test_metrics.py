@@ -610,6 +610,15 @@ def test_separation_is_computed_in_double_whatever_the_input_dtype():
     for args in ((a, b.astype(np.float64), o.astype(np.float64)), (a.astype(np.float64), b, o.astype(np.float64)),
                  (a.astype(np.float64), b.astype(np.float64), o), (a, b, o)):
         assert np.array_equal(separation_hits(*args), double)
+    # team A alone in float32: the differences between A's own players would be rounded to float32
+    a = np.array([[0.6100058555603027, 0.6158815622329712], [0.030651122331619263, -0.4283972382545471],
+                  [-0.8921386003494263, -0.23326224088668823], [-0.18305358290672302, -0.9094496369361877],
+                  [-0.9024845957756042, 0.9983522295951843]], dtype=np.float32)
+    b = np.array([[-0.16288234293460846, 0.2655045688152313], [-0.007924632169306278, -0.7361160516738892],
+                  [-0.8579044938087463, -0.971442461013794], [0.6741235256195068, 0.7301008701324463],
+                  [-0.7098687291145325, 0.8773532509803772]])
+    o = np.array([0.1914045363664627, -0.13864146173000336])
+    assert np.array_equal(separation_hits(a, b, o), separation_hits(a.astype(np.float64), b, o))
 
 
 def test_separation_broadcasts_each_argument_s_leading_axes():
