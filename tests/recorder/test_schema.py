@@ -121,6 +121,9 @@ def test_log_written_by_a_standard_encoder_is_read(tmp_path):
         log = recorder.open(path)
         assert log.config == {"seed": 5}
         assert log.states().equals(game.states)
+        s, a = log.states(), log.actions()  # the generic path gives the same dtypes as the fast one
+        assert (s.robot_xy.dtype, s.robot_vxy.dtype, s.robot_heading_rad.dtype) == (np.float64,) * 3
+        assert (a.heading_rad.dtype, a.speed.dtype) == (np.float64, np.float64)
         assert log.actions().equals(game.actions)
         for side in SIDES:
             assert log.metrics(side).equals(game.metrics[side])
