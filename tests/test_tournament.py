@@ -427,3 +427,26 @@ def test_standings_break_ties_by_goal_difference_then_name() -> None:
     # game) before x (-2 a game), both without points
     assert [(t, ppg) for t, ppg, _ in rows] == [("c", 3.0), ("a", 3.0), ("b", 3.0), ("y", 0.0), ("x", 0.0)]
     assert [s.points for _, _, s in rows] == [3, 3, 3, 0, 0]
+
+
+def test_the_cross_table_text_in_full() -> None:
+    """Every line of table.md, for results of two seeds and two lengths with a team that played once."""
+    records = [rec("a", "x", 1, 0), rec("x", "c", 0, 3), rec("b", "y", 1, 0),
+               GameRecord("a", "y", 2, 300.0, 2, 2, 6000, 1.0)]
+    assert render_table(records) == (
+        "# Tournament cross table\n"
+        "\n"
+        "4 games; seeds 1, 2; game length 300, 600 s. Each cell: the row team's mean goal difference against the "
+        "column team over both side assignments and all seeds, then its wins-draws-losses. Points per game: 3 for "
+        "a win, 1 for a draw.\n"
+        "\n"
+        "| team | c | b | a | y | x | points/game | W-D-L | goals/game for-against |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
+        "| c |  |  |  |  | +3.0 (1-0-0) | 3.00 | 1-0-0 | 3.0-0.0 |\n"
+        "| b |  |  |  | +1.0 (1-0-0) |  | 3.00 | 1-0-0 | 1.0-0.0 |\n"
+        "| a |  |  |  | +0.0 (0-1-0) | +1.0 (1-0-0) | 2.00 | 1-1-0 | 1.5-1.0 |\n"
+        "| y |  | -1.0 (0-0-1) | +0.0 (0-1-0) |  |  | 0.50 | 0-1-1 | 1.0-1.5 |\n"
+        "| x | -3.0 (0-0-1) |  | -1.0 (0-0-1) |  |  | 0.00 | 0-0-2 | 0.0-2.0 |\n"
+        "\n"
+        "Goals per game: 2.25 (1.00 by the west side, 1.25 by the east side).\n"
+    )
