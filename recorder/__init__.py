@@ -17,11 +17,21 @@ from recorder.arrays import (
     RewardArrays,
     StateArrays,
 )
-from recorder.reader import ChannelInfo, Log, LogError, MissingChannelWarning, RecoveryWarning, open, open_quietly
+from recorder.reader import (
+    ChannelHealth,
+    ChannelInfo,
+    Log,
+    LogError,
+    MissingChannelWarning,
+    RecoveryWarning,
+    open,
+    open_quietly,
+)
 from recorder.writer import LogWriter
 
 __all__ = [
     "ActionArrays",
+    "ChannelHealth",
     "ChannelInfo",
     "DecisionArrays",
     "Event",

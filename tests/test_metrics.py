@@ -2,6 +2,8 @@
 
 from __future__ import annotations
 
+import os
+
 import numpy as np
 import pytest
 from hypothesis import given, settings
@@ -21,7 +23,14 @@ from soccerlog.metrics import (
     pairwise_separation,
     possession_states,
     separation_hits,
+    vicinity_occupancy,
 )
+
+
+def examples(n: int) -> int:
+    """Hypothesis examples per property: fewer under mutation testing (mutmut sets MUTANT_UNDER_TEST)."""
+    return max(10, n // 10) if os.environ.get("MUTANT_UNDER_TEST") else n
+
 
 HULL_COLS = [METRIC_NAMES.index("ownAreaOfConvexHull"), METRIC_NAMES.index("oppAreaOfConvexHull")]
 EXACT_COLS = [i for i in range(len(METRIC_NAMES)) if i not in HULL_COLS]
@@ -274,7 +283,7 @@ def test_possession_codes_and_values():
 # ---------------------------------------------------------------------------------------- against reference
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_matches_reference_on_edge_case_states(state, prev_has):
     assert_matches_reference(*state, prev_has=prev_has)
@@ -390,7 +399,7 @@ def test_separation_edge_cases(a0, a1, b0, obj, hit):
     assert sep_case(a0, a1, b0, obj) is hit
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=3))
 def test_vectorised_separation_equals_brute_force(state):
     west, east, ball = state
@@ -427,7 +436,7 @@ def test_hull_known_areas():
     assert convex_hull_area_m2(two)[0] == 0.0
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(
     st.lists(st.integers(-8, 8), min_size=5, max_size=5),
     st.integers(-3, 3),
@@ -443,7 +452,7 @@ def test_hull_zero_for_collinear_team(ks, slope, offset, vertical):
     assert compute_metrics(*state).west[0, COL["ownAreaOfConvexHull"]] == 0.0
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=4))
 def test_hull_matches_monotone_chain_reference(state):
     west = state[0]
@@ -467,7 +476,7 @@ def in_field(state):
     return tuple(np.clip(a, -FIELD_HALF, FIELD_HALF) for a in state)
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_ranges(state):
     m = compute_metrics(*in_field(state))
@@ -494,7 +503,7 @@ SAME_STATE_SWAP = {
 }
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_perspectives_swap_own_and_opp(state):
     m = compute_metrics(*state)
@@ -505,7 +514,7 @@ def test_perspectives_swap_own_and_opp(state):
         np.testing.assert_array_equal(np.isin(w, list(mine)), np.isin(e, list(theirs)))
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
     # The west team of (A, B) is the east team of (B', A') with ' = mirrored in x: the mirror carries
@@ -521,7 +530,7 @@ def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
     assert s.last_has == m.last_has[::-1]
 
 
-@settings(max_examples=150, deadline=None)
+@settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_y_mirror_leaves_metrics_unchanged(state, prev_has):
     west, east, ball = state
@@ -547,7 +556,7 @@ def test_possession_sequences():
     assert [Possession(c).name for c in possession_states([1, 1], [1, 0])] == ["BOTH", "OWN"]
 
 
-@settings(max_examples=100, deadline=None)
+@settings(max_examples=examples(100), deadline=None)
 @given(st.integers(0, 2**32 - 1), st.lists(st.integers(0, 60), min_size=0, max_size=6))
 def test_batch_by_batch_equals_whole_game(seed, cuts):
     rng = np.random.default_rng(seed)
@@ -573,3 +582,68 @@ def test_last_has_reports_the_last_tick():
     assert m.last_has == (True, False)
     nxt = compute_metrics(far_team(0.0), east, np.zeros((1, 2)) + [0.0, -0.3], prev_has=m.last_has)
     assert nxt.west_possession[0] == Possession.NONE and nxt.last_has == (False, False)
+
+
+def test_vicinity_occupancy_counts_robots_within_the_radius():
+    point = np.array([[0.0, 0.0], [1.0, 0.0], [0.0, 0.0]])
+    own = np.zeros((3, 5, 2)) + 5.0  # far away
+    opp = np.zeros((3, 5, 2)) + 5.0
+    own[0, :2] = [[0.5, 0.0], [0.0, 0.25]]  # tick 0: two own on/inside the radius, one opp inside
+    opp[0, 0] = [0.0, -0.25]
+    own[1, 0] = [1.0, 0.51]  # tick 1: own just outside, two opp exactly on the radius (counted)
+    opp[1, :2] = [[1.5, 0.0], [0.5, 0.0]]
+    got = vicinity_occupancy(own, opp, point, 0.5)
+    assert got.tolist() == [(2 - 1) / 3, -1.0, 0.0]
+
+
+def test_separation_is_computed_in_double_whatever_the_input_dtype():
+    """float32 positions (exact in double) give the double result: the spec's predicate is in IEEE double.
+    This nearly collinear case (the ball on a west pair's segment) differs in float32 arithmetic."""
+    a = np.array([[0.507026195526123, 0.07628662884235382], [-0.34053656458854675, 0.5768573880195618],
+                  [-0.3936103284358978, -0.09300421923398972], [-0.731916606426239, -0.1937740296125412],
+                  [-0.5930895209312439, -0.4753733277320862]], dtype=np.float32)
+    b = np.array([[0.24036845564842224, -0.407042920589447], [0.6889321208000183, 0.8948889970779419],
+                  [0.0934087410569191, -0.09391344338655472], [-0.2268781065940857, -0.24982255697250366],
+                  [0.7282668948173523, 0.4242338240146637]], dtype=np.float32)
+    o = np.array([-0.33975669741630554, 0.5763968229293823], dtype=np.float32)
+    double = separation_hits(a.astype(np.float64), b.astype(np.float64), o.astype(np.float64))
+    for args in ((a, b.astype(np.float64), o.astype(np.float64)), (a.astype(np.float64), b, o.astype(np.float64)),
+                 (a.astype(np.float64), b.astype(np.float64), o), (a, b, o)):
+        assert np.array_equal(separation_hits(*args), double)
+    # team A alone in float32: the differences between A's own players would be rounded to float32
+    a = np.array([[0.6100058555603027, 0.6158815622329712], [0.030651122331619263, -0.4283972382545471],
+                  [-0.8921386003494263, -0.23326224088668823], [-0.18305358290672302, -0.9094496369361877],
+                  [-0.9024845957756042, 0.9983522295951843]], dtype=np.float32)
+    b = np.array([[-0.16288234293460846, 0.2655045688152313], [-0.007924632169306278, -0.7361160516738892],
+                  [-0.8579044938087463, -0.971442461013794], [0.6741235256195068, 0.7301008701324463],
+                  [-0.7098687291145325, 0.8773532509803772]])
+    o = np.array([0.1914045363664627, -0.13864146173000336])
+    assert np.array_equal(separation_hits(a, b, o), separation_hits(a.astype(np.float64), b, o))
+
+
+def test_separation_broadcasts_each_argument_s_leading_axes():
+    rng = np.random.default_rng(3)
+    a, b, o = rng.uniform(-1, 1, (3, 5, 2)), rng.uniform(-1, 1, (3, 5, 2)), rng.uniform(-1, 1, (3, 2))
+    full = separation_hits(a, b, o)
+    assert full.shape == (3, 10, 5)
+    for k in range(3):
+        assert np.array_equal(separation_hits(a, b[k], o[k]), np.stack([separation_hits(a[t], b[k], o[k])
+                                                                        for t in range(3)]))
+        assert np.array_equal(separation_hits(a[k], b[k], o)[k], separation_hits(a[k], b[k], o[k]))
+        assert np.array_equal(separation_hits(a[k], b, o[k]), np.stack([separation_hits(a[k], b[t], o[k])
+                                                                        for t in range(3)]))
+    grid = separation_hits(a[:, None], b[None, :], o[0])  # (3, 3, 10, 5): every a against every b
+    assert grid.shape == (3, 3, 10, 5)
+    assert np.array_equal(grid[2, 1], separation_hits(a[2], b[1], o[0]))
+
+
+def test_vicinity_occupancy_takes_any_leading_axes():
+    rng = np.random.default_rng(8)
+    own, opp = rng.uniform(-0.6, 0.6, (2, 3, 5, 2)), rng.uniform(-0.6, 0.6, (2, 3, 5, 2))
+    point = np.zeros((2, 3, 2))
+    got = vicinity_occupancy(own, opp, point, 0.5)
+    assert got.shape == (2, 3)
+    for i in range(2):
+        for j in range(3):
+            assert got[i, j] == vicinity_occupancy(own[i, j], opp[i, j], point[i, j], 0.5)
+    assert len(set(got.ravel().tolist())) > 1

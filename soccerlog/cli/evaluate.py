@@ -10,8 +10,9 @@ from pathlib import Path
 from tqdm import tqdm
 
 from soccerlog.cli.logs import warnings_reported
-from soccerlog.cli.options import check_game_length, check_seed, check_team
+from soccerlog.cli.options import check_team
 from soccerlog.errors import UserError
+from soccerlog.game import check_game_values
 from soccerlog.learn.actions import ACTION_NAMES
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS, evaluate, schedule, summarise, total
 from soccerlog.learn.games import parse_policy
@@ -74,8 +75,7 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--games must be >= 1, got {args.games}")
     if args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
-    check_game_length(args.seconds)
-    check_seed(args.seed)
+    check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
     with warnings_reported("evaluate"):
         spec = parse_policy(args.policy)
     if args.output:

@@ -9,9 +9,10 @@ from pathlib import Path
 from tqdm import tqdm
 
 from soccerlog.cli.logs import warnings_reported
-from soccerlog.cli.options import check_game_length, check_seed, check_team
+from soccerlog.cli.options import check_team
 from soccerlog.cli.record import StopRequest
 from soccerlog.errors import UserError
+from soccerlog.game import check_game_values
 from soccerlog.learn.games import train
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
@@ -65,8 +66,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     check_team(args.opponent)
-    check_game_length(args.seconds)
-    check_seed(args.seed)
+    check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
     out = Path(args.output)
     with warnings_reported("train"):

@@ -5,9 +5,10 @@ intact, and never raise a traceback; files that are not soccerlog logs raise Log
 
 from __future__ import annotations
 
-import os
+import re
 import shutil
 import signal
+import socket
 import subprocess
 import sys
 import textwrap
@@ -373,14 +374,15 @@ def test_errors_are_one_line(tmp_path):
     assert "\n" not in str(err.value)
 
 
-def test_os_error_is_a_log_error(tmp_path, good):
+@pytest.mark.skipif(not hasattr(socket, "AF_UNIX"), reason="needs a Unix socket")
+def test_os_error_is_a_log_error_also_as_root(tmp_path):
+    """A path that exists but cannot be opened for reading, by root too (CI runs as root, which reads any
+    file whatever its mode): a Unix socket, whose open() fails with ENXIO."""
     path = tmp_path / "unreadable.mcap"
-    shutil.copyfile(good, path)
-    os.chmod(path, 0)
-    if os.access(path, os.R_OK):  # root reads anything
-        pytest.skip("running as root")
-    with pytest.raises(recorder.LogError, match="cannot read"):
-        recorder.open(path)
+    with socket.socket(socket.AF_UNIX) as sock:
+        sock.bind(str(path))
+        with pytest.raises(recorder.LogError, match=r"unreadable\.mcap: cannot read \(No such device or address\)"):
+            recorder.open(path)
 
 
 _UNCLOSED_WRITER = textwrap.dedent(
@@ -435,3 +437,133 @@ def test_flush_interrupted_mid_write_leaves_a_consistent_file(tmp_path, game):
         with pytest.warns(recorder.RecoveryWarning, match="ticks 200..399 are missing"):
             s = log.states()
     assert s.equals(game.states.select(np.r_[0:200, 400:500]))
+
+
+def test_channel_health_of_a_whole_log(good, game):
+    log = recorder.open(good)
+    health = log.channel_health()
+    assert list(health) == [spec.topic for spec in schema.CHANNELS]
+    for topic, h in health.items():
+        expected = len(game.events) if topic == schema.TOPIC_EVENTS else N
+        assert h == recorder.ChannelHealth(topic, expected, expected, ()) and h.lost == 0
+
+
+def test_channel_health_counts_what_a_corrupt_chunk_lost(tmp_path, game):
+    path = tmp_path / "flip.mcap"
+    write_game(path, game)
+    _, offset, length = [c for c in _chunks(path) if c[0] == schema.TOPIC_STATE][2]  # ticks 400..599
+    data = bytearray(path.read_bytes())
+    data[offset + length // 2] ^= 0x10
+    path.write_bytes(bytes(data))
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        health = recorder.open(path).channel_health()
+    state = health[schema.TOPIC_STATE]
+    assert state == recorder.ChannelHealth(schema.TOPIC_STATE, N - 200, N, ((400, 599),)) and state.lost == 200
+    assert health[schema.TOPIC_ACTIONS] == recorder.ChannelHealth(schema.TOPIC_ACTIONS, N, N, ())
+
+
+def test_channel_health_of_an_unfinished_file_counts_gaps_only(tmp_path, good):
+    path = tmp_path / "cut.mcap"
+    data = good.read_bytes()
+    path.write_bytes(data[: len(data) // 2])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        log = recorder.open(path)
+        health = log.channel_health()
+    state = health[schema.TOPIC_STATE]
+    assert state.recorded is None and state.readable == log.n_ticks and state.missing_ticks == ()
+    assert state.lost == 0  # the lost tail cannot be counted without a summary
+    gappy = recorder.ChannelHealth("/x", 5, None, ((0, 1), (7, 9)))
+    assert gappy.lost == 5
+    assert recorder.ChannelHealth("/x", 5, 8, ((0, 1),)).lost == 3
+
+
+def test_log_repr_and_a_missing_attachment(good, tmp_path):
+    log = recorder.open(good)
+    assert repr(log) == "<recorder.Log good.mcap: 7 channels>"
+    with pytest.raises(KeyError) as err:
+        log.attachment("nope.bin")
+    assert err.value.args == ("nope.bin",)
+    assert log.attachment("qtable.bin") == bytes(range(256)) * 4
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(good.read_bytes()[:-100])
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore")
+        assert repr(recorder.open(cut)) == "<recorder.Log cut.mcap: 7 channels, recovered>"
+
+
+def _flip_state_chunk(path: Path, index: int) -> int:
+    """Flip a byte inside the index-th /game/state chunk; returns the chunk's offset."""
+    _, offset, length = [c for c in _chunks(path) if c[0] == schema.TOPIC_STATE][index]
+    data = bytearray(path.read_bytes())
+    data[offset + length // 2] ^= 0x10
+    path.write_bytes(bytes(data))
+    return offset
+
+
+def test_a_corrupt_chunk_is_described_exactly(tmp_path, game):
+    """The warning names the file, the chunk's byte, its channel, its ticks (from a log time that does not
+    start at 0) and the reason; with the summary intact the count per chunk is not known."""
+    path = tmp_path / "late.mcap"
+    write_game(path, game, start_time_ns=7_000_000_000)
+    offset = _flip_state_chunk(path, 2)  # ticks 400..599
+    log = recorder.open(path)
+    with pytest.warns(recorder.RecoveryWarning) as caught:
+        log.states()
+    (message,) = {str(w.message) for w in caught if "corrupt chunk" in str(w.message)}
+    assert re.fullmatch(
+        rf"late\.mcap: corrupt chunk at byte {offset} \(/game/state, ticks 400\.\.599\): CRC mismatch "
+        r"\(stored [0-9a-f]{8}, computed [0-9a-f]{8}\); its messages were skipped",
+        message,
+    ), message
+
+
+def test_a_corrupt_chunk_of_a_scanned_file_counts_its_lost_messages(tmp_path, game):
+    """Without a summary (cut off) the chunks are indexed by scanning: a corrupt one's messages are counted
+    as skipped and left out of the channel's message count."""
+    path = tmp_path / "scanned.mcap"
+    write_game(path, game)
+    offset = _flip_state_chunk(path, 1)  # ticks 200..399
+    path.write_bytes(path.read_bytes()[:-200])  # the summary's end: the file is scanned
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        log = recorder.open(path)
+        problems = log.verify()
+    assert log.recovered
+    assert f"scanned.mcap: corrupt chunk at byte {offset} (/game/state, ticks 200..399): CRC mismatch (stored " in (
+        " ".join(problems))
+    assert any(m.endswith("its 200 messages were skipped") for m in problems)
+    assert log.message_counts["/game/state"] == N - 200 and log.message_counts["/game/actions"] == N
+    assert len({str(w.message) for w in caught}) == len(problems)
+
+
+def test_verify_checks_attachments_too_and_names_their_damage(tmp_path, game):
+    path = tmp_path / "att.mcap"
+    write_game(path, game)
+    raw = path.read_bytes()
+    i = raw.index(bytes(range(256)))
+    path.write_bytes(raw[:i] + b"\xff" + raw[i + 1 :])
+    log = recorder.open(path)
+    with pytest.warns(recorder.RecoveryWarning):
+        problems = log.verify()
+    assert problems == ["att.mcap: attachment 'qtable.bin' is damaged (CRC mismatch); skipped"]
+    assert log.recovered
+
+
+def test_a_misplaced_attachment_is_damage_not_data(tmp_path, game):
+    """The summary points at an attachment whose record is not one (its opcode byte changed)."""
+    from mcap.reader import make_reader
+
+    path = tmp_path / "moved.mcap"
+    write_game(path, game)
+    with path.open("rb") as f:
+        index = next(a for a in make_reader(f).get_summary().attachment_indexes if a.name == "config.json")
+    data = bytearray(path.read_bytes())
+    data[index.offset] = 0x0F  # no longer an Attachment record (0x09)
+    path.write_bytes(bytes(data))
+    log = recorder.open(path)
+    with pytest.warns(recorder.RecoveryWarning):
+        atts = log.attachments
+    assert set(atts) == {"qtable.bin"}
+    assert log.warnings == ["moved.mcap: attachment 'config.json' is damaged (cut off or misplaced); skipped"]
