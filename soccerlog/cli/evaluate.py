@@ -16,6 +16,7 @@ from soccerlog.game import check_game_values
 from soccerlog.learn.actions import ACTION_NAMES
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS, evaluate, schedule, summarise, total
 from soccerlog.learn.games import parse_policy
+from soccerlog.outputs import check_output_dir, locked_dir
 from soccerlog.pool import default_workers
 
 
@@ -84,11 +85,7 @@ def run(args: argparse.Namespace) -> int:
         out = Path(args.policy).with_name(f"{Path(args.policy).stem}-eval")
     else:
         out = Path(f"eval-{spec.label}")
-    if out.exists() and not out.is_dir():
-        raise UserError(f"{out} exists and is not a folder")
-    if not out.parent.is_dir():
-        raise UserError(f"output folder {out.parent} does not exist")
-    out.mkdir(exist_ok=True)
+    check_output_dir(out, force=True, marker="")  # a folder of evaluation logs: others' files are left alone
     games = schedule(spec.label, opponents, args.games, args.seconds, args.seed, out)
     bar = tqdm(
         total=len(games),
@@ -98,7 +95,7 @@ def run(args: argparse.Namespace) -> int:
         disable=True if args.quiet else None,
         leave=False,
     )
-    with bar:
+    with bar, locked_dir(out):
         results = evaluate(spec, games, workers=args.workers, replay=args.replay, on_result=lambda r: bar.update(1))
     summary = summarise(results)
     if args.json:

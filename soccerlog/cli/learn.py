@@ -3,12 +3,11 @@
 from __future__ import annotations
 
 import argparse
-from pathlib import Path
 
 from soccerlog.cli.logs import warnings_reported
-from soccerlog.errors import UserError
 from soccerlog.learn.offline import learn_offline, write_policy_log
 from soccerlog.learn.qlearning import CREDITS
+from soccerlog.outputs import atomic_output, check_output
 from soccerlog.reward import load_weights
 
 
@@ -34,17 +33,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     weights = load_weights(args.weights)
-    out = Path(args.output)
-    for log in args.logs:
-        if Path(log).exists() and out.exists() and Path(log).resolve() == out.resolve():
-            raise UserError(f"the output {out} is one of the logs it reads")
-    if out.exists() and not args.force:
-        raise UserError(f"{out} exists; pass --force to overwrite it")
-    if not out.parent.is_dir():
-        raise UserError(f"output folder {out.parent} does not exist")
+    out = check_output(args.output, force=args.force, inputs=args.logs)
     with warnings_reported("learn"):
         policy = learn_offline(args.logs, weights, credit=args.credit)
-    write_policy_log(out, policy, weights_source=args.weights)
+    with atomic_output(out, force=args.force) as tmp:
+        write_policy_log(tmp, policy, weights_source=args.weights)
     visited = int((policy.tables.visits.sum(axis=-1) > 0).sum())
     print(
         f"{out}: policy from {len(args.logs)} log(s), {policy.decisions} decisions, {visited} cells visited, "

@@ -4,18 +4,17 @@ from __future__ import annotations
 
 import argparse
 import sys
-from pathlib import Path
 
 from tqdm import tqdm
 
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_team
 from soccerlog.cli.record import StopRequest
-from soccerlog.errors import UserError
 from soccerlog.game import check_game_values
 from soccerlog.learn.games import train
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
+from soccerlog.outputs import check_output
 from soccerlog.reward import Weights, load_weights
 
 
@@ -68,15 +67,9 @@ def run(args: argparse.Namespace) -> int:
     check_team(args.opponent)
     check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
-    out = Path(args.output)
+    out = check_output(args.output, force=args.force, inputs=[args.start] if args.start else [])
     with warnings_reported("train"):
         start = load_policy(args.start) if args.start else None
-    if args.start and Path(args.start).resolve() == out.resolve():
-        raise UserError("--continue names the output log; write the new game to another file")
-    if out.exists() and not args.force:
-        raise UserError(f"{out} exists; pass --force to overwrite it")
-    if not out.parent.is_dir():
-        raise UserError(f"output folder {out.parent} does not exist")
     settings = LearnerSettings(credit=args.credit, shared_table=args.shared_table, decision_ticks=args.decision_ticks)
     if start is not None and (start.settings.credit, start.settings.shared_table) != (args.credit, args.shared_table):
         settings = start.settings
@@ -106,6 +99,7 @@ def run(args: argparse.Namespace) -> int:
                 weights_source=str(source),
                 on_tick=lambda done: bar.update(done - bar.n),
                 stop=stop,
+                force=args.force,
             )
     finally:
         stop.restore()

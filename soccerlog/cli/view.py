@@ -66,13 +66,11 @@ def run_dir_view(args: argparse.Namespace) -> int:
 
     if args.web:
         raise UserError("--web shows game logs; save a run with --save RUN.rrd and open it with `rerun RUN.rrd`")
+    out = _rrd_path(args.save or str(Path(args.log).with_suffix(".rrd")), args.force, str(Path(args.log) / "run.mcap"))
     with warnings_reported("view"):
         data = run_view.RunData.from_dir(args.log)
-    out = _rrd_path(args.save) if args.save else Path(args.log).with_suffix(".rrd")
-    try:
-        run_view.save_run_rrd(data, out)
-    except OSError as exc:
-        raise UserError(f"cannot write {out}: {exc.strerror or exc}") from None
+    with atomic_output(out, force=args.force) as tmp:
+        run_view.save_run_rrd(data, tmp)
     best = f"best game {data.best_game_path.name}" if data.best_game_path else "no evaluation log found"
     print(f"{out}: GA run {data.name}, {len(data.generations)} generations, {best} (open it with `rerun {out}`)")
     return 0

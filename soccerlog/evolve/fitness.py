@@ -32,6 +32,7 @@ from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, train
 from soccerlog.learn.policy import Policy, policy_from_log
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
+from soccerlog.outputs import partial_path
 from soccerlog.reward import Weights
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import make_team
@@ -203,8 +204,9 @@ def evaluate_individual(ind: Individual) -> IndividualResult:
         return done
     ind.folder.mkdir(parents=True, exist_ok=True)
     for path in ind.paths():
-        if path.exists():
-            os.remove(path)
+        for stale in (path, partial_path(path)):
+            if stale.exists():
+                os.remove(stale)
     f = ind.fitness
     weights = Weights(np.array(ind.weights))
     policy, _ = train(

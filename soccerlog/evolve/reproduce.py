@@ -20,7 +20,6 @@ sum over opponents of a policy's means).
 
 from __future__ import annotations
 
-import json
 import math
 import os
 from collections.abc import Callable
@@ -34,13 +33,13 @@ import polars as pl
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult
-from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, evolve
+from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, check_settings_dir, evolve
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
 from soccerlog.metrics import METRIC_NAMES
+from soccerlog.outputs import locked_dir
 from soccerlog.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
 
-SETTINGS_JSON = "settings.json"
 #: The paper's Table 1 (one draw per cell).
 PAPER_TABLE1: dict[str, tuple[float, float]] = {
     "null": (19.444, 28.245),
@@ -105,29 +104,6 @@ def quick(preset_fitness: FitnessSettings, preset: str) -> ReproduceSettings:
     )
 
 
-def _check_dir(out: Path, settings: ReproduceSettings) -> None:
-    if out.exists() and not out.is_dir():
-        raise UserError(f"{out} exists and is not a folder")
-    if not out.parent.is_dir():
-        raise UserError(f"the folder {out.parent} does not exist")
-    path = out / SETTINGS_JSON
-    mine = settings.to_dict()
-    if path.exists():
-        theirs = json.loads(path.read_text(encoding="utf-8"))
-        if theirs != mine:
-            keys = sorted(k for k in set(theirs) | set(mine) if theirs.get(k) != mine.get(k))
-            raise UserError(
-                f"{out} holds a reproduction of other settings (differing: {', '.join(keys)}); use another folder"
-            )
-        return
-    if out.exists() and any(out.iterdir()):
-        raise UserError(f"{out} is not empty and holds no {SETTINGS_JSON}: it is not a reproduction folder")
-    out.mkdir(exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(json.dumps(mine, indent=2, sort_keys=True) + "\n", encoding="utf-8")
-    os.replace(tmp, path)
-
-
 @dataclass
 class Reproduction:
     settings: ReproduceSettings
@@ -146,7 +122,12 @@ def reproduce(
 ) -> Reproduction:
     """Run (or resume) the experiment in `out_dir`. `on_stage(name, n)` announces each stage of n items."""
     out = Path(out_dir)
-    _check_dir(out, settings)
+    check_settings_dir(out, settings.to_dict(), "reproduction folder")
+    with locked_dir(out):
+        return _reproduce(out, settings, backend, on_stage, on_result)
+
+
+def _reproduce(out: Path, settings: ReproduceSettings, backend: Backend, on_stage, on_result) -> Reproduction:
     runs = []
     for r in range(settings.ga_runs):
         s = replace(settings.evolve, seed=r)

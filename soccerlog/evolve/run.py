@@ -33,6 +33,7 @@ from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.cmaes import CMAES, CMASettings
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed, read_individual
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
+from soccerlog.outputs import LOCK_NAME, check_output_dir, locked_dir
 from soccerlog.reward import Weights
 
 SETTINGS_JSON = "settings.json"
@@ -122,30 +123,31 @@ def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 
 def check_run_dir(run_dir: Path, settings: EvolveSettings) -> None:
     """Create the run directory or check that it holds a run of the same settings (UserError otherwise)."""
-    if run_dir.exists() and not run_dir.is_dir():
-        raise UserError(f"{run_dir} exists and is not a folder")
-    if not run_dir.parent.is_dir():
-        raise UserError(f"the folder {run_dir.parent} does not exist")
-    if not os.access(run_dir if run_dir.exists() else run_dir.parent, os.W_OK):
-        raise UserError(f"cannot write to {run_dir if run_dir.exists() else run_dir.parent}")
-    path = run_dir / SETTINGS_JSON
-    mine = settings.to_dict()
+    check_settings_dir(run_dir, settings.to_dict(), "GA run directory")
+
+
+def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
+    """A resumable output folder identified by its ``settings.json``: new or empty (then the settings are
+    written), or holding the same settings; anything else is a UserError naming the difference."""
+    if folder.exists() and not folder.is_dir():
+        raise UserError(f"{folder} exists and is not a folder")
+    path = folder / SETTINGS_JSON
     if path.exists():
         try:
             theirs = json.loads(path.read_text(encoding="utf-8"))
         except ValueError:
             raise UserError(f"{path} is damaged; it cannot say which run this is") from None
         a, b = _flatten(theirs), _flatten(mine)
-        diffs = [
-            f"{k}: {a.get(k)!r} there, {b.get(k)!r} asked" for k in sorted(set(a) | set(b)) if a.get(k) != b.get(k)
-        ]
+        keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
+        diffs = [f"{k}: {a.get(k)!r} there, {b.get(k)!r} asked" for k in keys]
         if diffs:
-            raise UserError(f"{run_dir} holds a run of other settings ({'; '.join(diffs[:3])}); use another folder")
-        return
-    if run_dir.exists() and any(run_dir.iterdir()):
-        raise UserError(f"{run_dir} is not empty and holds no {SETTINGS_JSON}: it is not a GA run directory")
-    run_dir.mkdir(exist_ok=True)
-    _write_atomic(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
+            raise UserError(f"{folder} holds a run of other settings ({'; '.join(diffs[:3])}); use another folder")
+    elif folder.exists() and any(p.name != LOCK_NAME for p in folder.iterdir()):
+        raise UserError(f"{folder} is not empty and holds no {SETTINGS_JSON}: it is not a {what}")
+    check_output_dir(folder, force=False, marker=SETTINGS_JSON)  # writable (also as root), not being written
+    if not path.exists():
+        folder.mkdir(exist_ok=True)
+        _write_atomic(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
 
 
 def _write_atomic(path: Path, text: str) -> None:
@@ -202,7 +204,11 @@ def evolve(
     """
     run_dir = Path(run_dir)
     check_run_dir(run_dir, settings)
+    with locked_dir(run_dir):
+        return _evolve(run_dir, settings, backend, on_generation_start, on_result)
 
+
+def _evolve(run_dir, settings, backend, on_generation_start, on_result) -> RunResult:
     opt = make_optimizer(settings)
     result = RunResult(settings, [], 0)
     for g in range(settings.generations):

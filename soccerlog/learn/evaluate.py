@@ -115,6 +115,7 @@ def _play(args: tuple[PolicySpec, EvalGame]) -> EvalResult:
         seed=game.seed,
         path=game.path,
         background=False,
+        force=True,  # the log there (if any) is not this game's, or unfinished: it is played again
     )
     result = read_result(game.path)
     assert result is not None, game.path

@@ -110,16 +110,24 @@ def play_learner_game(
     stop: Callable[[], bool] | None = None,
     background: bool | None = None,
     extra_config: dict[str, Any] | None = None,
+    force: bool = False,
 ) -> GameResult:
     """Play and record one game of `team` (on `side`) against the scripted `opponent`; `extra_config`
-    adds entries to the log's config (e.g. a GA run's ``evolve`` entry)."""
+    adds entries to the log's config (e.g. a GA run's ``evolve`` entry); `force` replaces an existing log
+    (or an earlier run's unfinished ``.partial``) at `path`, see ``soccerlog.outputs``."""
     west, east = (LEARNER_NAME, opponent) if side == "west" else (opponent, LEARNER_NAME)
     config = GameConfig(west, east, seconds=seconds, seed=seed)
     other = make_team(opponent)
     extra = {"learner": learner_entry, **(extra_config or {})}
     kwargs: dict[str, Any] = {} if background is None else {"background": background}
     sink = RecordingSink(
-        path, weights=team.weights, weights_source=weights_source, params=DEFAULT_PARAMS, extra_config=extra, **kwargs
+        path,
+        weights=team.weights,
+        weights_source=weights_source,
+        params=DEFAULT_PARAMS,
+        extra_config=extra,
+        force=force,
+        **kwargs,
     )
     team.log = sink
     teams = (team, other) if side == "west" else (other, team)
@@ -142,6 +150,7 @@ def train(
     stop: Callable[[], bool] | None = None,
     background: bool | None = None,
     extra_config: dict[str, Any] | None = None,
+    force: bool = False,
 ) -> tuple[Policy, GameResult]:
     """One recorded training game from `start` (or fresh tables under `settings`); returns the policy
     as read back from the log, and the game's result."""
@@ -162,6 +171,7 @@ def train(
         stop=stop,
         background=background,
         extra_config=extra_config,
+        force=force,
     )
     learned = policy_from_log(recorder.open(path), side)
     return learned, result
@@ -178,6 +188,7 @@ def play_policy(
     stop: Callable[[], bool] | None = None,
     background: bool | None = None,
     extra_config: dict[str, Any] | None = None,
+    force: bool = False,
 ) -> GameResult:
     """One recorded game of a frozen policy (greedy) or a reference team against `opponent`."""
     team = spec.team()
@@ -194,4 +205,5 @@ def play_policy(
         stop=stop,
         background=background,
         extra_config=extra_config,
+        force=force,
     )

@@ -190,3 +190,18 @@ def test_bad_weights(capsys, tmp_path):
     bad.write_text('{"ballPosession": 1.0}')
     assert "ballPosession" in _error(capsys, "train", "--weights", str(bad), "-o", str(tmp_path / "t.mcap"))
     assert "ballPosession" in _error(capsys, "learn", "--from", "x.mcap", "--weights", str(bad), "-o", "p.mcap")
+
+
+def test_outputs_follow_the_one_rule(train_log, tmp_path, capsys):
+    """An existing output needs --force; an input is never an output, by whatever name."""
+    taken = tmp_path / "taken.mcap"
+    taken.write_bytes(b"mine")
+    assert "exists; pass --force" in _error(capsys, "train", "--seconds", "1", "-o", str(taken))
+    assert taken.read_bytes() == b"mine"
+    link = tmp_path / "link.mcap"
+    link.symlink_to(train_log)
+    err = _error(capsys, "learn", "--from", str(train_log), "--weights", PAPER, "-o", str(link), "--force")
+    assert "input" in err
+    err = _error(capsys, "train", "--continue", str(train_log), "-o", f"{train_log.parent}/./{train_log.name}",
+                 "--force", "--seconds", "1")
+    assert "input" in err

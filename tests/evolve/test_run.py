@@ -84,7 +84,7 @@ def test_other_settings_on_an_existing_directory_name_the_difference(reference):
 
 def test_a_file_that_is_no_run_directory(tmp_path):
     (tmp_path / "x").write_text("hello")
-    with pytest.raises(UserError, match="does not exist"):
+    with pytest.raises(UserError, match="x is not a folder"):
         evolve(tmp_path / "x" / "run", SMALL, LocalBackend(1))
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "notes.txt").write_text("mine")
