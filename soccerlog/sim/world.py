@@ -2,9 +2,28 @@
 
 SoccerBots' rules are kinematic (cancelled moves, pushes that place the ball, reflections), so the
 world applies them around pymunk rather than leaving them to pymunk's impulse solver: pymunk holds the
-bodies and shapes (walls, corner discs, robots, ball) and answers the contact questions
-(`Space.point_query` for robot moves and for the ball's new position); the world never calls
-`Space.step`.
+bodies and shapes (walls, corner discs, robots, ball) and defines the contact questions; the world
+never calls `Space.step`.
+
+What pymunk decides, what arithmetic decides, and why they agree:
+
+- The two contact questions are pymunk's circle point queries: is a robot's attempted centre blocked
+  (`space.point_query(attempted, 0.06, move_filter)` reports an other robot or a corner disc closer
+  than 0.06), and which robot or corner disc does the ball's new centre lie in
+  (`space.point_query(new, 0.0, ...)`, the deepest hit). pymunk is the authority for both; the world
+  answers them with the arithmetic of `contact.py`, which computes pymunk's distance
+  `sqrt(dx*dx + dy*dy) - r` with the same IEEE operations, so the same bits, and applies pymunk's
+  strict `distance < max_distance` (`contact.py` says why its index never changes the answer, and
+  `tests/sim/test_contact.py` checks it against pymunk's own queries, with points one ulp either side
+  of every threshold). pymunk itself still answers one case: the ball's new centre exactly as deep in
+  two discs, where only pymunk's hit order says which normal it gives (never seen in a game: the
+  rules keep discs from overlapping, so it takes a rounding tie at a tangent point). That order
+  follows pymunk's index history, which differs from the pre-issue-11 code (its bodies were moved
+  every tick); only such a tie could notice.
+- So that the arithmetic costs nothing extra, pymunk's bodies are moved to the world's state only when
+  something reads them: `World.space`, a robot's `body` or `shape`, and that tie. Read `World.space`
+  again after a step (a body kept from before it is where it was).
+- Everything else is arithmetic, as before: walls, turns and steps, pushes, the kick zone, bounces.
 
 Where pymunk's contacts differ from the original's rules, and what the port does:
 
@@ -14,13 +33,15 @@ Where pymunk's contacts differ from the original's rules, and what the port does
   the wall coordinates with the ball radius (and the west-wall quirk), not from pymunk's wall segments.
 - pymunk resolves overlaps by impulses; the original cancels a robot's whole move when its attempted
   centre is closer than 0.12 to another robot (or 1.06 to a corner disc's centre): no sliding, no
-  pushing. The port asks `point_query(attempted, 0.06)` for robot and corner shapes and cancels.
+  pushing. The port cancels when `point_query(attempted, 0.06)` of robot and corner shapes (answered
+  as above) reports one closer than 0.06.
 - A wall never stops a pymunk body by halves; the original drops the whole x or y component of a step
   that would put the rim past a wall. The port does that with plain arithmetic before the query.
 - The ball's contact with robots and corner discs is the original's test at the ball's *new* position:
-  if the point the ball would move to lies inside or on a disc (`Space.point_query` at that point), the
-  ball does not move that tick and its velocity is reflected about the normal through that point (from
-  the disc's centre), whichever way it was moving. A ball resting on a robot's rim and moving away is
+  if the point the ball would move to lies inside a disc (`Space.point_query` at that point reports a
+  negative distance; a point exactly on the rim is outside), the ball does not move that tick and its
+  velocity is reflected about the normal through that point (from the disc's centre), whichever way it
+  was moving. A ball resting on a robot's rim and moving away is
   free; a ball a push left inside another robot's disc stays pinned there (it cannot roll out) until a
   push moves it, as in the original (the swept segment test this replaces let it roll on inward).
   When the new point lies in two discs, the deeper one gives the normal.
@@ -46,15 +67,17 @@ Where pymunk's contacts differ from the original's rules, and what the port does
 from __future__ import annotations
 
 import math
-from collections.abc import Sequence
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
+from operator import itemgetter
 from typing import NamedTuple
 
 import numpy as np
 import pymunk
 
 from soccerlog.sim.config import SimConfig
-from soccerlog.sim.types import SIDES, Command, Observation, Side
+from soccerlog.sim.contact import TIE, Centre, any_within, deepest_inside, reach2
+from soccerlog.sim.types import SIDES, Command, Observation, Side, Vec
 
 TWO_PI = 2.0 * math.pi
 
@@ -90,6 +113,13 @@ def wrap_2pi(angle_rad: float) -> float:
     return 0.0 if a >= TWO_PI else a
 
 
+def _picker(indices: list[int]) -> Callable[[list[Vec]], tuple[Vec, ...]]:
+    """`row -> tuple(row[j] for j in indices)`, fast (itemgetter returns a bare item for one index)."""
+    if len(indices) >= 2:
+        return itemgetter(*indices)
+    return lambda row: tuple([row[j] for j in indices])
+
+
 class TickEvent(NamedTuple):
     """Something that happened in a tick: kind is kickoff, goal, shot_clock_reset or stuck_reset."""
 
@@ -98,20 +128,53 @@ class TickEvent(NamedTuple):
     detail: dict[str, str | int | float]
 
 
-@dataclass
 class _Robot:
-    index: int
-    side: Side
-    player: int
-    x: float
-    y: float
-    heading_rad: float
-    body: pymunk.Body
-    shape: pymunk.Circle
-    move_filter: pymunk.ShapeFilter
-    vx: float = 0.0
-    vy: float = 0.0
-    just_placed: bool = True
+    """One robot's state, with its pymunk body and shape (moved to the robot's position when read)."""
+
+    __slots__ = (
+        "index",
+        "side",
+        "player",
+        "x",
+        "y",
+        "heading_rad",
+        "vx",
+        "vy",
+        "just_placed",
+        "move_filter",
+        "_body",
+        "_shape",
+        "_space",
+    )
+
+    def __init__(self, index: int, side: Side, player: int, shape: pymunk.Circle, move_filter: pymunk.ShapeFilter):
+        self.index, self.side, self.player = index, side, player
+        self.x = self.y = self.heading_rad = self.vx = self.vy = 0.0
+        self.just_placed = True
+        self.move_filter = move_filter
+        self._shape = shape
+        self._body = shape.body
+        self._space = shape.space
+
+    def __repr__(self) -> str:
+        return f"_Robot({self.index}, {self.side}, x={self.x!r}, y={self.y!r}, heading_rad={self.heading_rad!r})"
+
+    @property
+    def body(self) -> pymunk.Body:
+        """The robot's pymunk body, at the robot's position."""
+        self.sync()
+        return self._body
+
+    @property
+    def shape(self) -> pymunk.Circle:
+        """The robot's pymunk disc, at the robot's position."""
+        self.sync()
+        return self._shape
+
+    def sync(self) -> None:
+        """Put the pymunk body at the robot's position and reindex its shape."""
+        self._body.position = (self.x, self.y)
+        self._space.reindex_shapes_for_body(self._body)
 
 
 @dataclass
@@ -140,46 +203,77 @@ class World:
     stuck_m: float = 0.0
     just_scored_by: Side | None = None
     robots: list[_Robot] = field(default_factory=list)
-    space: pymunk.Space = field(default_factory=pymunk.Space)
-    _pending: list[TickEvent] = field(default_factory=list)
-    _rims: list[list[tuple[float, float]]] = field(default_factory=list)
-    _rims_tick: int = -1
+    _space: pymunk.Space = field(default_factory=pymunk.Space, repr=False)
+    _pending: list[TickEvent] = field(default_factory=list, repr=False)
+    # Both sides' observations of the current state; None after anything changed it (step, placements).
+    _observed: tuple[list[Observation], list[Observation]] | None = field(default=None, repr=False)
 
     def __post_init__(self) -> None:
         c = self.config
         self._build_static()
         self._ball_body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
-        ball_shape = pymunk.Circle(self._ball_body, c.ball_radius_m)
-        ball_shape.filter = pymunk.ShapeFilter(categories=_CAT_BALL, mask=0)
-        self.space.add(self._ball_body, ball_shape)
+        self._ball_shape = pymunk.Circle(self._ball_body, c.ball_radius_m)
+        self._ball_shape.filter = pymunk.ShapeFilter(categories=_CAT_BALL, mask=0)
+        self._space.add(self._ball_body, self._ball_shape)
         for index in range(2 * c.players_per_team):
             side: Side = SIDES[index // c.players_per_team]
             body = pymunk.Body(body_type=pymunk.Body.KINEMATIC)
             shape = pymunk.Circle(body, c.robot_radius_m)
             # Its own group, so that the robot's own shape never answers the robot's move query.
             shape.filter = pymunk.ShapeFilter(group=index + 1, categories=_CAT_ROBOT)
-            self.space.add(body, shape)
+            self._space.add(body, shape)
             query = pymunk.ShapeFilter(group=index + 1, mask=_CAT_ROBOT | _CAT_CORNER)
-            self.robots.append(_Robot(index, side, index % c.players_per_team, 0.0, 0.0, 0.0, body, shape, query))
+            self.robots.append(_Robot(index, side, index % c.players_per_team, shape, query))
+        # The contact tests' constants (contact.py): robot moves query at distance R, the ball at 0.
+        rr, rc = c.robot_radius_m, c.corner_disc_radius_m
+        self._move_reach2 = (reach2(rr, rr), reach2(rc, rr))
+        self._ball_discs = ((self.robots, rr, reach2(rr, 0.0)), (self._corners, rc, reach2(rc, 0.0)))
+        # The corner discs sit at (+-cx, +-cy): a move can reach one only from abs(x) > cx - (R + 1.0) and
+        # abs(y) > cy - (R + 1.0) (widened by 0.1%, far beyond rounding); elsewhere they need no test.
+        cx, cy = c.corner_disc_centre_m
+        self._corner_zone_m = (cx - 1.001 * (rc + rr), cy - 1.001 * (rc + rr))
+        # Pickers of each robot's rim vectors to its mates (self left out) and opponents, by player number.
+        n = c.players_per_team
+        teams = (range(n), range(n, 2 * n))
+        self._pick_mates = [_picker([j for j in teams[i // n] if j != i]) for i in range(2 * n)]
+        self._pick_opponents = [_picker(list(teams[1 - i // n])) for i in range(2 * n)]
         self._pending.append(self._place_all(kickoff_side="west"))
+        self._sync_bodies()
 
     # ----------------------------------------------------------------------------------------- setup
     def _build_static(self) -> None:
         c = self.config
-        static = self.space.static_body
+        static = self._space.static_body
         hx, hy = c.half_length_m, c.half_width_m
         corners = [(-hx, -hy), (hx, -hy), (hx, hy), (-hx, hy)]
         for a, b in zip(corners, corners[1:] + corners[:1], strict=True):
             wall = pymunk.Segment(static, a, b, 0.0)
             wall.filter = pymunk.ShapeFilter(categories=_CAT_WALL)
-            self.space.add(wall)
+            self._space.add(wall)
         cx, cy = c.corner_disc_centre_m
         self.corner_centres_m = [(sx * cx, sy * cy) for sx in (-1, 1) for sy in (-1, 1)]
+        self._corners = [Centre(x, y) for x, y in self.corner_centres_m]
         for centre in self.corner_centres_m:
             disc = pymunk.Circle(static, c.corner_disc_radius_m, centre)
             disc.filter = pymunk.ShapeFilter(categories=_CAT_CORNER)
-            self.space.add(disc)
-        self.space.reindex_static()
+            self._space.add(disc)
+        self._space.reindex_static()
+
+    @property
+    def space(self) -> pymunk.Space:
+        """The pymunk space, every body first moved to the current state.
+
+        The world moves pymunk's bodies only when something reads them (here, or a robot's `body` or
+        `shape`): keep the space, not a body, across steps, and read `space` again after a step.
+        """
+        self._sync_bodies()
+        return self._space
+
+    def _sync_bodies(self) -> None:
+        for r in self.robots:
+            r.sync()
+        self._ball_body.position = (self.ball_x, self.ball_y)
+        self._space.reindex_shapes_for_body(self._ball_body)
 
     def _place_all(self, kickoff_side: Side) -> TickEvent:
         """Kick-off: ball at rest in the centre, each robot at its kick-off or receive position."""
@@ -193,20 +287,18 @@ class World:
             r.x, r.y, r.vx, r.vy = x, y, 0.0, 0.0
             r.heading_rad = math.atan2(0.0 - y, goal_x - x)  # facing the opponents' goal, in (-pi, pi]
             r.just_placed = True
-            self._sync(r)
         self._restart_ball()
         return TickEvent(self.tick, "kickoff", {"side": kickoff_side})
 
     def _restart_ball(self) -> None:
         self.ball_x = self.ball_y = self.ball_vx = self.ball_vy = 0.0
         self.shot_clock_ticks = 0
-        self._ball_body.position = (0.0, 0.0)
 
     def place_robot(self, index: int, x_m: float, y_m: float, heading_rad: float) -> None:
         """Put robot `index` at a pose, at rest (for tests and scenario set-ups; no rule is checked)."""
         r = self.robots[index]
         r.x, r.y, r.heading_rad, r.vx, r.vy = x_m, y_m, heading_rad, 0.0, 0.0
-        self._sync(r)
+        self._observed = None
 
     def place_ball(
         self, x_m: float, y_m: float, vx_m_per_s: float = 0.0, vy_m_per_s: float = 0.0, stuck_m: float = 1.0
@@ -215,11 +307,7 @@ class World:
         of a ball that has been rolling (1.0: about 2 s before the stuck rule can fire) unless told."""
         self.ball_x, self.ball_y, self.ball_vx, self.ball_vy = x_m, y_m, vx_m_per_s, vy_m_per_s
         self.stuck_m = stuck_m
-        self._ball_body.position = (x_m, y_m)
-
-    def _sync(self, r: _Robot) -> None:
-        r.body.position = (r.x, r.y)
-        self.space.reindex_shapes_for_body(r.body)
+        self._observed = None
 
     # ------------------------------------------------------------------------------------ sensing
     def can_kick(self, index: int) -> bool:
@@ -231,63 +319,76 @@ class World:
         return dx * dx + dy * dy <= c.kick_zone_radius_m * c.kick_zone_radius_m
 
     def observations(self, side: Side) -> list[Observation]:
-        """The five observations of `side`, by player number, from the current state."""
+        """The five observations of `side`, by player number, from the current state.
+
+        Both sides' are built together, once per state (both teams decide from the same world), and
+        served from that cache until a step or a placement changes the state.
+        """
+        if self._observed is None:
+            self._observed = self._observe()
+        return list(self._observed[0 if side == "west" else 1])
+
+    def _observe(self) -> tuple[list[Observation], list[Observation]]:
+        """West's and east's observations of the current state."""
         c = self.config
         n = c.players_per_team
         rims = self._rim_vectors()
-        own = range(n) if side == "west" else range(n, 2 * n)
-        opp = range(n, 2 * n) if side == "west" else range(n)
-        gx = -c.half_length_m if side == "west" else c.half_length_m  # own goal x
         time_s = self.tick * c.tick_s
-        just_scored = 0 if self.just_scored_by is None else 1 if self.just_scored_by == side else -1
         bx, by = self.ball_x, self.ball_y
         ahead, zone2 = c.kick_point_ahead_m, c.kick_zone_radius_m * c.kick_zone_radius_m
         cos, sin = math.cos, math.sin
-        out: list[Observation] = []
-        for i in own:
-            me = self.robots[i]
-            x, y, h = me.x, me.y, me.heading_rad
-            row = rims[i]
-            kx, ky = bx - (x + ahead * cos(h)), by - (y + ahead * sin(h))  # ball from the kick point
-            out.append(
-                Observation(  # positional, in field order (player, side, time_s, position, heading_rad, ...)
-                    me.player,
-                    side,
-                    time_s,
-                    (x, y),
-                    h if me.just_placed else wrap_2pi(h),
-                    (bx - x, by - y),
-                    (gx - x, -y),
-                    (-gx - x, -y),
-                    tuple([row[j] for j in own if j != i]),
-                    tuple([row[j] for j in opp]),
-                    just_scored,
-                    kx * kx + ky * ky <= zone2,
+        robots, pick_mates, pick_opponents = self.robots, self._pick_mates, self._pick_opponents
+        new = tuple.__new__  # Observation's generated __new__, minus its 12-argument Python call
+        sides: list[list[Observation]] = []
+        for side in SIDES:
+            own = range(n) if side == "west" else range(n, 2 * n)
+            gx = -c.half_length_m if side == "west" else c.half_length_m  # own goal x
+            just_scored = 0 if self.just_scored_by is None else 1 if self.just_scored_by == side else -1
+            out: list[Observation] = []
+            for i in own:
+                me = robots[i]
+                x, y, h = me.x, me.y, me.heading_rad
+                row = rims[i]
+                kx, ky = bx - (x + ahead * cos(h)), by - (y + ahead * sin(h))  # ball from the kick point
+                out.append(
+                    new(  # the fields in Observation's order (player, side, time_s, position, heading_rad, ...)
+                        Observation,
+                        (
+                            me.player,
+                            side,
+                            time_s,
+                            (x, y),
+                            h if me.just_placed else wrap_2pi(h),
+                            (bx - x, by - y),
+                            (gx - x, -y),
+                            (-gx - x, -y),
+                            pick_mates[i](row),
+                            pick_opponents[i](row),
+                            just_scored,
+                            kx * kx + ky * ky <= zone2,
+                        ),
+                    )
                 )
-            )
-        return out
+            sides.append(out)
+        return sides[0], sides[1]
 
     def _rim_vectors(self) -> list[list[tuple[float, float]]]:
-        """rims[i][j]: the vector from robot i's centre to the nearest point of robot j's rim.
-
-        Computed once per tick (both teams decide from the same world) and shared by both sides.
-        """
-        if self._rims_tick == self.tick:
-            return self._rims
+        """rims[i][j]: the vector from robot i's centre to the nearest point of robot j's rim."""
         rr = self.config.robot_radius_m
-        robots = self.robots
-        count = len(robots)
+        xs = [r.x for r in self.robots]
+        ys = [r.y for r in self.robots]
+        count = len(xs)
+        hypot = math.hypot
         rims: list[list[tuple[float, float]]] = [[(0.0, 0.0)] * count for _ in range(count)]
         for i in range(count):
-            xi, yi = robots[i].x, robots[i].y
+            xi, yi = xs[i], ys[i]
             row = rims[i]
             for j in range(i + 1, count):
-                dx, dy = robots[j].x - xi, robots[j].y - yi
-                d = math.hypot(dx, dy)
+                dx, dy = xs[j] - xi, ys[j] - yi
+                d = hypot(dx, dy)
                 s = (d - rr) / d if d > 0.0 else 0.0
                 row[j] = (dx * s, dy * s)
                 rims[j][i] = (-dx * s, -dy * s)
-        self._rims, self._rims_tick = rims, self.tick
         return rims
 
     # --------------------------------------------------------------------------------------- tick
@@ -300,15 +401,14 @@ class World:
         """
         c = self.config
         events, self._pending = self._pending, []
+        self._observed = None
         self.just_scored_by = None
         for i in ROBOT_ORDER:
             self.robots[i].just_placed = False
             if commands[i].kick and (self.can_kick(i) or not c.kick_requires_can_kick):
                 self._kick(i)
         scorer = self._move_ball(events)
-        for i in ROBOT_ORDER:
-            self._move_robot(self.robots[i], commands[i])
-        self._ball_body.position = (self.ball_x, self.ball_y)
+        self._move_robots(commands)
         if scorer is not None:
             if scorer == "west":
                 self.score_west += 1
@@ -339,7 +439,7 @@ class World:
         if vx != 0.0 or vy != 0.0:
             vx, vy = self._wall_bounce(x0 + vx * dt, vx, y0 + vy * dt, vy)
             x1, y1 = x0 + vx * dt, y0 + vy * dt
-            contact = self._ball_contact(x0, y0, x1, y1, vx, vy)
+            contact = self._ball_contact(x1, y1, vx, vy)
             if contact is not None:
                 nx, ny = contact
                 dot = vx * nx + vy * ny
@@ -369,28 +469,33 @@ class World:
             self._restart_ball()
         return scorer
 
-    def _ball_contact(
-        self, x0: float, y0: float, x1: float, y1: float, vx: float, vy: float
-    ) -> tuple[float, float] | None:
-        """The normal of the robot or corner disc that the ball's new centre (x1, y1) lies in or on, if any.
+    def _ball_contact(self, x1: float, y1: float, vx: float, vy: float) -> tuple[float, float] | None:
+        """The normal of the robot or corner disc that the ball's new centre (x1, y1) lies in, if any.
 
-        The original tests only the new position: a ball ending inside or on a disc does not move and is
-        reflected, also when it started inside (pinned by a push) and was moving outward.
+        The original tests only the new position: a ball ending inside a disc does not move and is
+        reflected, also when it started inside (pinned by a push) and was moving outward. The deepest
+        disc gives the normal (contact.py; pymunk's hit order on an exact tie).
         """
-        best: tuple[float, float] | None = None
-        best_depth = 1.0
-        for hit in self.space.point_query((x1, y1), 0.0, _FILTER_OBSTACLES):
-            if hit.distance > 0.0 or hit.distance >= best_depth:
-                continue
-            shape = hit.shape
-            cx, cy = shape.body.position + shape.offset  # type: ignore[attr-defined]
-            d = math.hypot(x1 - cx, y1 - cy)
-            if d > 0.0:
-                best = ((x1 - cx) / d, (y1 - cy) / d)
-            else:  # at the very centre: straight back
-                v = math.hypot(vx, vy)
-                best = (-vx / v, -vy / v)
-            best_depth = hit.distance
+        disc = deepest_inside(x1, y1, self._ball_discs)
+        if disc is None:
+            return None
+        if disc is TIE:
+            cx, cy = self._deepest_by_pymunk(x1, y1)
+        else:
+            cx, cy = disc.x + 0.0, disc.y + 0.0  # as pymunk's body position + shape offset (-0.0 -> 0.0)
+        d = math.hypot(x1 - cx, y1 - cy)
+        if d > 0.0:
+            return ((x1 - cx) / d, (y1 - cy) / d)
+        v = math.hypot(vx, vy)  # at the very centre: straight back
+        return (-vx / v, -vy / v)
+
+    def _deepest_by_pymunk(self, x: float, y: float) -> tuple[float, float]:
+        """The centre of the first deepest disc that pymunk reports at (x, y) (there is one)."""
+        best, best_depth = (0.0, 0.0), 0.0
+        for hit in self.space.point_query((x, y), 0.0, _FILTER_OBSTACLES):
+            if hit.distance < best_depth:
+                shape = hit.shape
+                best, best_depth = shape.body.position + shape.offset, hit.distance  # type: ignore[attr-defined]
         return best
 
     def _wall_bounce(self, x: float, vx: float, y: float, vy: float) -> tuple[float, float]:
@@ -410,45 +515,59 @@ class World:
             vy = abs(vy)
         return vx, vy
 
-    def _move_robot(self, r: _Robot, cmd: Command) -> None:
+    def _move_robots(self, commands: Sequence[Command]) -> None:
+        """The robots, one at a time in decision order: turn, step (walls, cancellation), push the ball."""
         c = self.config
+        dt = c.tick_s
         max_turn = c.robot_turn_rate_rad_per_s * c.tick_s
-        turn = wrap_pi(cmd.heading_rad - r.heading_rad)
-        if turn > max_turn:
-            turn = max_turn
-        elif turn < -max_turn:
-            turn = -max_turn
-        r.heading_rad = r.heading_rad + turn
-        fraction = cmd.speed
-        fraction = 1.0 if fraction > 1.0 else 0.0 if not fraction > 0.0 else fraction  # NaN -> 0
-        speed = fraction * c.robot_max_speed_m_per_s
-        step_m = speed * c.tick_s
-        dx = step_m * math.cos(r.heading_rad)
-        dy = step_m * math.sin(r.heading_rad)
+        top_speed = c.robot_max_speed_m_per_s
         rr = c.robot_radius_m
-        if abs(r.x + dx) + rr > c.half_length_m:
-            dx = 0.0
-        if abs(r.y + dy) + rr > c.half_width_m:
-            dy = 0.0
-        ax, ay = r.x + dx, r.y + dy
-        bdx, bdy = self.ball_x - ax, self.ball_y - ay
-        dist2 = bdx * bdx + bdy * bdy
-        if dist2 < rr * rr:
-            self._push(ax, ay, bdx, bdy, dist2, math.hypot(dx, dy) / c.tick_s, r.heading_rad)
-        if dx == 0.0 and dy == 0.0:
-            r.vx = r.vy = 0.0
-            return
-        if self._blocked(r, ax, ay):
-            r.vx = r.vy = 0.0
-            return
-        r.vx, r.vy = dx / c.tick_s, dy / c.tick_s
-        r.x, r.y = ax, ay
-        self._sync(r)
+        rr2 = rr * rr
+        half_length, half_width = c.half_length_m, c.half_width_m
+        robots = self.robots
+        blocked = self._blocked
+        cos, sin = math.cos, math.sin
+        for i in ROBOT_ORDER:
+            r = robots[i]
+            cmd = commands[i]
+            turn = wrap_pi(cmd.heading_rad - r.heading_rad)
+            if turn > max_turn:
+                turn = max_turn
+            elif turn < -max_turn:
+                turn = -max_turn
+            heading = r.heading_rad = r.heading_rad + turn
+            fraction = cmd.speed
+            fraction = 1.0 if fraction > 1.0 else 0.0 if not fraction > 0.0 else fraction  # NaN -> 0
+            step_m = fraction * top_speed * dt
+            dx = step_m * cos(heading)
+            dy = step_m * sin(heading)
+            x, y = r.x, r.y
+            if abs(x + dx) + rr > half_length:
+                dx = 0.0
+            if abs(y + dy) + rr > half_width:
+                dy = 0.0
+            ax, ay = x + dx, y + dy
+            bdx, bdy = self.ball_x - ax, self.ball_y - ay
+            dist2 = bdx * bdx + bdy * bdy
+            if dist2 < rr2:
+                self._push(ax, ay, bdx, bdy, dist2, math.hypot(dx, dy) / dt, heading)
+            if (dx == 0.0 and dy == 0.0) or blocked(r, ax, ay):
+                r.vx = r.vy = 0.0
+                continue
+            r.vx, r.vy = dx / dt, dy / dt
+            r.x, r.y = ax, ay
 
     def _blocked(self, r: _Robot, ax: float, ay: float) -> bool:
-        """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc."""
+        """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc:
+        pymunk's point_query((ax, ay), R, r.move_filter) reports a hit closer than R (contact.py)."""
         rr = self.config.robot_radius_m
-        return any(hit.distance < rr for hit in self.space.point_query((ax, ay), rr, r.move_filter))
+        robot_reach2, corner_reach2 = self._move_reach2
+        if any_within(ax, ay, self.robots, rr, rr, robot_reach2, skip=r):
+            return True
+        zone_x, zone_y = self._corner_zone_m
+        if abs(ax) > zone_x and abs(ay) > zone_y:
+            return any_within(ax, ay, self._corners, self.config.corner_disc_radius_m, rr, corner_reach2)
+        return False
 
     def _push(
         self, ax: float, ay: float, bdx: float, bdy: float, dist2: float, speed: float, heading_rad: float
