@@ -30,14 +30,13 @@ class BrianTeam(Memoryless):
     def decide(self, o: Observation) -> Command:
         b, g, (px, py) = o.ball, o.opp_goal, o.position
         east = o.side == "east"
-        top, bottom = add(g, (0.0, POST_Y_M)), add(g, (0.0, -POST_Y_M))
         close = norm(b) <= CLOSE_M
         ahead = b[0] < 0.0 if east else b[0] > 0.0
-        in_posts = _in_sector(b, top, bottom)
-        have_ball = close and ahead and in_posts
+        # behind_ball = ahead and in the post sector; the sector test only where have_ball can hold
+        have_ball = close and ahead and _in_sector(b, add(g, (0.0, POST_Y_M)), add(g, (0.0, -POST_Y_M)))
         to_ball = angle(b)
         if have_ball:
-            clear_shot = in_posts
+            clear_shot = have_ball  # the same post-sector test as behind_ball, already passed
             # quirk: the egocentric goal vector minus twice... |G - 2p| mixes frames, as the original.
             if clear_shot and norm(sub(g, (2.0 * px, 2.0 * py))) < 0.3:
                 return Command(to_ball, 1.0, o.can_kick)
