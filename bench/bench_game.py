@@ -1,11 +1,17 @@
-"""Time a 10-minute game (12,000 ticks) of brian vs brian, headless, and print ticks per second.
+"""Time 10-minute games (12,000 ticks), headless: brian vs brian and sibhetero vs kechze by default.
 
-.venv/bin/python bench/bench_game.py [--repeats 3] [--west brian --east brian]
+    .venv/bin/python bench/bench_game.py [--repeats 5] [--pairs brian:brian,sibhetero:kechze] [--seconds 600]
+    .venv/bin/python bench/bench_game.py --west aik --east dteam
+
+Issue 11: brian vs brian must take under 1.0 s on the project's machine (goal 0.8 s). The pairings are
+played in turn (round-robin, seed 0 each time: the same game) so that machine load hits them alike;
+the script prints every run, then per pairing the best, the median and the range.
 """
 
 from __future__ import annotations
 
 import argparse
+import statistics
 import time
 
 from soccerlog.game import GameConfig, play_game
@@ -13,24 +19,34 @@ from soccerlog.game import GameConfig, play_game
 
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
-    ap.add_argument("--west", default="brian")
-    ap.add_argument("--east", default="brian")
+    ap.add_argument("--pairs", default="brian:brian,sibhetero:kechze", help="west:east pairings, comma-separated")
+    ap.add_argument("--west", help="one pairing instead of --pairs (with --east)")
+    ap.add_argument("--east", help="one pairing instead of --pairs (with --west)")
     ap.add_argument("--seconds", type=float, default=600.0)
-    ap.add_argument("--repeats", type=int, default=3)
+    ap.add_argument("--repeats", type=int, default=5)
     args = ap.parse_args()
-    times = []
-    for seed in range(args.repeats):
-        config = GameConfig(args.west, args.east, seconds=args.seconds, seed=seed)
-        t0 = time.perf_counter()
-        result = play_game(config)
-        times.append(time.perf_counter() - t0)
+    if args.west or args.east:
+        pairs = [(args.west or "brian", args.east or "brian")]
+    else:
+        pairs = [tuple(p.split(":", 1)) for p in args.pairs.split(",")]
+    times: dict[tuple[str, str], list[float]] = {p: [] for p in pairs}
+    for run in range(args.repeats):
+        for west, east in pairs:
+            config = GameConfig(west, east, seconds=args.seconds, seed=0)
+            t0 = time.perf_counter()
+            result = play_game(config)
+            times[(west, east)].append(time.perf_counter() - t0)
+            print(
+                f"run {run}: {west} vs {east}: {result.ticks} ticks in {times[(west, east)][-1]:.3f} s, "
+                f"score {result.score_west}-{result.score_east}"
+            )
+    for (west, east), ts in times.items():
+        ticks = GameConfig(west, east, seconds=args.seconds).ticks
+        best = min(ts)
         print(
-            f"seed {seed}: {result.ticks} ticks in {times[-1]:.3f} s ({result.ticks / times[-1]:,.0f} ticks/s), "
-            f"score {result.score_west}-{result.score_east}"
+            f"{west} vs {east}: best {best:.3f} s ({ticks / best:,.0f} ticks/s), median {statistics.median(ts):.3f} s, "
+            f"range {best:.3f}-{max(ts):.3f} s over {len(ts)} runs of a {args.seconds:g} s game"
         )
-    best = min(times)
-    ticks = GameConfig(args.west, args.east, seconds=args.seconds).ticks
-    print(f"best: {best:.3f} s per {args.seconds:g} s game of {args.west} vs {args.east} = {ticks / best:,.0f} ticks/s")
 
 
 if __name__ == "__main__":

@@ -88,11 +88,12 @@ def any_within(
     `discs` (`skip` left out); `reach2_m2` = `reach2(radius_m, max_distance_m)`."""
     sqrt = math.sqrt
     for disc in discs:
-        if disc is skip:
-            continue
         dx = px - disc.x
+        dx2 = dx * dx
+        if dx2 >= reach2_m2 or disc is skip:  # d2 >= dx2: out of reach in x alone
+            continue
         dy = py - disc.y
-        d2 = dx * dx + dy * dy
+        d2 = dx2 + dy * dy
         if d2 < reach2_m2 and sqrt(d2) - radius_m < max_distance_m:
             return True
     return False

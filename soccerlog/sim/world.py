@@ -387,8 +387,9 @@ class World:
                 dx, dy = xs[j] - xi, ys[j] - yi
                 d = hypot(dx, dy)
                 s = (d - rr) / d if d > 0.0 else 0.0
-                row[j] = (dx * s, dy * s)
-                rims[j][i] = (-dx * s, -dy * s)
+                u, v = dx * s, dy * s
+                row[j] = (u, v)
+                rims[j][i] = (-u, -v)  # = (-dx * s, -dy * s): negation is exact
         return rims
 
     # --------------------------------------------------------------------------------------- tick
@@ -403,8 +404,9 @@ class World:
         events, self._pending = self._pending, []
         self._observed = None
         self.just_scored_by = None
+        robots = self.robots
         for i in ROBOT_ORDER:
-            self.robots[i].just_placed = False
+            robots[i].just_placed = False
             if commands[i].kick and (self.can_kick(i) or not c.kick_requires_can_kick):
                 self._kick(i)
         scorer = self._move_ball(events)

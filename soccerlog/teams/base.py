@@ -36,7 +36,7 @@ class Memoryless:
         """Nothing to clear."""
 
     def act(self, observations: Sequence[Observation]) -> list[Command]:
-        return [self.decide(o) for o in observations]
+        return list(map(self.decide, observations))
 
     def decide(self, o: Observation) -> Command:
         raise NotImplementedError

@@ -121,7 +121,8 @@ def closest_rim(vectors: Sequence[Vec]) -> Vec | None:
     """The shortest of a list of rim vectors, or None for an empty list (the first one on a tie)."""
     best, best_d2 = None, math.inf
     for v in vectors:
-        d2 = v[0] * v[0] + v[1] * v[1]
+        x, y = v
+        d2 = x * x + y * y
         if d2 < best_d2:
             best, best_d2 = v, d2
     return best
