@@ -11,11 +11,11 @@ The world asks two contact questions (see `world.py`), and pymunk is the authori
 Why the arithmetic gives pymunk's answers:
 
 - Chipmunk's circle point query (`cpCircleShapePointQuery`) computes the distance as
-  `sqrt(dx*dx + dy*dy) - r`, dx, dy = point - centre, in IEEE doubles (no fused multiply-add in the
-  wheel's build). The centre is the body's position plus the shape's offset, exact for the world's
-  shapes (kinematic robot bodies at angle 0 with no offset, corner discs offset on the static body).
-  Python floats are the same doubles and `math.sqrt` is correctly rounded, so `circle_distance` returns
-  the same bits.
+  `sqrt(dx*dx + dy*dy) - r`, dx, dy = point - centre, in IEEE doubles (the tests show pymunk's wheel
+  does it without fused multiply-adds). The centre is the body's position plus the shape's offset,
+  exact for the world's shapes (kinematic robot bodies at angle 0 with no offset, corner discs offset on
+  the static body). Python floats are the same doubles and `math.sqrt` is correctly rounded, so
+  `circle_distance` (and the loops below, which inline it) returns the same bits.
 - pymunk reports a shape when its distance is *strictly* below `max_distance` (with 0.0, a point exactly
   on a rim is outside). Its spatial index first keeps the shapes whose bounding box meets the query's
   box (the point grown by `max_distance`); a robot's box in the index contains its disc, and a point of
@@ -113,8 +113,11 @@ def deepest_inside(
     for discs, radius_m, reach2_m2 in groups:
         for disc in discs:
             dx = px - disc.x
+            dx2 = dx * dx
+            if dx2 >= reach2_m2:  # d2 >= dx2: out of reach in x alone
+                continue
             dy = py - disc.y
-            d2 = dx * dx + dy * dy
+            d2 = dx2 + dy * dy
             if d2 < reach2_m2:
                 depth = sqrt(d2) - radius_m
                 if depth < best_depth:

@@ -231,7 +231,7 @@ class World:
         # The corner discs sit at (+-cx, +-cy): a move can reach one only from abs(x) > cx - (R + 1.0) and
         # abs(y) > cy - (R + 1.0) (widened by 0.1%, far beyond rounding); elsewhere they need no test.
         cx, cy = c.corner_disc_centre_m
-        self._corner_zone_m = (cx - 1.001 * (rc + rr), cy - 1.001 * (rc + rr))
+        self._corner_zone_m = (abs(cx) - 1.001 * (rc + rr), abs(cy) - 1.001 * (rc + rr))
         # Pickers of each robot's rim vectors to its mates (self left out) and opponents, by player number.
         n = c.players_per_team
         teams = (range(n), range(n, 2 * n))

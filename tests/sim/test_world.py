@@ -284,3 +284,20 @@ def test_ball_starting_on_a_rim_moving_inward_reflects() -> None:
     w.place_ball(0.0, 0.0, -0.5, 0.0)
     w.step(IDLE10)
     assert w.ball_vx > 0.0 and w.ball_x == 0.0
+
+
+def test_observations_follow_placements_within_a_tick() -> None:
+    """Observations are cached per state: a placement (or a step) after a call is seen by the next call."""
+    w = far_world()
+    before = w.observations("west")
+    w.place_robot(5, 0.5, 0.0, 0.0)  # east #0 moves: west's opponent vectors change
+    w.place_ball(0.2, 0.1)
+    after = w.observations("west")
+    assert after[3].opponents[0] != before[3].opponents[0]
+    assert after[3].ball == pytest.approx((0.2 - w.robots[3].x, 0.1 - w.robots[3].y))
+    after.clear()  # the caller's list is its own
+    assert len(w.observations("west")) == 5
+    east = w.observations("east")
+    assert east[0].position == (0.5, 0.0) and east[0].side == "east"
+    w.step(IDLE10)
+    assert w.observations("west")[0].time_s == w.tick * CFG.tick_s
