@@ -762,7 +762,7 @@ class Log:
                 with warnings.catch_warnings():  # the gaps are reported here, not warned again
                     warnings.simplefilter("ignore")
                     tick = self._read_ticks(ch.topic, None).tick
-                readable, gaps = len(tick), tick_gaps(tick)
+                readable, gaps = len(tick), tick_gaps(tick) if spec.one_per_tick else ()
             known = recorded.get(cid, 0) if recorded is not None else None
             out[ch.topic] = ChannelHealth(ch.topic, readable, known, gaps)
         return out

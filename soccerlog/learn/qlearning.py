@@ -38,7 +38,7 @@ N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
 class LearnerSettings:
     """Every setting of the learner, stored in the config of every log it plays in.
 
-    >>> LearnerSettings().epsilon_at(0), LearnerSettings().epsilon_at(12000)
+    >>> LearnerSettings().epsilon_at(0), round(LearnerSettings().epsilon_at(12000), 12)
     (0.3, 0.05)
     """
 

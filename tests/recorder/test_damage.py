@@ -22,7 +22,7 @@ import pytest
 import recorder
 from recorder import schema
 from recorder.arrays import Event
-from tests.recorder.synth import SIDES, synth_game, write_game
+from tests.recorder.synth import GAME_KINDS, SIDES, synth_game, write_game
 
 N = 1200  # 60 s: six 10-s chunks per channel
 
@@ -442,9 +442,9 @@ def test_flush_interrupted_mid_write_leaves_a_consistent_file(tmp_path, game):
 def test_channel_health_of_a_whole_log(good, game):
     log = recorder.open(good)
     health = log.channel_health()
-    assert list(health) == [spec.topic for spec in schema.CHANNELS]
+    assert list(health) == [spec.topic for spec in schema.CHANNELS if spec.kind in GAME_KINDS]
     for topic, h in health.items():
-        expected = len(game.events) if topic == schema.TOPIC_EVENTS else N
+        expected = {schema.TOPIC_EVENTS: len(game.events), schema.TOPIC_DECISIONS: len(game.decisions)}.get(topic, N)
         assert h == recorder.ChannelHealth(topic, expected, expected, ()) and h.lost == 0
 
 
@@ -481,7 +481,7 @@ def test_channel_health_of_an_unfinished_file_counts_gaps_only(tmp_path, good):
 
 def test_log_repr_and_a_missing_attachment(good, tmp_path):
     log = recorder.open(good)
-    assert repr(log) == "<recorder.Log good.mcap: 7 channels>"
+    assert repr(log) == "<recorder.Log good.mcap: 8 channels>"  # the seven game channels and the decisions
     with pytest.raises(KeyError) as err:
         log.attachment("nope.bin")
     assert err.value.args == ("nope.bin",)
