@@ -490,7 +490,7 @@ def test_log_repr_and_a_missing_attachment(good, tmp_path):
     cut.write_bytes(good.read_bytes()[:-100])
     with warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        assert repr(recorder.open(cut)) == "<recorder.Log cut.mcap: 7 channels, recovered>"
+        assert repr(recorder.open(cut)) == "<recorder.Log cut.mcap: 8 channels, recovered>"
 
 
 def _flip_state_chunk(path: Path, index: int) -> int:
