@@ -110,7 +110,7 @@ def main() -> int:
                     "goals_against": g.goals_against,
                 }
             )
-    frame = pl.DataFrame(rows)
+    frame = pl.DataFrame(rows, infer_schema_length=None)
     frame.write_parquet(out / "signal.parquet")
     text = summary(frame)
     (out / "signal.md").write_text(text, encoding="utf-8")

@@ -163,7 +163,7 @@ def run(out: Path, parts: list[str], n_seeds: int, workers: int) -> pl.DataFrame
                 }
             )
         print(f"  evaluated {label} #{k}: {done}/{games_total} games ({time.perf_counter() - t0:.0f} s)", flush=True)
-    frame = pl.DataFrame(rows)
+    frame = pl.DataFrame(rows, infer_schema_length=None)
     frame.write_parquet(out / "results.parquet")
     (out / "summary.md").write_text(summary(frame), encoding="utf-8")
     return frame
@@ -229,3 +229,58 @@ def main() -> int:
 
 if __name__ == "__main__":
     sys.exit(main())
+
+
+def plot_growth(frame: pl.DataFrame, path: Path) -> pl.DataFrame:
+    """Score rate (null + brian, per policy) against training length, per credit, with 95% CIs, beside the
+    random and always-attack reference lines; returns the plotted data."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    nb = frame.filter(pl.col("opponent").is_in(["null", "brian"]))
+    per = nb.group_by(["group", "policy", "k", "opponent"], maintain_order=True).agg(
+        pl.col("score_rate").mean(), pl.col("credit").first(), pl.col("weights").first(), pl.col("train_s").first()
+    )
+    summed = per.group_by(["group", "policy", "k"], maintain_order=True).agg(
+        pl.col("score_rate").sum(), pl.col("credit").first(), pl.col("weights").first(), pl.col("train_s").first()
+    )
+    rows = []
+    fig, ax = plt.subplots(figsize=(7.5, 4.5), dpi=120)
+    for credit, colour in (("team", "tab:blue"), ("difference", "tab:orange")):
+        sel = summed.filter((pl.col("weights") == "paper") & (pl.col("credit") == credit))
+        xs, ms, los, his = [], [], [], []
+        for t in sorted(sel["train_s"].unique().to_list()):
+            v = sel.filter(pl.col("train_s") == t)["score_rate"].to_list()
+            lo, hi = mean_ci(v)
+            xs.append(t), ms.append(float(np.mean(v))), los.append(lo), his.append(hi)
+            rows.append({"credit": credit, "train_s": t, "mean": float(np.mean(v)), "lo": lo, "hi": hi, "n": len(v)})
+        ax.errorbar(
+            xs,
+            ms,
+            yerr=[np.subtract(ms, los), np.subtract(his, ms)],
+            marker="o",
+            capsize=4,
+            color=colour,
+            label=f"trained, paper's weights, credit {credit}",
+        )
+    for name, style in (("random", ":"), ("fixed:attack", "--")):
+        v = summed.filter(pl.col("policy") == name)["score_rate"].to_list()
+        if v:
+            ax.axhline(float(np.mean(v)), linestyle=style, color="grey", label=f"{name} (mean of {len(v)})")
+            rows.append(
+                {"credit": name, "train_s": None, "mean": float(np.mean(v)), "lo": None, "hi": None, "n": len(v)}
+            )
+    ax.set_xscale("log")
+    ax.minorticks_off()
+    ax.set_xticks([150, 300, 600, 1200, 1800], ["150", "300", "600", "1200", "1800\n(3 games)"])
+    ax.set_xlabel("training length (simulated seconds against SchemaDemo)")
+    ax.set_ylabel("score rate vs null + vs brian (sum of means)")
+    ax.set_title("Learning curve: score rate against training length (95% CI over 10 policies)")
+    ax.legend(fontsize=8, loc="center right")
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path)
+    plt.close(fig)
+    return pl.DataFrame(rows)
