@@ -31,7 +31,7 @@ import os
 import struct
 import warnings
 import zlib
-from collections.abc import Iterator
+from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import Any
@@ -862,11 +862,20 @@ class Log:
 
     # -- the per-tick table -----------------------------------------------------------------------
 
-    def steps_frame(self, t_range_ns: tuple[int, int] | None = None) -> pl.DataFrame:
+    def steps_frame(
+        self, t_range_ns: tuple[int, int] | None = None, columns: Sequence[str] | None = None
+    ) -> pl.DataFrame:
         """The per-tick table of recorder/FORMAT.md ("The per-tick table"), one row per state tick.
 
         Metric and reward columns of channels the log lacks are absent (a MissingChannelWarning says
-        which); ticks a channel lacks (damage) are null."""
+        which); ticks a channel lacks (damage) are null. With ``columns``, only those columns are returned,
+        in that order, and only the channels they come from are read (the state channel always: it gives the
+        rows); a name that is no column of the table is a KeyError."""
+        wanted = None if columns is None else list(columns)
+        if wanted is not None:
+            unknown = [c for c in wanted if c not in schema.STEP_COLUMNS]
+            if unknown:
+                raise KeyError(f"no such per-tick column: {', '.join(unknown)}")
         s = self.states(t_range_ns)
         cols: dict[str, Any] = {
             "tick": s.tick,
@@ -891,8 +900,14 @@ class Log:
         state_frames = []
         reward_frames = []
         for side in schema.SIDES:
+            need_metrics = wanted is None or any(
+                c.startswith(f"{side}.") and c != f"{side}.reward" for c in wanted
+            )
+            need_reward = wanted is None or f"{side}.reward" in wanted
             topic = schema.metrics_topic(side)
-            if self.has(topic):
+            if not need_metrics:
+                pass
+            elif self.has(topic):
                 m = self.metrics(side, t_range_ns)
                 mf = {"tick": m.tick} | {f"{side}.{n}": m.values[:, i] for i, n in enumerate(schema.METRIC_NAMES)}
                 metric_frames.append(pl.DataFrame(mf))
@@ -907,7 +922,9 @@ class Log:
                     f"{self.path.name}: no {topic} channel; its columns are absent", MissingChannelWarning, stacklevel=2
                 )
             topic = schema.reward_topic(side)
-            if self.has(topic):
+            if not need_reward:
+                pass
+            elif self.has(topic):
                 rw = self.rewards(side, t_range_ns)
                 reward_frames.append(pl.DataFrame({"tick": rw.tick, f"{side}.reward": rw.total}))
             else:
@@ -917,6 +934,8 @@ class Log:
         for extra in metric_frames + state_frames + reward_frames:
             extra = extra.unique(subset="tick", keep="first", maintain_order=True)
             frame = frame.join(extra, on="tick", how="left", maintain_order="left")
+        if wanted is not None:
+            frame = frame.select([c for c in wanted if c in frame.columns])
         return frame
 
     def decisions_frame(self, t_range_ns: tuple[int, int] | None = None) -> pl.DataFrame:

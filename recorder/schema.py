@@ -109,6 +109,21 @@ N_METRICS = len(METRIC_NAMES)
 POSSESSION_STATES: tuple[str, ...] = ("NONE", "BOTH", "OWN", "GAINED", "LOST", "OPP")
 POSSESSION_CODES: dict[str, int] = {name: code for code, name in enumerate(POSSESSION_STATES)}
 
+def _step_columns() -> tuple[str, ...]:
+    robots = [f"{side[0]}{k}_{q}" for side in SIDES for k in range(N_PLAYERS) for q in ("x", "y", "heading")]
+    per_side = [
+        *(f"{side}.{m}" for side in SIDES for m in METRIC_NAMES),
+        *(f"{side}.ballPossessionState" for side in SIDES),
+        *(f"{side}.reward" for side in SIDES),
+    ]
+    ball = ("ball_x", "ball_y", "ball_vx", "ball_vy")
+    return ("tick", "t", *ball, *robots, "score_west", "score_east", "goal", *per_side)
+
+
+#: The per-tick table's columns (``Log.steps_frame``, FORMAT.md "The per-tick table"), in its order.
+STEP_COLUMNS: tuple[str, ...] = _step_columns()
+
+
 EVENT_KINDS: tuple[str, ...] = ("kickoff", "goal", "shot_clock_reset", "stuck_reset", "game_end")
 # A goal event names the scoring team ("west" or "east") under this detail key ("team" is also accepted).
 GOAL_TEAM_KEY = "side"
