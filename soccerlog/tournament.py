@@ -1,10 +1,12 @@
 """A round-robin tournament of scripted teams: the schedule, games in a process pool, resume, the table.
 
 Every ordered pair of distinct teams plays once per seed, so each pairing is played with both side
-assignments. Each finished game is written at once as one small JSON file under DIR/games/ (written to a
-temporary name, then renamed, so a file is either whole or absent); `games.parquet` and `table.md` are
-rebuilt from every game file present. A run that is interrupted or killed therefore resumes by skipping
-the games already in DIR/games/.
+assignments. Each game is recorded as an MCAP log, DIR/logs/<west>__<east>__<seed>.mcap (unless `logs` is
+off: ``--no-logs``), and each finished game is written at once as one small JSON file under DIR/games/
+(written to a temporary name, then renamed, so a file is either whole or absent); `games.parquet` and
+`table.md` are rebuilt from every game file present. A run that is interrupted or killed therefore resumes
+by skipping the games already in DIR/games/ (and, with logs, in DIR/logs/). The same table is rebuilt from
+the logs alone by ``records_from_logs``.
 """
 
 from __future__ import annotations
@@ -21,12 +23,14 @@ from pathlib import Path
 
 import polars as pl
 
+import recorder
 from soccerlog.errors import UserError
 from soccerlog.game import MAX_SEED, GameConfig, play_game
 from soccerlog.outputs import locked_dir
 from soccerlog.teams import make_team
 
 GAMES_DIR = "games"
+LOGS_DIR = "logs"
 GAMES_PARQUET = "games.parquet"
 TABLE_MD = "table.md"
 POINTS_WIN, POINTS_DRAW = 3, 1
@@ -117,17 +121,31 @@ def schedule(teams: Sequence[str], seeds: Sequence[int]) -> list[Fixture]:
 
 
 # ------------------------------------------------------------------------------------------- playing
-def play_fixture(fixture: Fixture, seconds: float) -> GameRecord:
-    """Play one game of the schedule (this runs in a worker process)."""
+def log_path(logs_dir: Path, fixture: Fixture) -> Path:
+    """Where the log of a game of the schedule goes."""
+    return logs_dir / f"{fixture.key}.mcap"
+
+
+def play_fixture(fixture: Fixture, seconds: float, logs_dir: Path | None = None) -> GameRecord:
+    """Play one game of the schedule (this runs in a worker process), recorded in `logs_dir` when given
+    (in this process: pool workers cannot fork a writer; an unfinished log of a killed run is replaced)."""
     start = time.perf_counter()
-    result = play_game(GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed))
+    sinks = []
+    if logs_dir is not None:
+        from soccerlog.recording import RecordingSink  # the recorder's writer, only where games are recorded
+
+        logs_dir.mkdir(parents=True, exist_ok=True)
+        extra = {"tournament": {"fixture": fixture.key}}
+        sinks.append(RecordingSink(log_path(logs_dir, fixture), background=False, force=True, extra_config=extra))
+    config = GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed)
+    result = play_game(config, sinks=sinks)
     return GameRecord(
         fixture.west, fixture.east, fixture.seed, seconds, result.score_west, result.score_east, result.ticks,
         time.perf_counter() - start,
     )
 
 
-def _play_star(args: tuple[Fixture, float]) -> GameRecord:
+def _play_star(args: tuple[Fixture, float, Path | None]) -> GameRecord:
     return play_fixture(*args)
 
 
@@ -141,22 +159,27 @@ def default_workers() -> int:
 
 
 def run_fixtures(
-    fixtures: Sequence[Fixture], seconds: float, workers: int, on_result: Callable[[GameRecord], None]
+    fixtures: Sequence[Fixture],
+    seconds: float,
+    workers: int,
+    on_result: Callable[[GameRecord], None],
+    logs_dir: Path | None = None,
 ) -> None:
-    """Play `fixtures`, `workers` at a time (in this process when 1), calling `on_result` as each ends.
+    """Play `fixtures`, `workers` at a time (in this process when 1), calling `on_result` as each ends; each
+    game is recorded in `logs_dir` when given.
 
     On KeyboardInterrupt the pool is terminated (games under way are dropped) and the interrupt re-raised.
     """
     if workers <= 1 or len(fixtures) <= 1:
         for f in fixtures:
-            on_result(play_fixture(f, seconds))
+            on_result(play_fixture(f, seconds, logs_dir))
         return
     # fork: workers start at once and need no re-import of the caller's main module (spawn would re-run it)
     method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
     ctx = multiprocessing.get_context(method)
     pool = ctx.Pool(min(workers, len(fixtures)), initializer=_ignore_sigint)
     try:
-        for record in pool.imap_unordered(_play_star, [(f, seconds) for f in fixtures]):
+        for record in pool.imap_unordered(_play_star, [(f, seconds, logs_dir) for f in fixtures]):
             on_result(record)
         pool.close()
     except BaseException:
@@ -325,15 +348,19 @@ class TournamentReport:
     wall_s: float
 
 
-def pending(fixtures: Sequence[Fixture], out_dir: Path, seconds: float) -> tuple[list[Fixture], int]:
-    """The fixtures not yet stored in DIR, and how many were; games of another length are a UserError."""
+def pending(
+    fixtures: Sequence[Fixture], out_dir: Path, seconds: float, logs: bool = False
+) -> tuple[list[Fixture], int]:
+    """The fixtures not yet stored in DIR (with `logs`: or whose log is missing), and how many were; games
+    of another length are a UserError."""
     done: set[Fixture] = set()
     for r in load_games(out_dir):
         if not math.isclose(r.seconds, seconds):
             raise UserError(
                 f"{out_dir} already holds games of {r.seconds:g} s; use --seconds {r.seconds:g} or another -o"
             )
-        done.add(r.fixture)
+        if not logs or log_path(out_dir / LOGS_DIR, r.fixture).is_file():
+            done.add(r.fixture)
     todo = [f for f in fixtures if f not in done]
     return todo, len(fixtures) - len(todo)
 
@@ -345,16 +372,18 @@ def run_tournament(
     out_dir: Path,
     workers: int | None = None,
     on_result: Callable[[GameRecord], None] | None = None,
+    logs: bool = True,
 ) -> TournamentReport:
     """Play every game of the schedule not yet in `out_dir`, store each as it ends, rebuild the outputs.
 
     On KeyboardInterrupt the games finished so far stay stored, the outputs are rebuilt from them and the
     interrupt is re-raised. `out_dir` is locked for the run (`outputs.locked_dir`): a second tournament
-    writing to it fails at once with a UserError.
+    writing to it fails at once with a UserError. With `logs`, every game is recorded in DIR/logs/ (a game
+    stored without its log is played again).
     """
     fixtures = schedule(teams, seeds)
     with locked_dir(out_dir):
-        return _run_locked(fixtures, seconds, out_dir, workers, on_result)
+        return _run_locked(fixtures, seconds, out_dir, workers, on_result, logs)
 
 
 def _run_locked(
@@ -363,8 +392,9 @@ def _run_locked(
     out_dir: Path,
     workers: int | None,
     on_result: Callable[[GameRecord], None] | None,
+    logs: bool,
 ) -> TournamentReport:
-    todo, done_before = pending(fixtures, out_dir, seconds)
+    todo, done_before = pending(fixtures, out_dir, seconds, logs)
     played = 0
 
     def store(record: GameRecord) -> None:
@@ -376,7 +406,36 @@ def _run_locked(
 
     start = time.perf_counter()
     try:
-        run_fixtures(todo, seconds, workers or default_workers(), store)
+        run_fixtures(todo, seconds, workers or default_workers(), store, out_dir / LOGS_DIR if logs else None)
     finally:
         _rebuild_uninterrupted(out_dir)
     return TournamentReport(len(fixtures), done_before, played, time.perf_counter() - start)
+
+
+# ---------------------------------------------------------------------------------------- from logs
+def record_from_log(path: str | os.PathLike[str]) -> GameRecord | None:
+    """The game record of a finished tournament game log (teams, seed, length and the score of its
+    ``game_end`` event; ``wall_s`` is not in a log: 0), or None for a log that did not end."""
+    log = recorder.open_quietly(path)
+    game = log.config.get("game") or {}
+    end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
+    if end is None:
+        return None
+    return GameRecord(
+        str(game["west"]), str(game["east"]), int(game["seed"]), float(game["seconds"]),
+        int(end.detail["west"]), int(end.detail["east"]), int(end.detail["ticks"]), 0.0,
+    )
+
+
+def records_from_logs(out_dir: Path) -> list[GameRecord]:
+    """The records of every finished game log in DIR/logs/, sorted as ``load_games`` sorts: the table
+    (``render_table``) rebuilt from the logs alone. A file that is no log is a UserError."""
+    records = []
+    for path in sorted((out_dir / LOGS_DIR).glob("*.mcap")):
+        try:
+            record = record_from_log(path)
+        except (recorder.LogError, KeyError, TypeError, ValueError) as exc:
+            raise UserError(f"{path} is not a tournament game log ({exc})") from None
+        if record is not None:
+            records.append(record)
+    return sorted(records, key=lambda r: (r.seed, r.west, r.east))

@@ -39,6 +39,7 @@ COMMANDS: tuple[str, ...] = (
     "reproduce",
     "info",
     "export",
+    "index",
     "recover",
     "view",
 )

@@ -15,6 +15,7 @@ from soccerlog.teams import team_names
 from soccerlog.tournament import (
     GAMES_DIR,
     GAMES_PARQUET,
+    LOGS_DIR,
     TABLE_MD,
     default_workers,
     parse_seeds,
@@ -31,7 +32,8 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="play every ordered pair of teams for each seed; write games.parquet and table.md",
         description=(
             "Play a round robin: every ordered pair of distinct teams (so each team plays both sides) for "
-            "each seed, in parallel processes. Each finished game is stored at once under DIR/games/; "
+            "each seed, in parallel processes. Each game is recorded as DIR/logs/WEST__EAST__SEED.mcap (unless "
+            "--no-logs) and each finished game is stored at once under DIR/games/; "
             f"DIR/{GAMES_PARQUET} and DIR/{TABLE_MD} (the cross table) are rebuilt from all stored games. "
             "Run the same command again to resume an interrupted tournament: stored games are not replayed. "
             "DIR must be new, empty or a tournament's own folder (another folder needs --force); one "
@@ -55,6 +57,9 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("-o", "--out", required=True, type=Path, metavar="DIR", help="output directory")
     p.add_argument("--force", action="store_true", help="write into DIR even if it holds other files")
+    p.add_argument(
+        "--no-logs", dest="logs", action="store_false", help=f"do not record the games (default: DIR/{LOGS_DIR}/*.mcap)"
+    )
     p.set_defaults(func=run)
 
 
@@ -66,10 +71,12 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
     out = check_output_dir(args.out, force=args.force, marker=GAMES_DIR)
     fixtures = schedule(teams, seeds)
-    todo, done = pending(fixtures, out, args.seconds)
+    todo, done = pending(fixtures, out, args.seconds, args.logs)
     bar = tqdm(total=len(fixtures), initial=done, unit="game", desc="tournament", file=sys.stderr, smoothing=0.1)
     try:
-        report = run_tournament(teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1))
+        report = run_tournament(
+            teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1), logs=args.logs
+        )
     except KeyboardInterrupt:
         bar.close()
         stored = len(list((out / "games").glob("*.json")))
@@ -83,5 +90,6 @@ def run(args: argparse.Namespace) -> int:
     print(
         f"{report.played} games played, {report.already_done} already in {out}; "
         f"table: {out / TABLE_MD}, games: {out / GAMES_PARQUET}"
+        + (f", logs: {out / LOGS_DIR}/" if args.logs else "")
     )
     return 0
