@@ -578,7 +578,7 @@ class CatalogUpdate:
     """What updating a catalog did."""
 
     logs: int  # rows now
-    read: int  # logs opened (new or changed)
+    read: int  # logs read (new or changed; .mcap files that are no log are tried each time, not counted)
     reused: int  # rows kept from the previous catalog
     dropped: int  # rows of logs no longer there (or changed)
     damaged: int
@@ -602,7 +602,7 @@ def update_catalog(ds: Dataset, previous: pl.DataFrame | None) -> tuple[pl.DataF
     frame = pl.concat([kept, fresh]).sort(pl.col("game").replace_strict(order, return_dtype=pl.Int64))
     report = CatalogUpdate(
         logs=frame.height,
-        read=len(todo),
+        read=len(reads),
         reused=kept.height,
         dropped=previous.height - kept.height,
         damaged=int(frame["damaged"].fill_null(False).sum()),
