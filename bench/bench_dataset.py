@@ -31,7 +31,8 @@ TEAMS = ["aik", "sibhetero", "kechze", "schemademo", "dteam", "brian", "basic", 
 
 def _record(task: tuple[str, str, int, float, str]) -> str:
     west, east, seed, seconds, path = task
-    play_game(GameConfig(west, east, seconds=seconds, seed=seed), sinks=[RecordingSink(path, background=False)])
+    sink = RecordingSink(path, background=False, force=True)  # over the .partial of an interrupted build
+    play_game(GameConfig(west, east, seconds=seconds, seed=seed), sinks=[sink])
     return path
 
 
