@@ -232,11 +232,14 @@ class World:
         # abs(y) > cy - (R + 1.0) (widened by 0.1%, far beyond rounding); elsewhere they need no test.
         cx, cy = c.corner_disc_centre_m
         self._corner_zone_m = (abs(cx) - 1.001 * (rc + rr), abs(cy) - 1.001 * (rc + rr))
-        # Pickers of each robot's rim vectors to its mates (self left out) and opponents, by player number.
+        # The rim vectors are kept in one flat list, rims[i * count + j] (see _rim_vectors): the pairs i < j
+        # with both places, and pickers of each robot's vectors to its mates (self left out) and opponents.
         n = c.players_per_team
-        teams = (range(n), range(n, 2 * n))
-        self._pick_mates = [_picker([j for j in teams[i // n] if j != i]) for i in range(2 * n)]
-        self._pick_opponents = [_picker(list(teams[1 - i // n])) for i in range(2 * n)]
+        count = 2 * n
+        self._rim_pairs = [(i, j, i * count + j, j * count + i) for i in range(count) for j in range(i + 1, count)]
+        teams = (range(n), range(n, count))
+        self._pick_mates = [_picker([i * count + j for j in teams[i // n] if j != i]) for i in range(count)]
+        self._pick_opponents = [_picker([i * count + j for j in teams[1 - i // n]]) for i in range(count)]
         self._pending.append(self._place_all(kickoff_side="west"))
         self._sync_bodies()
 
@@ -348,7 +351,6 @@ class World:
             for i in own:
                 me = robots[i]
                 x, y, h = me.x, me.y, me.heading_rad
-                row = rims[i]
                 kx, ky = bx - (x + ahead * cos(h)), by - (y + ahead * sin(h))  # ball from the kick point
                 out.append(
                     new(  # the fields in Observation's order (player, side, time_s, position, heading_rad, ...)
@@ -362,8 +364,8 @@ class World:
                             (bx - x, by - y),
                             (gx - x, -y),
                             (-gx - x, -y),
-                            pick_mates[i](row),
-                            pick_opponents[i](row),
+                            pick_mates[i](rims),
+                            pick_opponents[i](rims),
                             just_scored,
                             kx * kx + ky * ky <= zone2,
                         ),
@@ -372,24 +374,21 @@ class World:
             sides.append(out)
         return sides[0], sides[1]
 
-    def _rim_vectors(self) -> list[list[tuple[float, float]]]:
-        """rims[i][j]: the vector from robot i's centre to the nearest point of robot j's rim."""
+    def _rim_vectors(self) -> list[tuple[float, float]]:
+        """rims[i * count + j] (count robots): the vector from robot i's centre to the nearest point of robot
+        j's rim (the diagonal, robot to itself, is (0, 0) and unused)."""
         rr = self.config.robot_radius_m
         xs = [r.x for r in self.robots]
         ys = [r.y for r in self.robots]
-        count = len(xs)
         hypot = math.hypot
-        rims: list[list[tuple[float, float]]] = [[(0.0, 0.0)] * count for _ in range(count)]
-        for i in range(count):
-            xi, yi = xs[i], ys[i]
-            row = rims[i]
-            for j in range(i + 1, count):
-                dx, dy = xs[j] - xi, ys[j] - yi
-                d = hypot(dx, dy)
-                s = (d - rr) / d if d > 0.0 else 0.0
-                u, v = dx * s, dy * s
-                row[j] = (u, v)
-                rims[j][i] = (-u, -v)  # = (-dx * s, -dy * s): negation is exact
+        rims: list[tuple[float, float]] = [(0.0, 0.0)] * (len(xs) * len(xs))
+        for i, j, ij, ji in self._rim_pairs:
+            dx, dy = xs[j] - xs[i], ys[j] - ys[i]
+            d = hypot(dx, dy)
+            s = (d - rr) / d if d > 0.0 else 0.0
+            u, v = dx * s, dy * s
+            rims[ij] = (u, v)
+            rims[ji] = (-u, -v)  # = (-dx * s, -dy * s): negation is exact
         return rims
 
     # --------------------------------------------------------------------------------------- tick
@@ -527,7 +526,10 @@ class World:
         rr2 = rr * rr
         half_length, half_width = c.half_length_m, c.half_width_m
         robots = self.robots
-        blocked = self._blocked
+        # _blocked's test, made in the loop: the other robots, then the corner discs in their zones.
+        robot_reach2, corner_reach2 = self._move_reach2
+        corners, rc = self._corners, c.corner_disc_radius_m
+        zone_x, zone_y = self._corner_zone_m
         cos, sin = math.cos, math.sin
         for i in ROBOT_ORDER:
             r = robots[i]
@@ -553,7 +555,11 @@ class World:
             dist2 = bdx * bdx + bdy * bdy
             if dist2 < rr2:
                 self._push(ax, ay, bdx, bdy, dist2, math.hypot(dx, dy) / dt, heading)
-            if (dx == 0.0 and dy == 0.0) or blocked(r, ax, ay):
+            if (
+                (dx == 0.0 and dy == 0.0)
+                or any_within(ax, ay, robots, rr, rr, robot_reach2, r)
+                or (abs(ax) > zone_x and abs(ay) > zone_y and any_within(ax, ay, corners, rc, rr, corner_reach2))
+            ):
                 r.vx = r.vy = 0.0
                 continue
             r.vx, r.vy = dx / dt, dy / dt
@@ -561,7 +567,9 @@ class World:
 
     def _blocked(self, r: _Robot, ax: float, ay: float) -> bool:
         """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc:
-        pymunk's point_query((ax, ay), R, r.move_filter) reports a hit closer than R (contact.py)."""
+        pymunk's point_query((ax, ay), R, r.move_filter) reports a hit closer than R (contact.py).
+
+        `_move_robots` makes this same test in its loop (without the call); this is it for one robot."""
         rr = self.config.robot_radius_m
         robot_reach2, corner_reach2 = self._move_reach2
         if any_within(ax, ay, self.robots, rr, rr, robot_reach2, skip=r):
