@@ -339,7 +339,7 @@ class World:
         time_s = self.tick * c.tick_s
         bx, by = self.ball_x, self.ball_y
         ahead, zone2 = c.kick_point_ahead_m, c.kick_zone_radius_m * c.kick_zone_radius_m
-        cos, sin = math.cos, math.sin
+        cos, sin, fmod = math.cos, math.sin, math.fmod
         robots, pick_mates, pick_opponents = self.robots, self._pick_mates, self._pick_opponents
         new = tuple.__new__  # Observation's generated __new__, minus its 12-argument Python call
         sides: list[list[Observation]] = []
@@ -351,6 +351,13 @@ class World:
             for i in own:
                 me = robots[i]
                 x, y, h = me.x, me.y, me.heading_rad
+                reported = h
+                if not me.just_placed:  # wrap_2pi(h), inlined
+                    reported = fmod(h, TWO_PI)
+                    if reported < 0.0:
+                        reported += TWO_PI
+                    if reported >= TWO_PI:
+                        reported = 0.0
                 kx, ky = bx - (x + ahead * cos(h)), by - (y + ahead * sin(h))  # ball from the kick point
                 out.append(
                     new(  # the fields in Observation's order (player, side, time_s, position, heading_rad, ...)
@@ -360,7 +367,7 @@ class World:
                             side,
                             time_s,
                             (x, y),
-                            h if me.just_placed else wrap_2pi(h),
+                            reported,
                             (bx - x, by - y),
                             (gx - x, -y),
                             (-gx - x, -y),
@@ -530,11 +537,15 @@ class World:
         robot_reach2, corner_reach2 = self._move_reach2
         corners, rc = self._corners, c.corner_disc_radius_m
         zone_x, zone_y = self._corner_zone_m
-        cos, sin = math.cos, math.sin
+        cos, sin, fmod, pi = math.cos, math.sin, math.fmod, math.pi
         for i in ROBOT_ORDER:
             r = robots[i]
             cmd = commands[i]
-            turn = wrap_pi(cmd.heading_rad - r.heading_rad)
+            turn = fmod(cmd.heading_rad - r.heading_rad, TWO_PI)  # wrap_pi, inlined
+            if turn > pi:
+                turn -= TWO_PI
+            elif turn <= -pi:
+                turn += TWO_PI
             if turn > max_turn:
                 turn = max_turn
             elif turn < -max_turn:

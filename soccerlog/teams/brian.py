@@ -34,8 +34,8 @@ class BrianTeam(Memoryless):
         ahead = b[0] < 0.0 if east else b[0] > 0.0
         # behind_ball = ahead and in the post sector; the sector test only where have_ball can hold
         have_ball = close and ahead and _in_sector(b, add(g, (0.0, POST_Y_M)), add(g, (0.0, -POST_Y_M)))
-        to_ball = angle(b)
         if have_ball:
+            to_ball = angle(b)
             clear_shot = have_ball  # the same post-sector test as behind_ball, already passed
             # quirk: the egocentric goal vector minus twice... |G - 2p| mixes frames, as the original.
             if clear_shot and norm(sub(g, (2.0 * px, 2.0 * py))) < 0.3:
@@ -57,4 +57,4 @@ class BrianTeam(Memoryless):
         mate = closest_rim(o.mates)
         if mate is not None and norm(mate) < 2.0 * CLOSE_M:
             return Command(angle(scale(mate, -1.0)), 1.0, False)
-        return Command(to_ball, 1.0, False)
+        return Command(angle(b), 1.0, False)  # head to the ball

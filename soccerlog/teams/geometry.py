@@ -149,10 +149,11 @@ def i_am_closest_to(obs: Observation, target: Vec, margin_m: float = 0.0, tie_is
     A mate's point is its rim vector (p + mate_rim). With `margin_m`, a mate must be closer than
     (my distance - margin_m) to take it from me; a tie goes to me unless `tie_is_mine` is false.
     """
+    hypot = math.hypot
     tx, ty = target
-    mine = math.hypot(tx, ty) - margin_m
+    mine = hypot(tx, ty) - margin_m
     for mx, my in obs.mates:
-        d = math.hypot(tx - mx, ty - my)
+        d = hypot(tx - mx, ty - my)
         if d < mine or (d == mine and not tie_is_mine):
             return False
     return True
