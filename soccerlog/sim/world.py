@@ -537,7 +537,8 @@ class World:
         robot_reach2, corner_reach2 = self._move_reach2
         corners, rc = self._corners, c.corner_disc_radius_m
         zone_x, zone_y = self._corner_zone_m
-        cos, sin, fmod, pi = math.cos, math.sin, math.fmod, math.pi
+        cos, sin, fmod, pi, sqrt = math.cos, math.sin, math.fmod, math.pi, math.sqrt
+        bx, by = self.ball_x, self.ball_y  # the ball, as pushes leave it
         for i in ROBOT_ORDER:
             r = robots[i]
             cmd = commands[i]
@@ -562,14 +563,27 @@ class World:
             if abs(y + dy) + rr > half_width:
                 dy = 0.0
             ax, ay = x + dx, y + dy
-            bdx, bdy = self.ball_x - ax, self.ball_y - ay
+            bdx, bdy = bx - ax, by - ay
             dist2 = bdx * bdx + bdy * bdy
             if dist2 < rr2:
                 self._push(ax, ay, bdx, bdy, dist2, math.hypot(dx, dy) / dt, heading)
-            if (
-                (dx == 0.0 and dy == 0.0)
-                or any_within(ax, ay, robots, rr, rr, robot_reach2, r)
-                or (abs(ax) > zone_x and abs(ay) > zone_y and any_within(ax, ay, corners, rc, rr, corner_reach2))
+                bx, by = self.ball_x, self.ball_y
+            if dx == 0.0 and dy == 0.0:
+                r.vx = r.vy = 0.0
+                continue
+            blocked = False
+            for other in robots:  # any_within(ax, ay, robots, rr, rr, robot_reach2, skip=r), inlined
+                ox = ax - other.x
+                ox2 = ox * ox
+                if ox2 >= robot_reach2 or other is r:
+                    continue
+                oy = ay - other.y
+                d2 = ox2 + oy * oy
+                if d2 < robot_reach2 and sqrt(d2) - rr < rr:
+                    blocked = True
+                    break
+            if blocked or (
+                abs(ax) > zone_x and abs(ay) > zone_y and any_within(ax, ay, corners, rc, rr, corner_reach2)
             ):
                 r.vx = r.vy = 0.0
                 continue
@@ -580,7 +594,8 @@ class World:
         """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc:
         pymunk's point_query((ax, ay), R, r.move_filter) reports a hit closer than R (contact.py).
 
-        `_move_robots` makes this same test in its loop (without the call); this is it for one robot."""
+        `_move_robots` makes this same test in its loop (the robots' any_within inlined, with the same
+        operations); this is it for one robot, as the tests ask it."""
         rr = self.config.robot_radius_m
         robot_reach2, corner_reach2 = self._move_reach2
         if any_within(ax, ay, self.robots, rr, rr, robot_reach2, skip=r):
