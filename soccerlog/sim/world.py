@@ -232,11 +232,14 @@ class World:
         # abs(y) > cy - (R + 1.0) (widened by 0.1%, far beyond rounding); elsewhere they need no test.
         cx, cy = c.corner_disc_centre_m
         self._corner_zone_m = (abs(cx) - 1.001 * (rc + rr), abs(cy) - 1.001 * (rc + rr))
-        # The rim vectors are kept in one flat list, rims[i * count + j] (see _rim_vectors): the pairs i < j
-        # with both places, and pickers of each robot's vectors to its mates (self left out) and opponents.
+        # The rim vectors are kept in one flat list, rims[i * count + j] (see _rim_vectors): the robot pairs
+        # i < j with both places, and pickers of each robot's vectors to its mates (self left out) and opponents.
         n = c.players_per_team
         count = 2 * n
-        self._rim_pairs = [(i, j, i * count + j, j * count + i) for i in range(count) for j in range(i + 1, count)]
+        robots = self.robots
+        self._rim_pairs = [
+            (robots[i], robots[j], i * count + j, j * count + i) for i in range(count) for j in range(i + 1, count)
+        ]
         teams = (range(n), range(n, count))
         self._pick_mates = [_picker([i * count + j for j in teams[i // n] if j != i]) for i in range(count)]
         self._pick_opponents = [_picker([i * count + j for j in teams[1 - i // n]]) for i in range(count)]
@@ -385,12 +388,11 @@ class World:
         """rims[i * count + j] (count robots): the vector from robot i's centre to the nearest point of robot
         j's rim (the diagonal, robot to itself, is (0, 0) and unused)."""
         rr = self.config.robot_radius_m
-        xs = [r.x for r in self.robots]
-        ys = [r.y for r in self.robots]
+        count = len(self.robots)
         hypot = math.hypot
-        rims: list[tuple[float, float]] = [(0.0, 0.0)] * (len(xs) * len(xs))
-        for i, j, ij, ji in self._rim_pairs:
-            dx, dy = xs[j] - xs[i], ys[j] - ys[i]
+        rims: list[tuple[float, float]] = [(0.0, 0.0)] * (count * count)
+        for a, b, ij, ji in self._rim_pairs:  # robots i < j, their places i * count + j and j * count + i
+            dx, dy = b.x - a.x, b.y - a.y
             d = hypot(dx, dy)
             s = (d - rr) / d if d > 0.0 else 0.0
             u, v = dx * s, dy * s
