@@ -241,6 +241,7 @@ class World:
             (robots[i], robots[j], i * count + j, j * count + i) for i in range(count) for j in range(i + 1, count)
         ]
         teams = (range(n), range(n, count))
+        self._others = [[o for o in robots if o is not r] for r in robots]  # each robot's other robots, in order
         self._pick_mates = [_picker([i * count + j for j in teams[i // n] if j != i]) for i in range(count)]
         self._pick_opponents = [_picker([i * count + j for j in teams[1 - i // n]]) for i in range(count)]
         self._pending.append(self._place_all(kickoff_side="west"))
@@ -534,7 +535,7 @@ class World:
         rr = c.robot_radius_m
         rr2 = rr * rr
         half_length, half_width = c.half_length_m, c.half_width_m
-        robots = self.robots
+        robots, others = self.robots, self._others
         # _blocked's test, made in the loop: the other robots, then the corner discs in their zones.
         robot_reach2, corner_reach2 = self._move_reach2
         corners, rc = self._corners, c.corner_disc_radius_m
@@ -544,7 +545,8 @@ class World:
         for i in ROBOT_ORDER:
             r = robots[i]
             cmd = commands[i]
-            turn = fmod(cmd.heading_rad - r.heading_rad, TWO_PI)  # wrap_pi, inlined
+            h0 = r.heading_rad
+            turn = fmod(cmd.heading_rad - h0, TWO_PI)  # wrap_pi, inlined
             if turn > pi:
                 turn -= TWO_PI
             elif turn <= -pi:
@@ -553,7 +555,7 @@ class World:
                 turn = max_turn
             elif turn < -max_turn:
                 turn = -max_turn
-            heading = r.heading_rad = r.heading_rad + turn
+            heading = r.heading_rad = h0 + turn
             fraction = cmd.speed
             fraction = 1.0 if fraction > 1.0 else 0.0 if not fraction > 0.0 else fraction  # NaN -> 0
             step_m = fraction * top_speed * dt
@@ -574,10 +576,10 @@ class World:
                 r.vx = r.vy = 0.0
                 continue
             blocked = False
-            for other in robots:  # any_within(ax, ay, robots, rr, rr, robot_reach2, skip=r), inlined
+            for other in others[i]:  # any_within(ax, ay, robots, rr, rr, robot_reach2, skip=r), inlined
                 ox = ax - other.x
                 ox2 = ox * ox
-                if ox2 >= robot_reach2 or other is r:
+                if ox2 >= robot_reach2:
                     continue
                 oy = ay - other.y
                 d2 = ox2 + oy * oy
