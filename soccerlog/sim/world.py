@@ -15,9 +15,11 @@ What pymunk decides, what arithmetic decides, and why they agree:
   `sqrt(dx*dx + dy*dy) - r` with the same IEEE operations, so the same bits, and applies pymunk's
   strict `distance < max_distance` (`contact.py` says why its index never changes the answer, and
   `tests/sim/test_contact.py` checks it against pymunk's own queries, with points one ulp either side
-  of every threshold). pymunk itself still answers one case: the ball's new centre exactly as deep in
-  two discs, where only pymunk's hit order says which normal it gives (never seen in a game: the
-  rules keep discs from overlapping, so it takes a rounding tie at a tangent point). That order
+  of every threshold). The move loop runs `any_within`'s loop over the other robots inline (the same
+  operations in the same order); `_blocked` is that test for one robot, and the tests check it against
+  pymunk too. pymunk itself still answers one case: the ball's new centre exactly as deep in two discs,
+  where only pymunk's hit order says which normal it gives (never seen in a game: the rules keep discs
+  from overlapping, so it takes a rounding tie at a tangent point). That order
   follows pymunk's index history, which differs from the pre-issue-11 code (its bodies were moved
   every tick); only such a tie could notice.
 - So that the arithmetic costs nothing extra, pymunk's bodies are moved to the world's state only when
