@@ -15,9 +15,11 @@ What pymunk decides, what arithmetic decides, and why they agree:
   `sqrt(dx*dx + dy*dy) - r` with the same IEEE operations, so the same bits, and applies pymunk's
   strict `distance < max_distance` (`contact.py` says why its index never changes the answer, and
   `tests/sim/test_contact.py` checks it against pymunk's own queries, with points one ulp either side
-  of every threshold). pymunk itself still answers one case: the ball's new centre exactly as deep in
-  two discs, where only pymunk's hit order says which normal it gives (never seen in a game: the
-  rules keep discs from overlapping, so it takes a rounding tie at a tangent point). That order
+  of every threshold). The move loop runs `any_within`'s loop over the other robots inline (the same
+  operations in the same order); `_blocked` is that test for one robot, and the tests check it against
+  pymunk too. pymunk itself still answers one case: the ball's new centre exactly as deep in two discs,
+  where only pymunk's hit order says which normal it gives (never seen in a game: the rules keep discs
+  from overlapping, so it takes a rounding tie at a tangent point). That order
   follows pymunk's index history, which differs from the pre-issue-11 code (its bodies were moved
   every tick); only such a tie could notice.
 - So that the arithmetic costs nothing extra, pymunk's bodies are moved to the world's state only when
@@ -232,11 +234,18 @@ class World:
         # abs(y) > cy - (R + 1.0) (widened by 0.1%, far beyond rounding); elsewhere they need no test.
         cx, cy = c.corner_disc_centre_m
         self._corner_zone_m = (abs(cx) - 1.001 * (rc + rr), abs(cy) - 1.001 * (rc + rr))
-        # Pickers of each robot's rim vectors to its mates (self left out) and opponents, by player number.
+        # The rim vectors are kept in one flat list, rims[i * count + j] (see _rim_vectors): the robot pairs
+        # i < j with both places, and pickers of each robot's vectors to its mates (self left out) and opponents.
         n = c.players_per_team
-        teams = (range(n), range(n, 2 * n))
-        self._pick_mates = [_picker([j for j in teams[i // n] if j != i]) for i in range(2 * n)]
-        self._pick_opponents = [_picker(list(teams[1 - i // n])) for i in range(2 * n)]
+        count = 2 * n
+        robots = self.robots
+        self._rim_pairs = [
+            (robots[i], robots[j], i * count + j, j * count + i) for i in range(count) for j in range(i + 1, count)
+        ]
+        teams = (range(n), range(n, count))
+        self._others = [[o for o in robots if o is not r] for r in robots]  # each robot's other robots, in order
+        self._pick_mates = [_picker([i * count + j for j in teams[i // n] if j != i]) for i in range(count)]
+        self._pick_opponents = [_picker([i * count + j for j in teams[1 - i // n]]) for i in range(count)]
         self._pending.append(self._place_all(kickoff_side="west"))
         self._sync_bodies()
 
@@ -336,7 +345,7 @@ class World:
         time_s = self.tick * c.tick_s
         bx, by = self.ball_x, self.ball_y
         ahead, zone2 = c.kick_point_ahead_m, c.kick_zone_radius_m * c.kick_zone_radius_m
-        cos, sin = math.cos, math.sin
+        cos, sin, fmod = math.cos, math.sin, math.fmod
         robots, pick_mates, pick_opponents = self.robots, self._pick_mates, self._pick_opponents
         new = tuple.__new__  # Observation's generated __new__, minus its 12-argument Python call
         sides: list[list[Observation]] = []
@@ -348,7 +357,13 @@ class World:
             for i in own:
                 me = robots[i]
                 x, y, h = me.x, me.y, me.heading_rad
-                row = rims[i]
+                reported = h
+                if not me.just_placed:  # wrap_2pi(h), inlined
+                    reported = fmod(h, TWO_PI)
+                    if reported < 0.0:
+                        reported += TWO_PI
+                    if reported >= TWO_PI:
+                        reported = 0.0
                 kx, ky = bx - (x + ahead * cos(h)), by - (y + ahead * sin(h))  # ball from the kick point
                 out.append(
                     new(  # the fields in Observation's order (player, side, time_s, position, heading_rad, ...)
@@ -358,12 +373,12 @@ class World:
                             side,
                             time_s,
                             (x, y),
-                            h if me.just_placed else wrap_2pi(h),
+                            reported,
                             (bx - x, by - y),
                             (gx - x, -y),
                             (-gx - x, -y),
-                            pick_mates[i](row),
-                            pick_opponents[i](row),
+                            pick_mates[i](rims),
+                            pick_opponents[i](rims),
                             just_scored,
                             kx * kx + ky * ky <= zone2,
                         ),
@@ -372,24 +387,20 @@ class World:
             sides.append(out)
         return sides[0], sides[1]
 
-    def _rim_vectors(self) -> list[list[tuple[float, float]]]:
-        """rims[i][j]: the vector from robot i's centre to the nearest point of robot j's rim."""
+    def _rim_vectors(self) -> list[tuple[float, float]]:
+        """rims[i * count + j] (count robots): the vector from robot i's centre to the nearest point of robot
+        j's rim (the diagonal, robot to itself, is (0, 0) and unused)."""
         rr = self.config.robot_radius_m
-        xs = [r.x for r in self.robots]
-        ys = [r.y for r in self.robots]
-        count = len(xs)
+        count = len(self.robots)
         hypot = math.hypot
-        rims: list[list[tuple[float, float]]] = [[(0.0, 0.0)] * count for _ in range(count)]
-        for i in range(count):
-            xi, yi = xs[i], ys[i]
-            row = rims[i]
-            for j in range(i + 1, count):
-                dx, dy = xs[j] - xi, ys[j] - yi
-                d = hypot(dx, dy)
-                s = (d - rr) / d if d > 0.0 else 0.0
-                u, v = dx * s, dy * s
-                row[j] = (u, v)
-                rims[j][i] = (-u, -v)  # = (-dx * s, -dy * s): negation is exact
+        rims: list[tuple[float, float]] = [(0.0, 0.0)] * (count * count)
+        for a, b, ij, ji in self._rim_pairs:  # robots i < j, their places i * count + j and j * count + i
+            dx, dy = b.x - a.x, b.y - a.y
+            d = hypot(dx, dy)
+            s = (d - rr) / d if d > 0.0 else 0.0
+            u, v = dx * s, dy * s
+            rims[ij] = (u, v)
+            rims[ji] = (-u, -v)  # = (-dx * s, -dy * s): negation is exact
         return rims
 
     # --------------------------------------------------------------------------------------- tick
@@ -526,18 +537,27 @@ class World:
         rr = c.robot_radius_m
         rr2 = rr * rr
         half_length, half_width = c.half_length_m, c.half_width_m
-        robots = self.robots
-        blocked = self._blocked
-        cos, sin = math.cos, math.sin
+        robots, others = self.robots, self._others
+        # _blocked's test, made in the loop: the other robots, then the corner discs in their zones.
+        robot_reach2, corner_reach2 = self._move_reach2
+        corners, rc = self._corners, c.corner_disc_radius_m
+        zone_x, zone_y = self._corner_zone_m
+        cos, sin, fmod, pi, sqrt = math.cos, math.sin, math.fmod, math.pi, math.sqrt
+        bx, by = self.ball_x, self.ball_y  # the ball, as pushes leave it
         for i in ROBOT_ORDER:
             r = robots[i]
             cmd = commands[i]
-            turn = wrap_pi(cmd.heading_rad - r.heading_rad)
+            h0 = r.heading_rad
+            turn = fmod(cmd.heading_rad - h0, TWO_PI)  # wrap_pi, inlined
+            if turn > pi:
+                turn -= TWO_PI
+            elif turn <= -pi:
+                turn += TWO_PI
             if turn > max_turn:
                 turn = max_turn
             elif turn < -max_turn:
                 turn = -max_turn
-            heading = r.heading_rad = r.heading_rad + turn
+            heading = r.heading_rad = h0 + turn
             fraction = cmd.speed
             fraction = 1.0 if fraction > 1.0 else 0.0 if not fraction > 0.0 else fraction  # NaN -> 0
             step_m = fraction * top_speed * dt
@@ -549,11 +569,28 @@ class World:
             if abs(y + dy) + rr > half_width:
                 dy = 0.0
             ax, ay = x + dx, y + dy
-            bdx, bdy = self.ball_x - ax, self.ball_y - ay
+            bdx, bdy = bx - ax, by - ay
             dist2 = bdx * bdx + bdy * bdy
             if dist2 < rr2:
                 self._push(ax, ay, bdx, bdy, dist2, math.hypot(dx, dy) / dt, heading)
-            if (dx == 0.0 and dy == 0.0) or blocked(r, ax, ay):
+                bx, by = self.ball_x, self.ball_y
+            if dx == 0.0 and dy == 0.0:
+                r.vx = r.vy = 0.0
+                continue
+            blocked = False
+            for other in others[i]:  # any_within(ax, ay, robots, rr, rr, robot_reach2, skip=r), inlined
+                ox = ax - other.x
+                ox2 = ox * ox
+                if ox2 >= robot_reach2:
+                    continue
+                oy = ay - other.y
+                d2 = ox2 + oy * oy
+                if d2 < robot_reach2 and sqrt(d2) - rr < rr:
+                    blocked = True
+                    break
+            if blocked or (
+                abs(ax) > zone_x and abs(ay) > zone_y and any_within(ax, ay, corners, rc, rr, corner_reach2)
+            ):
                 r.vx = r.vy = 0.0
                 continue
             r.vx, r.vy = dx / dt, dy / dt
@@ -561,7 +598,10 @@ class World:
 
     def _blocked(self, r: _Robot, ax: float, ay: float) -> bool:
         """Whether a centre at (ax, ay) is closer than 2R to another robot or R + 1.0 to a corner disc:
-        pymunk's point_query((ax, ay), R, r.move_filter) reports a hit closer than R (contact.py)."""
+        pymunk's point_query((ax, ay), R, r.move_filter) reports a hit closer than R (contact.py).
+
+        `_move_robots` makes this same test in its loop (the robots' any_within inlined, with the same
+        operations); this is it for one robot, as the tests ask it."""
         rr = self.config.robot_radius_m
         robot_reach2, corner_reach2 = self._move_reach2
         if any_within(ax, ay, self.robots, rr, rr, robot_reach2, skip=r):
