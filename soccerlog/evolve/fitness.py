@@ -85,12 +85,12 @@ class FitnessSettings:
 
 
 #: Named fitness settings (``reproduce --preset``). "paper": the paper's reading. "signal": the variant the
-#: fitness-signal measurement of docs/experiment.md found to separate weight vectors best.
+#: fitness-signal measurement of docs/experiment.md (experiments/fitness_signal.py: 6 weight vectors x 8
+#: training seeds) found to separate weight vectors best: difference credit, one game per side against
+#: null (ICC 0.35, F 5.37, p = 0.001; the paper's reading: ICC -0.04, p = 0.64).
 PRESETS: dict[str, FitnessSettings] = {
     "paper": FitnessSettings(),
-    "signal": FitnessSettings(
-        eval_games=2, eval_opponents=("null", "brian"), eval_sides=("west", "east"), credit="difference"
-    ),
+    "signal": FitnessSettings(eval_games=1, eval_opponents=("null",), eval_sides=("west", "east"), credit="difference"),
 }
 
 
