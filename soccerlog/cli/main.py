@@ -41,6 +41,7 @@ COMMANDS: tuple[str, ...] = (
     "export",
     "recover",
     "view",
+    "report",
 )
 
 

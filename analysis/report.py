@@ -1,0 +1,700 @@
+"""`soccerlog report PATH -o OUT`: a Markdown and a self-contained HTML report of whatever PATH is.
+
+PATH is one of (see :func:`detect`):
+
+- ``log``: one game log (a scripted game, a learner's training or evaluation game; a GA run log too);
+- ``tournament``: a ``soccerlog tournament`` folder (``games/`` or ``games.parquet``; logs in ``logs/``);
+- ``ga_run``: a ``soccerlog evolve`` run folder (``settings.json`` and ``run.mcap``);
+- ``reproduction``: a ``soccerlog reproduce`` folder (``table1.md`` and ``results.parquet``);
+- ``logs``: any other folder of ``.mcap`` game logs (training, evaluation games).
+
+OUT gets ``report.md`` (figures beside it in ``OUT/figures/``) and ``report.html`` (the same, figures
+embedded as base64 PNG, tables as HTML; opens with no other file). OUT is checked before any work
+(``soccerlog.outputs.check_output_dir``); bad input is a ``UserError``.
+
+Loading: the ``_load_*`` functions below read logs with ``recorder`` directly. Each is marked
+``FRAMES:``; they are to be replaced by ``analysis.frames.open_dataset`` when it lands.
+"""
+
+from __future__ import annotations
+
+import base64
+import html
+import json
+import math
+import os
+import re
+import tempfile
+import warnings
+from collections.abc import Callable, Iterator
+from contextlib import contextmanager
+from dataclasses import dataclass, field
+from pathlib import Path
+from typing import Any
+
+import polars as pl
+
+import recorder
+from analysis import figures
+from recorder import schema
+from soccerlog.errors import UserError
+from soccerlog.outputs import atomic_output, check_output_dir, locked_dir
+from soccerlog.reward import score_rate
+
+KINDS = ("log", "tournament", "ga_run", "reproduction", "logs")
+REPORT_MD = "report.md"
+REPORT_HTML = "report.html"
+FIGURES_DIR = "figures"
+HORIZON_S = 5.0
+MAX_TABLE_ROWS = 60
+
+PathLike = str | os.PathLike[str]
+
+
+# ------------------------------------------------------------------------------------------- blocks
+@dataclass
+class Report:
+    """A report as a list of blocks, rendered to Markdown and to HTML."""
+
+    title: str
+    blocks: list[tuple[str, Any]] = field(default_factory=list)
+    figures: dict[str, bytes] = field(default_factory=dict)  # file name -> PNG bytes
+    notes: list[str] = field(default_factory=list)  # the readers' warnings, shown at the end
+
+    def heading(self, text: str, level: int = 2) -> None:
+        self.blocks.append(("heading", (level, text)))
+
+    def text(self, text: str) -> None:
+        self.blocks.append(("text", text))
+
+    def table(self, frame: pl.DataFrame, caption: str = "") -> None:
+        self.blocks.append(("table", (frame, caption)))
+
+    def markdown(self, text: str) -> None:
+        """Markdown written by another command (table1.md, table.md): headings shifted one level down."""
+        self.blocks.append(("markdown", text))
+
+    def figure(self, name: str, draw: Callable[[Path], pl.DataFrame], caption: str) -> pl.DataFrame | None:
+        """Draw a figure (``draw(png_path)``) into the report; a figure that cannot be drawn from this data
+        (ValueError) becomes a note. Returns the plotted data."""
+        with tempfile.TemporaryDirectory(prefix="soccerlog-report-") as tmp:
+            png = Path(tmp) / f"{name}.png"
+            try:
+                data = draw(png)
+            except ValueError as exc:
+                self.notes.append(f"figure {name} left out: {exc}")
+                return None
+            self.figures[f"{name}.png"] = png.read_bytes()
+        self.blocks.append(("figure", (f"{name}.png", caption)))
+        return data
+
+    # -- rendering --------------------------------------------------------------------------------
+    def to_markdown(self) -> str:
+        out = [f"# {self.title}", ""]
+        for kind, value in self.blocks:
+            if kind == "heading":
+                out += ["#" * value[0] + " " + value[1], ""]
+            elif kind == "text":
+                out += [value, ""]
+            elif kind == "markdown":
+                out += [_shift_headings(value).strip(), ""]
+            elif kind == "table":
+                frame, caption = value
+                if caption:
+                    out += [caption, ""]
+                out += [_md_table(frame), ""]
+            elif kind == "figure":
+                name, caption = value
+                out += [f"![{caption}]({FIGURES_DIR}/{name})", "", f"*{caption}*", ""]
+        if self.notes:
+            out += ["## Notes", ""] + [f"- {n}" for n in self.notes] + [""]
+        return "\n".join(out)
+
+    def to_html(self) -> str:
+        body = [f"<h1>{html.escape(self.title)}</h1>"]
+        for kind, value in self.blocks:
+            if kind == "heading":
+                body.append(f"<h{value[0]}>{html.escape(value[1])}</h{value[0]}>")
+            elif kind == "text":
+                body.append(f"<p>{_inline(value)}</p>")
+            elif kind == "markdown":
+                body.append(markdown_to_html(_shift_headings(value)))
+            elif kind == "table":
+                frame, caption = value
+                if caption:
+                    body.append(f"<p>{_inline(caption)}</p>")
+                body.append(_html_table(frame))
+            elif kind == "figure":
+                name, caption = value
+                data = base64.b64encode(self.figures[name]).decode("ascii")
+                body.append(
+                    f'<figure><img alt="{html.escape(caption)}" src="data:image/png;base64,{data}">'
+                    f"<figcaption>{html.escape(caption)}</figcaption></figure>"
+                )
+        if self.notes:
+            body.append("<h2>Notes</h2><ul>" + "".join(f"<li>{html.escape(n)}</li>" for n in self.notes) + "</ul>")
+        return _HTML.format(title=html.escape(self.title), body="\n".join(body))
+
+
+_HTML = """<!DOCTYPE html>
+<html lang="en"><head><meta charset="utf-8"><title>{title}</title>
+<style>
+body {{ font-family: system-ui, sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }}
+table {{ border-collapse: collapse; margin: 0.5em 0 1.5em; font-size: 0.9em; }}
+th, td {{ border: 1px solid #bbb; padding: 0.25em 0.6em; text-align: right; }}
+th {{ background: #eee; }} td:first-child, th:first-child {{ text-align: left; }}
+img {{ max-width: 100%; }} figure {{ margin: 1em 0 2em; }} figcaption {{ font-style: italic; color: #555; }}
+code {{ background: #f4f4f4; padding: 0 0.2em; }}
+</style></head>
+<body>
+{body}
+</body></html>
+"""
+
+
+def _fmt(v: Any) -> str:
+    if v is None:
+        return ""
+    if isinstance(v, float):
+        return "" if math.isnan(v) else f"{v:.3g}" if abs(v) < 1e-3 and v != 0 else f"{v:.3f}".rstrip("0").rstrip(".")
+    if isinstance(v, list | dict):
+        return json.dumps(v)
+    return str(v)
+
+
+def _rows(frame: pl.DataFrame) -> tuple[list[list[str]], int]:
+    shown = frame.head(MAX_TABLE_ROWS)
+    return [[_fmt(v) for v in row] for row in shown.iter_rows()], frame.height - shown.height
+
+
+def _md_table(frame: pl.DataFrame) -> str:
+    rows, more = _rows(frame)
+    lines = ["| " + " | ".join(frame.columns) + " |", "|" + "---|" * frame.width]
+    lines += ["| " + " | ".join(c.replace("|", "\\|") for c in r) + " |" for r in rows]
+    if more:
+        lines.append(f"\n({more} more rows not shown)")
+    return "\n".join(lines)
+
+
+def _html_table(frame: pl.DataFrame) -> str:
+    rows, more = _rows(frame)
+    head = "".join(f"<th>{html.escape(c)}</th>" for c in frame.columns)
+    body = "".join("<tr>" + "".join(f"<td>{html.escape(c)}</td>" for c in r) + "</tr>" for r in rows)
+    tail = f"<p>({more} more rows not shown)</p>" if more else ""
+    return f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>{tail}"
+
+
+def _shift_headings(text: str) -> str:
+    return re.sub(r"^(#{1,5}) ", r"#\1 ", text, flags=re.MULTILINE)
+
+
+def _inline(text: str) -> str:
+    s = html.escape(text)
+    s = re.sub(r"\*\*(.+?)\*\*", r"<strong>\1</strong>", s)
+    s = re.sub(r"`(.+?)`", r"<code>\1</code>", s)
+    return re.sub(r"(?<![\w*])\*(?!\s)(.+?)(?<!\s)\*(?![\w*])", r"<em>\1</em>", s)
+
+
+def markdown_to_html(text: str) -> str:
+    """The Markdown our commands write (headings, pipe tables, bullet lists, paragraphs, bold, code) as HTML."""
+    out: list[str] = []
+    lines = text.splitlines()
+    i = 0
+    while i < len(lines):
+        line = lines[i].rstrip()
+        if not line:
+            i += 1
+        elif m := re.match(r"^(#{1,6}) (.*)", line):
+            n = len(m.group(1))
+            out.append(f"<h{n}>{_inline(m.group(2))}</h{n}>")
+            i += 1
+        elif line.startswith("|"):
+            block = []
+            while i < len(lines) and lines[i].startswith("|"):
+                block.append([c.strip() for c in lines[i].strip().strip("|").split("|")])
+                i += 1
+            rows = [r for r in block if not all(re.fullmatch(r":?-+:?", c) for c in r)]
+            head = "".join(f"<th>{_inline(c)}</th>" for c in rows[0]) if rows else ""
+            body = "".join("<tr>" + "".join(f"<td>{_inline(c)}</td>" for c in r) + "</tr>" for r in rows[1:])
+            out.append(f"<table><thead><tr>{head}</tr></thead><tbody>{body}</tbody></table>")
+        elif line.startswith("- "):
+            items = []
+            while i < len(lines) and lines[i].startswith("- "):
+                items.append(f"<li>{_inline(lines[i][2:])}</li>")
+                i += 1
+            out.append("<ul>" + "".join(items) + "</ul>")
+        else:
+            para = []
+            while i < len(lines) and lines[i].strip() and not re.match(r"^(#{1,6} |\||- )", lines[i]):
+                para.append(lines[i].strip())
+                i += 1
+            out.append(f"<p>{_inline(' '.join(para))}</p>")
+    return "\n".join(out)
+
+
+# -------------------------------------------------------------------------------------- detection
+def _mcaps(folder: Path) -> list[Path]:
+    return sorted(p for p in folder.iterdir() if p.is_file() and p.suffix == ".mcap")
+
+
+def detect(path: PathLike) -> str:
+    """What PATH is: one of :data:`KINDS`; a UserError if it is none of them."""
+    p = Path(path)
+    if not p.exists():
+        raise UserError(f"{p}: no such file or folder")
+    if p.is_file():
+        return "log"
+    if (p / "table1.md").is_file() and (p / "results.parquet").is_file():
+        return "reproduction"
+    if (p / "settings.json").is_file() and (p / "run.mcap").is_file():
+        return "ga_run"
+    if (p / "games").is_dir() or ((p / "games.parquet").is_file() and (p / "table.md").is_file()):
+        return "tournament"
+    if _mcaps(p):
+        return "logs"
+    if not any(p.iterdir()):
+        raise UserError(f"{p} is an empty folder: nothing to report")
+    raise UserError(
+        f"{p} is not a log, a tournament, a GA run, a reproduction or a folder of .mcap logs "
+        "(it holds no .mcap file, settings.json + run.mcap, games/, or table1.md + results.parquet)"
+    )
+
+
+# ------------------------------------------------------------------------------------------ loaders
+@contextmanager
+def _collected(report: Report) -> Iterator[None]:
+    """The readers' warnings (damage, absent channels) become the report's notes, one each."""
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always")
+        yield
+    for w in caught:
+        msg = " ".join(str(w.message).split())
+        if msg not in report.notes:
+            report.notes.append(msg)
+
+
+def _load_log(path: Path) -> recorder.Log:
+    """FRAMES: one log (recorder.open), a LogError as a UserError."""
+    try:
+        return recorder.open(path)
+    except recorder.LogError as exc:
+        raise UserError(str(exc)) from None
+
+
+def _learner_side(log: recorder.Log) -> str | None:
+    learner = log.config.get("learner") or {}
+    return next((s for s in schema.SIDES if s in learner), None)
+
+
+def _log_kind(log: recorder.Log) -> str:
+    side = _learner_side(log)
+    if log.has(schema.TOPIC_INDIVIDUALS):
+        return "ga run log"
+    if side is None:
+        return "game"
+    return "training" if log.config["learner"][side].get("mode") == "learn" else "evaluation"
+
+
+def _load_games(paths: list[Path], report: Report) -> tuple[pl.DataFrame, dict[int, recorder.Log]]:
+    """FRAMES (``games``): one row per readable game log: game, file, kind, west, east, seed, seconds,
+    goals_west, goals_east, learner side, training_s (of the learner's policy), score_rate (of the
+    learner, else of west), recovered. Unreadable files become notes."""
+    rows, logs = [], {}
+    for p in paths:
+        try:
+            log = recorder.open(p)
+        except recorder.LogError as exc:
+            report.notes.append(f"{p.name} left out: {exc}")
+            continue
+        if log.has(schema.TOPIC_INDIVIDUALS) or not log.has(schema.TOPIC_STATE):
+            report.notes.append(f"{p.name} left out: not a game log")
+            continue
+        s = log.states()
+        if len(s.tick) == 0:
+            report.notes.append(f"{p.name} left out: no readable tick")
+            continue
+        game = log.config.get("game") or {}
+        side = _learner_side(log)
+        gw, ge = (int(x) for x in s.score[-1])
+        own, opp = (gw, ge) if side != "east" else (ge, gw)
+        trained = None
+        if side is not None:
+            policy = (log.config["learner"][side].get("policy") or {})
+            if policy.get("trained_ticks") is not None:
+                trained = int(policy["trained_ticks"]) * log.tick_ns / 1e9
+        game_id = len(rows)
+        logs[game_id] = log
+        rows.append(
+            {
+                "game": game_id,
+                "file": p.name,
+                "kind": _log_kind(log),
+                "west": str(game.get("west", "?")),
+                "east": str(game.get("east", "?")),
+                "seed": game.get("seed"),
+                "seconds": float(len(s.tick) * log.tick_ns / 1e9),
+                "goals_west": gw,
+                "goals_east": ge,
+                "learner": side,
+                "training_s": trained,
+                "score_rate": score_rate(own, opp),
+                "recovered": bool(log.recovered),
+            }
+        )
+    schema_ = {
+        "game": pl.Int64, "file": pl.String, "kind": pl.String, "west": pl.String, "east": pl.String,
+        "seed": pl.Int64, "seconds": pl.Float64, "goals_west": pl.Int64, "goals_east": pl.Int64,
+        "learner": pl.String, "training_s": pl.Float64, "score_rate": pl.Float64, "recovered": pl.Boolean,
+    }
+    return pl.DataFrame(rows, schema=schema_), logs
+
+
+def _load_ticks(logs: dict[int, recorder.Log]) -> pl.DataFrame:
+    """FRAMES (``ticks``): the per-tick tables of the logs with a ``game`` column."""
+    frames = [log.steps_frame().with_columns(game=pl.lit(g, dtype=pl.Int64)) for g, log in logs.items()]
+    return pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
+
+
+def _load_decisions(logs: dict[int, recorder.Log]) -> pl.DataFrame:
+    """FRAMES (``decisions``): the learners' decisions of the logs with a ``game`` column."""
+    frames = [
+        log.decisions_frame().with_columns(game=pl.lit(g, dtype=pl.Int64))
+        for g, log in logs.items()
+        if log.has(schema.TOPIC_DECISIONS)
+    ]
+    return pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
+
+
+def _load_run(run_dir: Path) -> tuple[dict[str, Any], pl.DataFrame, pl.DataFrame]:
+    """FRAMES (``individuals``): a GA run's settings, its individuals (generation, index, fitness,
+    train_seed, the twelve weights) and generations (generation, best, mean, std, best_so_far)."""
+    try:
+        settings = json.loads((run_dir / "settings.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError) as exc:
+        raise UserError(f"{run_dir / 'settings.json'} cannot be read ({exc})") from None
+    log = _load_log(run_dir / "run.mcap")
+    return (settings, *_run_frames(log))
+
+
+def _run_frames(log: recorder.Log) -> tuple[pl.DataFrame, pl.DataFrame]:
+    if not log.has(schema.TOPIC_INDIVIDUALS):
+        raise UserError(f"{log.path} is not a GA run log (no {schema.TOPIC_INDIVIDUALS})")
+    ind, gen = log.individuals(), log.generations()
+    individuals = pl.DataFrame(
+        {"generation": ind.tick, "index": ind.index, "fitness": ind.fitness, "train_seed": ind.train_seed}
+        | {m: ind.weights[:, i] for i, m in enumerate(schema.METRIC_NAMES)}
+    )
+    generations = pl.DataFrame(
+        {"generation": gen.tick, "best": gen.best, "mean": gen.mean, "std": gen.std, "best_so_far": gen.best_so_far}
+    )
+    return individuals, generations
+
+
+def _read_text(path: Path) -> str:
+    try:
+        return path.read_text(encoding="utf-8")
+    except OSError as exc:
+        raise UserError(f"{path} cannot be read ({exc.strerror or exc})") from None
+
+
+# ------------------------------------------------------------------------------------------ sections
+def _describe_log(log: recorder.Log, report: Report, ticks: pl.DataFrame) -> None:
+    game = log.config.get("game") or {}
+    kind = _log_kind(log)
+    gw, ge = int(ticks["score_west"][-1]), int(ticks["score_east"][-1])
+    side = _learner_side(log)
+    facts = pl.DataFrame(
+        {
+            "item": ["kind", "west", "east", "seed", "length (s)", "final score", "weights", "learner side",
+                     "recovered (damaged or unfinished)"],
+            "value": [
+                kind, str(game.get("west", "?")), str(game.get("east", "?")), str(game.get("seed", "?")),
+                f"{ticks['t'][-1]:g}", f"{gw} - {ge}", str(log.config.get("weights_source", "equal")),
+                side or "-", "yes" if log.recovered else "no",
+            ],
+        }
+    )
+    report.table(facts, "What the log is:")
+    goals = ticks.filter(pl.col("goal").is_not_null()).select(
+        "t", pl.col("goal").alias("scorer"), "score_west", "score_east"
+    )
+    report.heading("Goals")
+    if goals.is_empty():
+        report.text("No goal was scored.")
+    else:
+        report.table(goals, "Every goal: simulated time (s), the scoring side, the score after it.")
+    report.heading("Metrics")
+    cols = [c for c in ticks.columns if "." in c and not c.endswith("PossessionState")]
+    means = []
+    for m in [*schema.METRIC_NAMES, "reward"]:
+        row: dict[str, Any] = {"metric": m}
+        for s in schema.SIDES:
+            c = f"{s}.{m}"
+            row[f"{s} mean"] = ticks[c].mean() if c in cols else None
+        means.append(row)
+    report.table(pl.DataFrame(means), "Mean over the game's ticks of each metric (each side's perspective) and of "
+                 "the reward per tick (under the recorded weights).")
+
+
+def report_log(path: Path) -> Report:
+    """One log: what it is, its goals, metric means, the timeline and the heatmaps; a learner's actions."""
+    report = Report(f"Report: {path.name}")
+    with _collected(report):
+        log = _load_log(path)
+        if log.has(schema.TOPIC_INDIVIDUALS):
+            individuals, generations = _run_frames(log)
+            _ga_sections(report, (log.config.get("evolve") or {}), individuals, generations, None)
+            return report
+        if not log.has(schema.TOPIC_STATE) or log.n_ticks == 0:
+            raise UserError(f"{path}: no readable game state (/game/state); nothing to report")
+        ticks = log.steps_frame()
+        _describe_log(log, report, ticks)
+        side = _learner_side(log) or "west"
+        report.heading("Figures")
+        report.figure("timeline", lambda p: figures.game_timeline(ticks, p, side=side, title=path.name),
+                      f"Score, rewards and {side}'s metrics over time; dashed lines are goals.")
+        report.figure("heatmaps", lambda p: figures.position_heatmaps(ticks, p, title=path.name),
+                      "Share of ticks the ball and each team's robots spent in each cell of the field.")
+        if ticks["goal"].is_not_null().any():
+            report.figure(
+                "metric_goal_correlation",
+                lambda p: figures.metric_goal_correlation(ticks, p, horizon_s=HORIZON_S, title=path.name),
+                f"Correlation of each metric with goals scored / conceded in the next {HORIZON_S:g} s "
+                "(one game: read it as a hint).",
+            )
+        if log.has(schema.TOPIC_DECISIONS):
+            decisions = log.decisions_frame()
+            _learner_sections(report, decisions)
+    return report
+
+
+def _learner_sections(report: Report, decisions: pl.DataFrame) -> None:
+    report.heading("Learner decisions")
+    counts = (
+        decisions.group_by("action", "action_name").agg(decisions=pl.len(), mean_reward=pl.col("reward").mean())
+        .sort("action")
+        .with_columns(share=pl.col("decisions") / decisions.height)
+    )
+    report.table(counts, f"{decisions.height} decisions: how often each action was chosen, and its mean "
+                 "discounted reward.")
+    report.figure("actions_by_region", lambda p: figures.action_frequencies(decisions, p),
+                  "Share of each action among the decisions taken in each region (the learner's attacking frame).")
+
+
+def _ga_sections(
+    report: Report, settings: dict[str, Any], individuals: pl.DataFrame, generations: pl.DataFrame,
+    best: dict[str, float] | None,
+) -> None:
+    flat = _flatten(settings)
+    if flat:
+        report.heading("Settings")
+        report.table(pl.DataFrame({"setting": list(flat), "value": [_fmt(v) for v in flat.values()]}))
+    report.heading("Fitness per generation")
+    data = report.figure("fitness", lambda p: figures.fitness_per_generation(individuals, p),
+                         "Fitness of every individual (dots), the best and the mean per generation, mean +- s.d.")
+    if data is not None:
+        report.table(data.join(generations.select("generation", "best_so_far"), on="generation", how="left"),
+                     "Per generation: individuals, best, mean, population s.d., worst fitness; best so far.")
+    if best is None and generations.height:
+        last = individuals.sort(["fitness", "generation", "index"], descending=[True, False, False]).row(0, named=True)
+        best = {m: float(last[m]) for m in schema.METRIC_NAMES}
+    if best is not None:
+        report.heading("Best weights")
+        frame = pl.DataFrame({m: [best[m]] for m in schema.METRIC_NAMES})
+        data = report.figure(
+            "best_weights",
+            lambda p: figures.weights_bars(frame, p, title="Best weights of the run, sorted by |weight|"),
+            "The best individual's weights, sorted by absolute value (the paper's Table 2).",
+        )
+        if data is not None:
+            report.table(data.select("rank", "metric", pl.col("mean").alias("weight")))
+    top = individuals.sort("fitness", descending=True).head(10).select("generation", "index", "fitness", "train_seed")
+    report.table(top, "The ten fittest individuals.")
+
+
+def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
+    out: dict[str, Any] = {}
+    for k, v in d.items():
+        out |= _flatten(v, f"{prefix}{k}.") if isinstance(v, dict) else {f"{prefix}{k}": v}
+    return out
+
+
+def _best_json(run_dir: Path) -> dict[str, float] | None:
+    try:
+        data = json.loads((run_dir / "best.json").read_text(encoding="utf-8"))
+    except (OSError, ValueError):
+        return None
+    return data if isinstance(data, dict) and all(m in data for m in schema.METRIC_NAMES) else None
+
+
+def report_ga_run(path: Path) -> Report:
+    """A GA run folder: settings, fitness per generation, the best weights."""
+    report = Report(f"GA run report: {path.name}")
+    with _collected(report):
+        settings, individuals, generations = _load_run(path)
+        _ga_sections(report, settings, individuals, generations, _best_json(path))
+    return report
+
+
+def report_reproduction(path: Path) -> Report:
+    """A reproduction: Table 1 and 2 as written, as bar charts, and the GA runs' fitness curves."""
+    report = Report(f"Reproduction report: {path.name}")
+    with _collected(report):
+        try:
+            results = pl.read_parquet(path / "results.parquet")
+        except Exception as exc:  # polars raises several types for a damaged file
+            raise UserError(f"{path / 'results.parquet'} cannot be read ({exc})") from None
+        report.heading("Table 1")
+        report.markdown(_read_text(path / "table1.md"))
+        data = report.figure("table1", lambda p: figures.table1_bars(results, p),
+                             "Table 1: each cell's mean over policies with its 95% t interval.")
+        if data is not None:
+            report.table(data, "The plotted cells.")
+        runs = sorted((p for p in path.glob("ga-*") if (p / "run.mcap").is_file()), key=lambda p: p.name)
+        bests = {r.name: b for r in runs if (b := _best_json(r)) is not None}
+        if (path / "table2.md").is_file():
+            report.heading("Table 2")
+            report.markdown(_read_text(path / "table2.md"))
+        if bests:
+            frame = pl.DataFrame([{"run": k} | v for k, v in bests.items()])
+            report.figure("table2", lambda p: figures.weights_bars(frame, p),
+                          "Table 2: mean over GA runs of each best weight, sorted by |mean|, error bars = s.d. over "
+                          "runs.")
+        if runs:
+            inds = pl.concat([_load_run(r)[1].with_columns(run=pl.lit(r.name)) for r in runs])
+            report.heading("GA runs")
+            report.figure("fitness", lambda p: figures.fitness_per_generation(inds, p, run="run"),
+                          "Fitness per generation of every GA run.")
+    return report
+
+
+def _dataset_sections(report: Report, games: pl.DataFrame, logs: dict[int, recorder.Log]) -> None:
+    """Figures over many game logs: learning, actions, where the ball was, what announces goals."""
+    ticks = _load_ticks(logs)
+    evals = games.filter(pl.col("training_s").is_not_null() & (pl.col("kind") == "evaluation"))
+    if evals.height:
+        report.heading("Score rate against training length")
+        data = report.figure("score_rate_vs_training", lambda p: figures.score_rate_vs_training(evals, p),
+                             "Each evaluation game's score rate (the learner's), per training length the mean and "
+                             "its 95% CI.")
+        if data is not None:
+            report.table(data)
+    decisions = _load_decisions(logs)
+    if decisions.height:
+        _learner_sections(report, decisions)
+    if ticks.height:
+        report.heading("Where the ball and the teams were")
+        report.figure("heatmaps", lambda p: figures.position_heatmaps(ticks, p, title=f"{len(logs)} games"),
+                      "Pooled over the games.")
+        if ticks["goal"].is_not_null().any():
+            report.heading("Which metrics announce goals")
+            data = report.figure(
+                "metric_goal_correlation",
+                lambda p: figures.metric_goal_correlation(ticks, p, horizon_s=HORIZON_S),
+                f"Correlation of each metric with goals scored / conceded in the next {HORIZON_S:g} s, over the "
+                "games, both perspectives pooled.",
+            )
+            if data is not None:
+                report.table(data)
+
+
+def report_logs(path: Path) -> Report:
+    """A folder of game logs (training, evaluation): a games table and the figures over them."""
+    report = Report(f"Logs report: {path.name}")
+    with _collected(report):
+        games, logs = _load_games(_mcaps(path), report)
+        if games.is_empty():
+            raise UserError(f"{path}: none of its .mcap files is a readable game log")
+        report.heading("Games")
+        report.table(games.drop("game"), f"{games.height} game logs.")
+        _dataset_sections(report, games, logs)
+    return report
+
+
+def _tournament_games(path: Path) -> pl.DataFrame:
+    """FRAMES (``games`` of a tournament): west, east, seed, goals_west, goals_east from games.parquet or
+    the game files under games/."""
+    if (path / "games.parquet").is_file():
+        try:
+            return pl.read_parquet(path / "games.parquet")
+        except Exception as exc:  # polars raises several types for a damaged file
+            raise UserError(f"{path / 'games.parquet'} cannot be read ({exc})") from None
+    rows = []
+    for p in sorted((path / "games").glob("*.json")):
+        try:
+            rows.append(json.loads(p.read_text(encoding="utf-8")))
+        except (OSError, ValueError) as exc:
+            raise UserError(f"{p} is not a game record ({exc})") from None
+    return pl.DataFrame(rows)
+
+
+def report_tournament(path: Path) -> Report:
+    """A tournament: its cross table as written and as a heatmap; over its logs (DIR/logs/) if recorded."""
+    report = Report(f"Tournament report: {path.name}")
+    with _collected(report):
+        games = _tournament_games(path)
+        if games.is_empty():
+            raise UserError(f"{path}: the tournament has no finished game yet")
+        report.heading("Cross table")
+        if (path / "table.md").is_file():
+            report.markdown(_read_text(path / "table.md"))
+        report.figure("cross_table", lambda p: figures.cross_table_heatmap(games, p),
+                      "Mean goal difference of the row team against the column team, with its W-D-L.")
+        if (path / "logs").is_dir() and _mcaps(path / "logs"):
+            logged, logs = _load_games(_mcaps(path / "logs"), report)
+            if logged.height:
+                report.heading("Games (from the logs)")
+                report.table(logged.drop("game", "learner", "training_s"), f"{logged.height} game logs.")
+                _dataset_sections(report, logged, logs)
+    return report
+
+
+BUILDERS: dict[str, Callable[[Path], Report]] = {
+    "log": report_log,
+    "tournament": report_tournament,
+    "ga_run": report_ga_run,
+    "reproduction": report_reproduction,
+    "logs": report_logs,
+}
+
+
+# ------------------------------------------------------------------------------------------- writing
+def check_report_dir(out: PathLike, *, force: bool) -> Path:
+    """OUT fit to hold a report (before any work): new, empty, or holding a report (replaced only with
+    ``force``); a UserError otherwise."""
+    path = check_output_dir(out, force=force, marker=REPORT_MD)
+    if (path / REPORT_MD).exists() and not force:
+        raise UserError(f"{path} already holds a report; pass --force to replace it")
+    return path
+
+
+def build_report(path: PathLike) -> tuple[str, Report]:
+    """(kind, report) of PATH."""
+    kind = detect(path)
+    return kind, BUILDERS[kind](Path(path))
+
+
+def write_report(report: Report, out: Path, *, force: bool) -> list[Path]:
+    """Write OUT/report.md (figures in OUT/figures/) and OUT/report.html; return the files written."""
+    written = []
+    with locked_dir(out):
+        if report.figures:
+            (out / FIGURES_DIR).mkdir(exist_ok=True)
+        for name, data in report.figures.items():
+            with atomic_output(out / FIGURES_DIR / name, force=True) as tmp:
+                tmp.write_bytes(data)
+            written.append(out / FIGURES_DIR / name)
+        for name, text in ((REPORT_MD, report.to_markdown()), (REPORT_HTML, report.to_html())):
+            with atomic_output(out / name, force=True) as tmp:
+                tmp.write_text(text, encoding="utf-8")
+            written.append(out / name)
+    return written
+
+
+def report(path: PathLike, out: PathLike, *, force: bool = False) -> tuple[str, list[Path]]:
+    """Check OUT, build the report of PATH, write it; (kind, files written)."""
+    out_dir = check_report_dir(out, force=force)
+    if Path(path).exists() and Path(path).resolve() == out_dir.resolve():
+        raise UserError(f"{out}: is the input itself; write the report to another folder")
+    kind, rep = build_report(path)
+    return kind, write_report(rep, out_dir, force=force)
