@@ -75,3 +75,27 @@ def game_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("view") / "game.mcap"
     play_game(GameConfig("brian", "basic", seconds=30.0, seed=1), sinks=[RecordingSink(path)])
     return path
+
+
+@pytest.fixture(scope="session")
+def train_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real 30 s training game of the learning team (west) against schemademo: decisions, Q-tables."""
+    from soccerlog.learn.games import train
+    from soccerlog.reward import Weights
+
+    path = tmp_path_factory.mktemp("train") / "train.mcap"
+    train(Weights.equal(), path=path, seconds=30.0, seed=0, background=False)
+    return path
+
+
+@pytest.fixture(scope="session")
+def ga_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A tiny GA run (3 individuals x 2 generations, 20 s training, 10 s evaluation), one worker."""
+    from soccerlog.evolve.backends import LocalBackend
+    from soccerlog.evolve.fitness import FitnessSettings
+    from soccerlog.evolve.run import EvolveSettings, evolve
+
+    run_dir = tmp_path_factory.mktemp("ga") / "run"
+    fit = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
+    evolve(run_dir, EvolveSettings(population=3, generations=2, seed=5, fitness=fit), LocalBackend(1))
+    return run_dir
