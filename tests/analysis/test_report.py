@@ -1,0 +1,217 @@
+"""`soccerlog report`: each kind of PATH, what the report holds, the self-contained HTML, bad input."""
+
+from __future__ import annotations
+
+import base64
+import json
+import re
+import shutil
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+import pytest
+
+import recorder
+from analysis.report import build_report, detect, markdown_to_html
+from recorder.schema import sim_time_s
+from soccerlog.cli.main import main
+from soccerlog.tournament import GameRecord, rebuild, save_game
+
+
+def run_report(path: Path, out: Path, *extra: str) -> int:
+    return main(["report", str(path), "-o", str(out), *extra])
+
+
+def check_files(out: Path) -> tuple[str, str]:
+    """report.md and report.html exist; every figure the Markdown names is in OUT/figures and embedded,
+    byte for byte, in the HTML, which refers to no other file."""
+    md = (out / "report.md").read_text()
+    page = (out / "report.html").read_text()
+    names = re.findall(r"!\[[^\]]*\]\(figures/([^)]+)\)", md)
+    assert names and sorted(names) == sorted(p.name for p in (out / "figures").iterdir())
+    embedded = re.findall(r'src="data:image/png;base64,([^"]+)"', page)
+    assert len(embedded) == len(names)
+    assert sorted(base64.b64decode(e) for e in embedded) == sorted((out / "figures" / n).read_bytes() for n in names)
+    assert 'src="figures' not in page and "<table>" in page
+    return md, page
+
+
+def tables(report) -> list[pl.DataFrame]:
+    return [v[0] for k, v in report.blocks if k == "table"]
+
+
+def figures_of(report) -> list[str]:
+    return [v[0] for k, v in report.blocks if k == "figure"]
+
+
+def test_report_of_a_game_log(tmp_path, game_log, capsys):
+    assert run_report(game_log, tmp_path / "out") == 0
+    assert "log report with 3 figures" in capsys.readouterr().out
+    md, page = check_files(tmp_path / "out")
+    log = recorder.open(game_log)
+    goals = [(float(sim_time_s(e.tick, log.tick_ns)), e.detail["side"]) for e in log.events if e.kind == "goal"]
+    assert goals
+    for t, side in goals:
+        assert re.search(rf"\| {t:g} \| {side} \|", md), (t, side)
+    s = log.states()
+    assert f"{s.score[-1, 0]} - {s.score[-1, 1]}" in md
+    assert "brian" in page and "Goals" in page
+
+
+def test_report_of_a_log_holds_its_metric_means(game_log):
+    kind, rep = build_report(game_log)
+    assert kind == "log"
+    assert figures_of(rep) == ["timeline.png", "heatmaps.png", "metric_goal_correlation.png"]
+    means = next(t for t in tables(rep) if "west mean" in t.columns)
+    log = recorder.open(game_log)
+    assert np.allclose(means["west mean"].to_numpy()[:12], log.metrics("west").values.mean(axis=0))
+    assert np.isclose(means["east mean"][12], log.rewards("east").total.mean())
+
+
+def test_report_of_a_training_log_counts_its_decisions(tmp_path, train_log):
+    kind, rep = build_report(train_log)
+    assert "actions_by_region.png" in figures_of(rep)
+    counts = next(t for t in tables(rep) if "decisions" in t.columns)
+    d = recorder.open(train_log).decisions()
+    assert counts["decisions"].to_list() == np.bincount(d.action).tolist()
+    assert run_report(train_log, tmp_path / "out") == 0
+    check_files(tmp_path / "out")
+
+
+def test_report_of_a_ga_run(tmp_path, ga_run):
+    assert detect(ga_run) == "ga_run"
+    kind, rep = build_report(ga_run)
+    gen = recorder.open(ga_run / "run.mcap").generations()
+    per_gen = next(t for t in tables(rep) if "best_so_far" in t.columns)
+    assert np.allclose(per_gen["best"].to_numpy(), gen.best) and np.allclose(per_gen["mean"].to_numpy(), gen.mean)
+    assert np.allclose(per_gen["best_so_far"].to_numpy(), gen.best_so_far)
+    best = next(t for t in tables(rep) if "weight" in t.columns)
+    expect = json.loads((ga_run / "best.json").read_text())
+    assert dict(zip(best["metric"], best["weight"], strict=True)) == expect
+    assert figures_of(rep) == ["fitness.png", "best_weights.png"]
+    assert run_report(ga_run, tmp_path / "out") == 0
+    md, _ = check_files(tmp_path / "out")
+    assert "population" in md
+
+
+def test_report_of_a_folder_of_training_and_evaluation_logs(tmp_path, ga_run):
+    folder = ga_run / "g00"
+    assert detect(folder) == "logs"
+    kind, rep = build_report(folder)
+    games = tables(rep)[0]
+    assert games.height == len(list(folder.glob("*.mcap"))) == 6
+    assert sorted(games["kind"].unique().to_list()) == ["evaluation", "training"]
+    assert (games.filter(pl.col("kind") == "evaluation")["training_s"] == 20.0).all()
+    assert "score_rate_vs_training.png" in figures_of(rep) and "actions_by_region.png" in figures_of(rep)
+
+
+def make_reproduction(tmp_path: Path, ga_run: Path) -> Path:
+    rep = tmp_path / "repro"
+    rep.mkdir()
+    for r in range(2):
+        shutil.copytree(ga_run, rep / f"ga-{r}")
+    rng = np.random.default_rng(0)
+    rows = [
+        {"weights": w, "run": None if w == "equal" else int(w[-1]), "policy": p, "train_seed": p, "opponent": o,
+         "side": "west", "seed": 0, "goals_for": 1, "goals_against": 0, "score_rate": float(rng.normal()),
+         "log": "x.mcap"}
+        for w in ("equal", "ga-0", "ga-1") for p in range(3) for o in ("null", "brian")
+    ]
+    pl.DataFrame(rows).write_parquet(rep / "results.parquet")
+    (rep / "table1.md").write_text("# Table 1: score rates\n\nSome words.\n\n| opponent | equal |\n|---|---|\n"
+                                   "| null | 0.1 [0, 1] |\n| **total** | 1 |\n")
+    (rep / "table2.md").write_text("# Table 2: the learned weights\n\n- a bullet\n")
+    return rep
+
+
+def test_report_of_a_reproduction(tmp_path, ga_run):
+    rep_dir = make_reproduction(tmp_path, ga_run)
+    assert detect(rep_dir) == "reproduction"
+    kind, rep = build_report(rep_dir)
+    assert figures_of(rep) == ["table1.png", "table2.png", "fitness.png"]
+    cells = next(t for t in tables(rep) if "ci_lo" in t.columns)
+    assert cells.filter(pl.col("group") == "learned")["n"].to_list() == [6, 6, 6]
+    assert run_report(rep_dir, tmp_path / "out") == 0
+    md, page = check_files(tmp_path / "out")
+    assert "## Table 1: score rates" in md  # the written table, one heading level down
+    assert "<td><strong>total</strong></td>" in page and "<li>a bullet</li>" in page
+
+
+def test_report_of_a_tournament_with_its_logs(tmp_path, game_log):
+    t = tmp_path / "tour"
+    for seed, (gw, ge) in enumerate([(2, 0), (1, 1)]):
+        save_game(t, GameRecord("brian", "basic", seed, 30.0, gw, ge, 600, 0.1))
+        save_game(t, GameRecord("basic", "brian", seed, 30.0, ge, gw + 1, 600, 0.1))
+    rebuild(t)
+    assert detect(t) == "tournament"
+    _, rep = build_report(t)
+    assert figures_of(rep) == ["cross_table.png"]
+    (t / "logs").mkdir()
+    shutil.copy(game_log, t / "logs" / "brian__basic__1.mcap")
+    (t / "logs" / "notes.txt").write_text("not a log")
+    _, rep = build_report(t)
+    assert figures_of(rep) == ["cross_table.png", "heatmaps.png", "metric_goal_correlation.png"]
+    assert run_report(t, tmp_path / "out") == 0
+    md, _ = check_files(tmp_path / "out")
+    assert "Tournament cross table" in md
+
+
+def test_a_damaged_log_is_reported_with_what_reads_back(tmp_path, game_log):
+    cut = tmp_path / "cut.mcap"
+    data = game_log.read_bytes()
+    cut.write_bytes(data[: len(data) * 2 // 3])
+    assert run_report(cut, tmp_path / "out") == 0
+    md, _ = check_files(tmp_path / "out")
+    assert "## Notes" in md and "recovered (damaged or unfinished) | yes" in md
+
+
+def test_a_folder_mixing_logs_and_other_files(tmp_path, game_log):
+    d = tmp_path / "mixed"
+    d.mkdir()
+    shutil.copy(game_log, d / "a.mcap")
+    (d / "b.mcap").write_bytes(b"garbage, not a log")
+    (d / "readme.txt").write_text("hello")
+    _, rep = build_report(d)
+    assert tables(rep)[0]["file"].to_list() == ["a.mcap"]
+    assert any("b.mcap left out" in n for n in rep.notes)
+
+
+@pytest.mark.parametrize("case", ["empty", "no logs", "not a log", "missing", "only bad logs"])
+def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case):
+    path = tmp_path / "in"
+    if case == "empty":
+        path.mkdir()
+    elif case == "no logs":
+        path.mkdir()
+        (path / "x.txt").write_text("x")
+    elif case == "not a log":
+        path.write_text("hello")
+    elif case == "only bad logs":
+        path.mkdir()
+        (path / "x.mcap").write_bytes(b"\x89MCAP0\r\n garbage")
+    out = tmp_path / "out"
+    assert run_report(path, out) == 2
+    err = capsys.readouterr().err
+    assert err.startswith("soccerlog report: error: ") and err.count("\n") == 1 and "Traceback" not in err
+    assert not out.exists()
+
+
+def test_output_folder_is_checked_first(tmp_path, game_log, capsys):
+    out = tmp_path / "out"
+    assert run_report(game_log, out) == 0
+    assert run_report(tmp_path / "missing.mcap", out) == 2  # refused for OUT before the input is looked at
+    assert "already holds a report" in capsys.readouterr().err
+    assert run_report(game_log, out, "--force") == 0
+    other = tmp_path / "other"
+    other.mkdir()
+    (other / "keep.txt").write_text("x")
+    assert run_report(game_log, other) == 2
+    assert run_report(game_log, tmp_path / "no" / "such") == 2
+    assert "does not exist" in capsys.readouterr().err
+
+
+def test_markdown_to_html_tables_and_paragraphs():
+    page = markdown_to_html("# T\n\nline one\nline two\n\n| a | b |\n|---|---|\n| 1 | **2** |\n")
+    assert page == ("<h1>T</h1>\n<p>line one line two</p>\n<table><thead><tr><th>a</th><th>b</th></tr></thead>"
+                    "<tbody><tr><td>1</td><td><strong>2</strong></td></tr></tbody></table>")
