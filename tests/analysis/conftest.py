@@ -90,12 +90,13 @@ def train_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
 
 @pytest.fixture(scope="session")
 def ga_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
-    """A tiny GA run (3 individuals x 2 generations, 20 s training, 10 s evaluation), one worker."""
+    """A tiny GA run (3 individuals x 2 generations, 20 s training, 20 s evaluation against null and brian:
+    fitness that differs between individuals), one worker."""
     from soccerlog.evolve.backends import LocalBackend
     from soccerlog.evolve.fitness import FitnessSettings
     from soccerlog.evolve.run import EvolveSettings, evolve
 
     run_dir = tmp_path_factory.mktemp("ga") / "run"
-    fit = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
-    evolve(run_dir, EvolveSettings(population=3, generations=2, seed=5, fitness=fit), LocalBackend(1))
+    fit = FitnessSettings(train_seconds=20.0, eval_seconds=20.0, eval_opponents=("null", "brian"))
+    evolve(run_dir, EvolveSettings(population=3, generations=2, seed=6, fitness=fit), LocalBackend(1))
     return run_dir

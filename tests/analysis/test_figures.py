@@ -206,6 +206,7 @@ def test_fitness_per_generation_equals_the_run_log(tmp_path, ga_run):
     assert np.allclose(out["mean"].to_numpy(), gen.mean)
     assert np.allclose(out["std"].to_numpy(), gen.std)
     assert out["n"].to_list() == [3, 3]
+    assert (out["std"] > 0).all()  # the fixture's individuals differ, so the s.d.'s definition matters
 
 
 def test_fitness_per_generation_by_run(tmp_path):

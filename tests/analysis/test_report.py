@@ -100,7 +100,7 @@ def test_report_of_a_folder_of_training_and_evaluation_logs(tmp_path, ga_run):
     assert detect(folder) == "logs"
     kind, rep = build_report(folder)
     games = tables(rep)[0]
-    assert games.height == len(list(folder.glob("*.mcap"))) == 6
+    assert games.height == len(list(folder.glob("*.mcap"))) == 9  # 3 x (training + 2 evaluation games)
     assert sorted(games["kind"].unique().to_list()) == ["evaluation", "training"]
     assert (games.filter(pl.col("kind") == "evaluation")["training_s"] == 20.0).all()
     assert "score_rate_vs_training.png" in figures_of(rep) and "actions_by_region.png" in figures_of(rep)
