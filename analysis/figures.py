@@ -129,11 +129,12 @@ def game_timeline(
     groups = [(name, [f"{side}.{m}" for m in ms if f"{side}.{m}" in metric_cols]) for name, ms in METRIC_GROUPS]
     groups = [(name, cols) for name, cols in groups if cols]
     n = 2 + len(groups)
-    fig, axes = plt.subplots(n, 1, figsize=(10, 1.9 * n + 0.6), sharex=True, squeeze=False)
+    fig, axes = plt.subplots(n, 1, figsize=(12, 1.8 * n + 0.6), sharex=True, squeeze=False)
     axes = axes[:, 0]
     for s in SIDES:
         axes[0].step(t, out[f"score_{s}"], where="post", color=SIDE_COLOURS[s], label=f"{s} goals")
     axes[0].set_ylabel("goals")
+    axes[0].set_ylim(-0.3, max(int(out["score_west"].max() or 0), int(out["score_east"].max() or 0), 1) + 0.3)
     axes[0].yaxis.get_major_locator().set_params(integer=True)
     for s in SIDES:
         if f"{s}.reward" in out.columns:
@@ -147,11 +148,12 @@ def game_timeline(
         for gt, gs in zip(g["t"].to_list(), g["side"].to_list(), strict=True):
             ax.axvline(gt, color=SIDE_COLOURS.get(gs, "k"), ls="--", lw=1, alpha=0.8)
         ax.grid(alpha=0.3)
-        ax.legend(fontsize=7, loc="upper left", ncol=3, framealpha=0.7)
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
     axes[-1].set_xlabel("simulated time (s)")
     smooth = f"moving average over {window * dt:g} s; " if window > 1 else ""
     fig.suptitle(
-        (title or "Game timeline") + f"\n{side}'s metrics; {smooth}dashed lines: goals (colour of the scorer)",
+        (title or "Game timeline")
+        + f"\n{side}'s metrics (dimensionless); {smooth}dashed lines: goals (colour of the scorer)",
         fontsize=10,
     )
     fig.tight_layout()
@@ -432,9 +434,9 @@ def score_rate_vs_training(
         c = colours[k % len(colours)]
         label = "" if key is None else f"{key}: "
         ax.scatter(pts["training_s"], pts["score_rate"], s=10, alpha=0.35, color=c, label=f"{label}one game")
-        x = sub["training_s"].to_numpy()
-        ax.plot(x, sub["mean"], "o-", color=c, label=f"{label}mean")
-        ax.fill_between(x, sub["ci_lo"], sub["ci_hi"], color=c, alpha=0.2, label=f"{label}95% CI of the mean")
+        x, m = sub["training_s"].to_numpy(), sub["mean"].to_numpy()
+        err = np.vstack([m - sub["ci_lo"].to_numpy(), sub["ci_hi"].to_numpy() - m])
+        ax.errorbar(x, m, yerr=err, fmt="o-", color=c, capsize=5, lw=1.5, label=f"{label}mean, 95% CI")
     ax.axhline(0, color="0.4", lw=0.8)
     ax.set_xlabel("training length (simulated s)")
     ax.set_ylabel("score rate (Equation 3, goals)")
@@ -569,7 +571,7 @@ def weights_bars(weights: pl.DataFrame, path: PathLike, *, title: str | None = N
     y = np.arange(len(order))
     colours = np.where(mean[order] >= 0, "tab:blue", "tab:orange")
     ax.barh(y, mean[order], xerr=sd[order] if w.shape[0] > 1 else None, color=colours, capsize=3,
-            label="mean over runs" + (" +- s.d." if w.shape[0] > 1 else ""))
+            label="mean over runs +- s.d." if w.shape[0] > 1 else "weight")
     if w.shape[0] > 1:
         for r in range(w.shape[0]):
             ax.scatter(w[r, order], y + np.random.default_rng(r).uniform(-0.2, 0.2, y.size), s=12, color="0.2",
