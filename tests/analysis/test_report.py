@@ -215,3 +215,17 @@ def test_markdown_to_html_tables_and_paragraphs():
     page = markdown_to_html("# T\n\nline one\nline two\n\n| a | b |\n|---|---|\n| 1 | **2** |\n")
     assert page == ("<h1>T</h1>\n<p>line one line two</p>\n<table><thead><tr><th>a</th><th>b</th></tr></thead>"
                     "<tbody><tr><td>1</td><td><strong>2</strong></td></tr></tbody></table>")
+
+
+def test_unwritable_or_busy_output_is_refused_before_the_work(tmp_path, game_log, capsys, make_unwritable):
+    from soccerlog.outputs import locked_dir
+
+    busy = tmp_path / "busy"
+    with locked_dir(busy):
+        assert run_report(game_log, busy) == 2
+    assert "another process is writing" in capsys.readouterr().err
+    assert not (busy / "report.md").exists()
+    (tmp_path / "ro").mkdir()
+    ro = make_unwritable(tmp_path / "ro")
+    assert run_report(game_log, ro / "out") == 2
+    assert "cannot write" in capsys.readouterr().err
