@@ -100,3 +100,21 @@ def ga_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
     fit = FitnessSettings(train_seconds=20.0, eval_seconds=20.0, eval_opponents=("null", "brian"))
     evolve(run_dir, EvolveSettings(population=3, generations=2, seed=6, fitness=fit), LocalBackend(1))
     return run_dir
+
+
+@pytest.fixture(scope="session")
+def reproduction(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real, tiny reproduction: 2 GA runs of 2 x 1, 2 policies per weight set, 20-s games v null and brian."""
+    from soccerlog.evolve.backends import LocalBackend
+    from soccerlog.evolve.fitness import FitnessSettings
+    from soccerlog.evolve.reproduce import ReproduceSettings, reproduce
+    from soccerlog.evolve.run import EvolveSettings
+
+    out = tmp_path_factory.mktemp("repro") / "r"
+    fit = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
+    settings = ReproduceSettings(
+        EvolveSettings(population=2, generations=1, fitness=fit), ga_runs=2, policies=2, eval_games=1,
+        eval_seconds=20.0, opponents=("null", "brian"),
+    )
+    reproduce(out, settings, LocalBackend(1))
+    return out

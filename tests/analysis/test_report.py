@@ -106,36 +106,22 @@ def test_report_of_a_folder_of_training_and_evaluation_logs(tmp_path, ga_run):
     assert "score_rate_vs_training.png" in figures_of(rep) and "actions_by_region.png" in figures_of(rep)
 
 
-def make_reproduction(tmp_path: Path, ga_run: Path) -> Path:
-    rep = tmp_path / "repro"
-    rep.mkdir()
-    for r in range(2):
-        shutil.copytree(ga_run, rep / f"ga-{r}")
-    rng = np.random.default_rng(0)
-    rows = [
-        {"weights": w, "run": None if w == "equal" else int(w[-1]), "policy": p, "train_seed": p, "opponent": o,
-         "side": "west", "seed": 0, "goals_for": 1, "goals_against": 0, "score_rate": float(rng.normal()),
-         "log": "x.mcap"}
-        for w in ("equal", "ga-0", "ga-1") for p in range(3) for o in ("null", "brian")
-    ]
-    pl.DataFrame(rows).write_parquet(rep / "results.parquet")
-    (rep / "table1.md").write_text("# Table 1: score rates\n\nSome words.\n\n| opponent | equal |\n|---|---|\n"
-                                   "| null | 0.1 [0, 1] |\n| **total** | 1 |\n")
-    (rep / "table2.md").write_text("# Table 2: the learned weights\n\n- a bullet\n")
-    return rep
-
-
-def test_report_of_a_reproduction(tmp_path, ga_run):
-    rep_dir = make_reproduction(tmp_path, ga_run)
-    assert detect(rep_dir) == "reproduction"
-    kind, rep = build_report(rep_dir)
+def test_report_of_a_reproduction(tmp_path, reproduction):
+    assert detect(reproduction) == "reproduction"
+    kind, rep = build_report(reproduction)
     assert figures_of(rep) == ["table1.png", "table2.png", "fitness.png"]
     cells = next(t for t in tables(rep) if "ci_lo" in t.columns)
-    assert cells.filter(pl.col("group") == "learned")["n"].to_list() == [6, 6, 6]
-    assert run_report(rep_dir, tmp_path / "out") == 0
+    assert cells.select("group", "opponent", "n").rows() == [
+        ("equal", "null", 2), ("equal", "brian", 2), ("equal", "total", 2),
+        ("learned", "null", 4), ("learned", "brian", 4), ("learned", "total", 4)]
+    results = pl.read_parquet(reproduction / "results.parquet")
+    equal_null = results.filter((pl.col("weights") == "equal") & (pl.col("opponent") == "null"))
+    per_policy = equal_null.group_by("policy").agg(pl.col("score_rate").mean())["score_rate"]
+    assert np.isclose(cells["mean"][0], per_policy.mean())
+    assert run_report(reproduction, tmp_path / "out") == 0
     md, page = check_files(tmp_path / "out")
-    assert "## Table 1: score rates" in md  # the written table, one heading level down
-    assert "<td><strong>total</strong></td>" in page and "<li>a bullet</li>" in page
+    assert "## Table 1: score rates of policies" in md  # the written table, one heading level down
+    assert "<td><strong>total</strong></td>" in page and "## Spread over the 2 runs" in md
 
 
 def test_report_of_a_tournament_with_its_logs(tmp_path, game_log):
