@@ -532,18 +532,21 @@ def fitness_per_generation(
         label = "" if key is None else f"{key}: "
         jitter = np.random.default_rng(k).uniform(-0.12, 0.12, pts.height)  # only spreads the dots
         ax.scatter(pts["generation"].to_numpy() + jitter, pts["fitness"], s=10, alpha=0.35, color=c,
-                   label=f"{label}individual")
+                   label="individuals (dots)" if k == 0 else None)
         g = sub["generation"].to_numpy()
         ax.plot(g, sub["best"], "o-", color=c, label=f"{label}best")
         ax.plot(g, sub["mean"], "s--", color=c, label=f"{label}mean")
         ax.fill_between(g, sub["mean"] - sub["std"], sub["mean"] + sub["std"], color=c, alpha=0.15,
-                        label=f"{label}mean +- s.d.")
+                        label="mean +- s.d. (band)" if k == 0 else None)
     ax.axhline(0, color="0.4", lw=0.8)
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness (mean score rate, goals)")
     ax.xaxis.get_major_locator().set_params(integer=True)
     ax.grid(alpha=0.3)
-    ax.legend(fontsize=7, ncol=2 if len(keys) > 1 else 1)
+    if len(keys) > 1:
+        ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)
+    else:
+        ax.legend(fontsize=8)
     ax.set_title(title or f"Fitness per generation ({individuals.height} individuals)", fontsize=10)
     fig.tight_layout()
     _save(fig, path)
@@ -570,8 +573,12 @@ def weights_bars(weights: pl.DataFrame, path: PathLike, *, title: str | None = N
     fig, ax = plt.subplots(figsize=(8, 5.5))
     y = np.arange(len(order))
     colours = np.where(mean[order] >= 0, "tab:blue", "tab:orange")
-    ax.barh(y, mean[order], xerr=sd[order] if w.shape[0] > 1 else None, color=colours, capsize=3,
-            label="mean over runs +- s.d." if w.shape[0] > 1 else "weight")
+    ax.barh(y, mean[order], xerr=sd[order] if w.shape[0] > 1 else None, color=colours, capsize=3)
+    what = "mean over runs" if w.shape[0] > 1 else "weight"
+    ax.add_patch(Rectangle((0, 0), 0, 0, color="tab:blue", label=f"{what} > 0"))  # legend entries only
+    ax.add_patch(Rectangle((0, 0), 0, 0, color="tab:orange", label=f"{what} < 0"))
+    if w.shape[0] > 1:
+        ax.errorbar([], [], xerr=[], color="k", capsize=3, label="+- s.d. over runs")
     if w.shape[0] > 1:
         for r in range(w.shape[0]):
             ax.scatter(w[r, order], y + np.random.default_rng(r).uniform(-0.2, 0.2, y.size), s=12, color="0.2",
@@ -581,7 +588,7 @@ def weights_bars(weights: pl.DataFrame, path: PathLike, *, title: str | None = N
     ax.axvline(0, color="0.3", lw=0.8)
     ax.set_xlabel("weight (reward per unit of the metric)")
     ax.grid(axis="x", alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=4)
     ax.set_title(title or f"Learned weights, sorted by |weight| ({w.shape[0]} run(s))", fontsize=10)
     fig.tight_layout()
     _save(fig, path)
