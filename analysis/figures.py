@@ -261,6 +261,9 @@ def goal_window_frame(ticks: pl.DataFrame, horizon_s: float) -> pl.DataFrame:
     """Per tick and perspective side: the side's twelve metrics and its goals scored / conceded in the
     next ``horizon_s`` seconds of the same game; ticks whose window runs past the game's last tick are
     left out. Columns: game, t, side, the metric names, scored, conceded."""
+    missing = [f"{s}.{m}" for s in SIDES for m in METRIC_NAMES if f"{s}.{m}" not in ticks.columns]
+    if missing:
+        raise ValueError(f"the ticks lack {len(missing)} metric columns ({missing[0]}, ...)")
     if "game" not in ticks.columns:
         ticks = ticks.with_columns(game=pl.lit(0))
     parts = []

@@ -260,3 +260,9 @@ def test_figures_module_imports_no_soccerlog_domain_beyond_its_allowance():
     src = Path(figures.__file__).read_text()
     imported = {line.split()[1] for line in src.splitlines() if line.startswith(("from soccerlog", "import soccerlog"))}
     assert imported <= {"soccerlog.learn.state", "soccerlog.sim.config", "soccerlog.stats"}, imported
+
+
+def test_metric_goal_correlation_needs_the_metric_columns(tmp_path, ticks):
+    with pytest.raises(ValueError, match="lack 1 metric columns"):
+        figures.metric_goal_correlation(ticks.drop("east.ballPossession"), tmp_path / "c.png")
+    assert not (tmp_path / "c.png").exists()

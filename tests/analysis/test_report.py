@@ -215,3 +215,16 @@ def test_unwritable_or_busy_output_is_refused_before_the_work(tmp_path, game_log
     ro = make_unwritable(tmp_path / "ro")
     assert run_report(game_log, ro / "out") == 2
     assert "cannot write" in capsys.readouterr().err
+
+
+def test_a_figure_that_cannot_be_drawn_becomes_a_note():
+    from analysis.report import Report
+
+    rep = Report("r")
+
+    def draw(path: Path) -> pl.DataFrame:
+        raise ValueError("no ticks")
+
+    assert rep.figure("x", draw, "caption") is None
+    assert rep.notes == ["figure x left out: no ticks"] and not rep.figures
+    assert "- figure x left out: no ticks" in rep.to_markdown()
