@@ -76,12 +76,12 @@ class Report:
 
     def figure(self, name: str, draw: Callable[[Path], pl.DataFrame], caption: str) -> pl.DataFrame | None:
         """Draw a figure (``draw(png_path)``) into the report; a figure that cannot be drawn from this data
-        (ValueError) becomes a note. Returns the plotted data."""
+        (ValueError, or a column the input lacks) becomes a note. Returns the plotted data."""
         with tempfile.TemporaryDirectory(prefix="soccerlog-report-") as tmp:
             png = Path(tmp) / f"{name}.png"
             try:
                 data = draw(png)
-            except ValueError as exc:
+            except (ValueError, pl.exceptions.ColumnNotFoundError) as exc:
                 self.notes.append(f"figure {name} left out: {exc}")
                 return None
             self.figures[f"{name}.png"] = png.read_bytes()

@@ -13,6 +13,7 @@ import polars as pl
 import pytest
 
 import recorder
+from analysis import figures
 from analysis.report import build_report, detect, markdown_to_html
 from recorder.schema import sim_time_s
 from soccerlog.cli.main import main
@@ -228,3 +229,5 @@ def test_a_figure_that_cannot_be_drawn_becomes_a_note():
     assert rep.figure("x", draw, "caption") is None
     assert rep.notes == ["figure x left out: no ticks"] and not rep.figures
     assert "- figure x left out: no ticks" in rep.to_markdown()
+    assert rep.figure("y", lambda p: figures.action_frequencies(pl.DataFrame({"x": [1]}), p), "c") is None
+    assert rep.notes[1].startswith("figure y left out:") and "state" in rep.notes[1]
