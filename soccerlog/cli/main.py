@@ -42,6 +42,7 @@ COMMANDS: tuple[str, ...] = (
     "index",
     "recover",
     "view",
+    "report",
 )
 
 

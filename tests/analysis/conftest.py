@@ -75,3 +75,46 @@ def game_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
     path = tmp_path_factory.mktemp("view") / "game.mcap"
     play_game(GameConfig("brian", "basic", seconds=30.0, seed=1), sinks=[RecordingSink(path)])
     return path
+
+
+@pytest.fixture(scope="session")
+def train_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real 30 s training game of the learning team (west) against schemademo: decisions, Q-tables."""
+    from soccerlog.learn.games import train
+    from soccerlog.reward import Weights
+
+    path = tmp_path_factory.mktemp("train") / "train.mcap"
+    train(Weights.equal(), path=path, seconds=30.0, seed=0, background=False)
+    return path
+
+
+@pytest.fixture(scope="session")
+def ga_run(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A tiny GA run (3 individuals x 2 generations, 20 s training, 20 s evaluation against null and brian:
+    fitness that differs between individuals), one worker."""
+    from soccerlog.evolve.backends import LocalBackend
+    from soccerlog.evolve.fitness import FitnessSettings
+    from soccerlog.evolve.run import EvolveSettings, evolve
+
+    run_dir = tmp_path_factory.mktemp("ga") / "run"
+    fit = FitnessSettings(train_seconds=20.0, eval_seconds=20.0, eval_opponents=("null", "brian"))
+    evolve(run_dir, EvolveSettings(population=3, generations=2, seed=6, fitness=fit), LocalBackend(1))
+    return run_dir
+
+
+@pytest.fixture(scope="session")
+def reproduction(tmp_path_factory: pytest.TempPathFactory) -> Path:
+    """A real, tiny reproduction: 2 GA runs of 2 x 1, 2 policies per weight set, 20-s games v null and brian."""
+    from soccerlog.evolve.backends import LocalBackend
+    from soccerlog.evolve.fitness import FitnessSettings
+    from soccerlog.evolve.reproduce import ReproduceSettings, reproduce
+    from soccerlog.evolve.run import EvolveSettings
+
+    out = tmp_path_factory.mktemp("repro") / "r"
+    fit = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
+    settings = ReproduceSettings(
+        EvolveSettings(population=2, generations=1, fitness=fit), ga_runs=2, policies=2, eval_games=1,
+        eval_seconds=20.0, opponents=("null", "brian"),
+    )
+    reproduce(out, settings, LocalBackend(1))
+    return out
