@@ -39,7 +39,9 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp())
     scripted = best(lambda: play_game(GameConfig("brian", "brian", seconds=600.0)), args.repeats)
     recorded = best(
-        lambda: play_game(GameConfig("schemademo", "schemademo", seconds=600.0), sinks=[RecordingSink(tmp / "s.mcap")]),
+        lambda: play_game(
+            GameConfig("schemademo", "schemademo", seconds=600.0), sinks=[RecordingSink(tmp / "s.mcap", force=True)]
+        ),
         args.repeats,
     )
     print(f"brian v brian, 600 s, headless:               {scripted:.2f} s")
@@ -48,7 +50,7 @@ def main() -> None:
         path = tmp / f"train-{credit}.mcap"
 
         def training(path: Path = path, credit: str = credit) -> None:
-            train(PAPER_WEIGHTS, path=path, seconds=600.0, seed=0, settings=LearnerSettings(credit=credit))
+            train(PAPER_WEIGHTS, path=path, seconds=600.0, seed=0, settings=LearnerSettings(credit=credit), force=True)
 
         t = best(training, args.repeats)
         print(
