@@ -86,6 +86,7 @@ GAME_SCHEMA: dict[str, Any] = {
     "learner_mode": pl.String,
     "policy_source": pl.String,
     "credit": pl.String,
+    "policy_trained_s": pl.Float64,
     "ga_run": pl.String,
     "ga_generation": pl.Int64,
     "ga_index": pl.Int64,
@@ -274,6 +275,12 @@ def log_kind(config: dict[str, Any]) -> str:
     return "game"
 
 
+def _trained_s(entry: dict[str, Any], tick_s: float) -> float | None:
+    """Simulated seconds the learner's policy had been trained for when the game began (null: no policy)."""
+    ticks = _int(_dict(entry.get("policy")).get("trained_ticks"))
+    return None if ticks is None else ticks * tick_s
+
+
 def _game_row(file: LogFile, log: recorder.Log) -> dict[str, Any]:
     cfg = log.config
     game = _dict(cfg.get("game"))
@@ -314,6 +321,7 @@ def _game_row(file: LogFile, log: recorder.Log) -> dict[str, Any]:
         "learner_mode": entry.get("mode"),
         "policy_source": entry.get("policy_source"),
         "credit": entry.get("credit"),
+        "policy_trained_s": _trained_s(entry, tick_s),
         "ga_run": evolve.get("run") if cfg.get("kind") != "run" else None,
         "ga_generation": _int(evolve.get("generation")),
         "ga_index": _int(evolve.get("index")),
@@ -512,7 +520,10 @@ class Dataset:
     def individuals(self) -> pl.DataFrame:
         """Every individual of every GA run log (``run.mcap``) in the dataset: run (the run folder), generation,
         index, its weights, fitness, train_seed, and its training and evaluation logs (game ids)."""
-        runs = [f for f in self.files if f.path.name == "run.mcap" and f.game not in self.skipped]
+        # a run log is named run.mcap in its run folder; a single log (or a list) given by path may be any name
+        runs = [
+            f for f in self.files if (f.path.name == "run.mcap" or self.root is None) and f.game not in self.skipped
+        ]
         reads = self._report(
             pmap(
                 _guarded(lambda f, log: log.individuals() if log.config.get("kind") == "run" else None),

@@ -12,8 +12,9 @@ OUT gets ``report.md`` (figures beside it in ``OUT/figures/``) and ``report.html
 embedded as base64 PNG, tables as HTML; opens with no other file). OUT is checked before any work
 (``soccerlog.outputs.check_output_dir``); bad input is a ``UserError``.
 
-Loading: the ``_load_*`` functions below read logs with ``recorder`` directly. Each is marked
-``FRAMES:``; they are to be replaced by ``analysis.frames.open_dataset`` when it lands.
+Logs are read into frames by ``analysis.dataset`` (``open_dataset``: ``games``, ``ticks``, ``decisions``,
+``individuals``) and the tournament's cross table by ``analysis.tables.cross_table``; the readers'
+warnings (a damaged log, a file that is no log) become the report's notes.
 """
 
 from __future__ import annotations
@@ -34,12 +35,12 @@ from typing import Any
 
 import polars as pl
 
-import recorder
 from analysis import figures
+from analysis.dataset import INDIVIDUAL_SCHEMA, Dataset, DatasetError, open_dataset
+from analysis.tables import cross_table
 from recorder import schema
 from soccerlog.errors import UserError
 from soccerlog.outputs import atomic_output, check_output_dir, locked_dir
-from soccerlog.reward import score_rate
 
 KINDS = ("log", "tournament", "ga_run", "reproduction", "logs")
 REPORT_MD = "report.md"
@@ -263,131 +264,55 @@ def detect(path: PathLike) -> str:
 # ------------------------------------------------------------------------------------------ loaders
 @contextmanager
 def _collected(report: Report) -> Iterator[None]:
-    """The readers' warnings (damage, absent channels) become the report's notes, one each."""
+    """The readers' warnings (damage, absent channels, files that are no log) become the report's notes, one
+    each; a dataset with nothing readable (DatasetError) is a UserError."""
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
-        yield
-    for w in caught:
-        msg = " ".join(str(w.message).split())
-        if msg not in report.notes:
-            report.notes.append(msg)
-
-
-def _load_log(path: Path) -> recorder.Log:
-    """FRAMES: one log (recorder.open), a LogError as a UserError."""
-    try:
-        return recorder.open(path)
-    except recorder.LogError as exc:
-        raise UserError(str(exc)) from None
-
-
-def _learner_side(log: recorder.Log) -> str | None:
-    learner = log.config.get("learner") or {}
-    return next((s for s in schema.SIDES if s in learner), None)
-
-
-def _log_kind(log: recorder.Log) -> str:
-    side = _learner_side(log)
-    if log.has(schema.TOPIC_INDIVIDUALS):
-        return "ga run log"
-    if side is None:
-        return "game"
-    return "training" if log.config["learner"][side].get("mode") == "learn" else "evaluation"
-
-
-def _load_games(paths: list[Path], report: Report) -> tuple[pl.DataFrame, dict[int, recorder.Log]]:
-    """FRAMES (``games``): one row per readable game log: game, file, kind, west, east, seed, seconds,
-    goals_west, goals_east, learner side, training_s (of the learner's policy), score_rate (of the
-    learner, else of west), recovered. Unreadable files become notes."""
-    rows, logs = [], {}
-    for p in paths:
         try:
-            log = recorder.open(p)
-        except recorder.LogError as exc:
-            report.notes.append(f"{p.name} left out: {exc}")
-            continue
-        if log.has(schema.TOPIC_INDIVIDUALS) or not log.has(schema.TOPIC_STATE):
-            report.notes.append(f"{p.name} left out: not a game log")
-            continue
-        s = log.states()
-        if len(s.tick) == 0:
-            report.notes.append(f"{p.name} left out: no readable tick")
-            continue
-        game = log.config.get("game") or {}
-        side = _learner_side(log)
-        gw, ge = (int(x) for x in s.score[-1])
-        own, opp = (gw, ge) if side != "east" else (ge, gw)
-        trained = None
-        if side is not None:
-            policy = (log.config["learner"][side].get("policy") or {})
-            if policy.get("trained_ticks") is not None:
-                trained = int(policy["trained_ticks"]) * log.tick_ns / 1e9
-        game_id = len(rows)
-        logs[game_id] = log
-        rows.append(
-            {
-                "game": game_id,
-                "file": p.name,
-                "kind": _log_kind(log),
-                "west": str(game.get("west", "?")),
-                "east": str(game.get("east", "?")),
-                "seed": game.get("seed"),
-                "seconds": float(len(s.tick) * log.tick_ns / 1e9),
-                "goals_west": gw,
-                "goals_east": ge,
-                "learner": side,
-                "training_s": trained,
-                "score_rate": score_rate(own, opp),
-                "recovered": bool(log.recovered),
-            }
-        )
-    schema_ = {
-        "game": pl.Int64, "file": pl.String, "kind": pl.String, "west": pl.String, "east": pl.String,
-        "seed": pl.Int64, "seconds": pl.Float64, "goals_west": pl.Int64, "goals_east": pl.Int64,
-        "learner": pl.String, "training_s": pl.Float64, "score_rate": pl.Float64, "recovered": pl.Boolean,
-    }
-    return pl.DataFrame(rows, schema=schema_), logs
+            yield
+        except DatasetError as exc:
+            raise UserError(str(exc)) from None
+        finally:
+            for w in caught:
+                msg = " ".join(str(w.message).split())
+                if msg not in report.notes:
+                    report.notes.append(msg)
 
 
-def _load_ticks(logs: dict[int, recorder.Log]) -> pl.DataFrame:
-    """FRAMES (``ticks``): the per-tick tables of the logs with a ``game`` column."""
-    frames = [log.steps_frame().with_columns(game=pl.lit(g, dtype=pl.Int64)) for g, log in logs.items()]
-    return pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
+def _games_table(games: pl.DataFrame) -> pl.DataFrame:
+    """The report's view of a ``games`` frame: one row per game log, the learner's score rate (else west's)."""
+    return games.select(
+        "game", "kind", "west", "east", "seed",
+        pl.col("sim_seconds").alias("seconds"),
+        pl.col("score_west").alias("goals_west"),
+        pl.col("score_east").alias("goals_east"),
+        pl.col("learner_side").alias("learner"),
+        pl.col("policy_trained_s").alias("training_s"),
+        score_rate=pl.when(pl.col("learner_side") == "east")
+        .then(pl.col("score_rate_east"))
+        .otherwise(pl.col("score_rate_west")),
+        damaged=pl.col("damaged"),
+    )
 
 
-def _load_decisions(logs: dict[int, recorder.Log]) -> pl.DataFrame:
-    """FRAMES (``decisions``): the learners' decisions of the logs with a ``game`` column."""
-    frames = [
-        log.decisions_frame().with_columns(game=pl.lit(g, dtype=pl.Int64))
-        for g, log in logs.items()
-        if log.has(schema.TOPIC_DECISIONS)
-    ]
-    return pl.concat(frames, how="diagonal_relaxed") if frames else pl.DataFrame()
+def _run_individuals(run_dirs: list[Path]) -> pl.DataFrame:
+    """The individuals of GA runs (their ``run.mcap``), ``run`` the run folder's name."""
+    if not run_dirs:
+        return pl.DataFrame(schema=INDIVIDUAL_SCHEMA)
+    ind = open_dataset([r / "run.mcap" for r in run_dirs]).individuals
+    return ind.with_columns(pl.col("run").map_elements(lambda r: Path(r).name, return_dtype=pl.String))
 
 
-def _load_run(run_dir: Path) -> tuple[dict[str, Any], pl.DataFrame, pl.DataFrame]:
-    """FRAMES (``individuals``): a GA run's settings, its individuals (generation, index, fitness,
-    train_seed, the twelve weights) and generations (generation, best, mean, std, best_so_far)."""
+def _weights_of(row: dict[str, Any]) -> dict[str, float]:
+    return {m: float(row[f"weights.{m}"]) for m in schema.METRIC_NAMES}
+
+
+def _settings_json(run_dir: Path) -> dict[str, Any]:
     try:
         settings = json.loads((run_dir / "settings.json").read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
         raise UserError(f"{run_dir / 'settings.json'} cannot be read ({exc})") from None
-    log = _load_log(run_dir / "run.mcap")
-    return (settings, *_run_frames(log))
-
-
-def _run_frames(log: recorder.Log) -> tuple[pl.DataFrame, pl.DataFrame]:
-    if not log.has(schema.TOPIC_INDIVIDUALS):
-        raise UserError(f"{log.path} is not a GA run log (no {schema.TOPIC_INDIVIDUALS})")
-    ind, gen = log.individuals(), log.generations()
-    individuals = pl.DataFrame(
-        {"generation": ind.tick, "index": ind.index, "fitness": ind.fitness, "train_seed": ind.train_seed}
-        | {m: ind.weights[:, i] for i, m in enumerate(schema.METRIC_NAMES)}
-    )
-    generations = pl.DataFrame(
-        {"generation": gen.tick, "best": gen.best, "mean": gen.mean, "std": gen.std, "best_so_far": gen.best_so_far}
-    )
-    return individuals, generations
+    return settings if isinstance(settings, dict) else {}
 
 
 def _read_text(path: Path) -> str:
@@ -398,19 +323,17 @@ def _read_text(path: Path) -> str:
 
 
 # ------------------------------------------------------------------------------------------ sections
-def _describe_log(log: recorder.Log, report: Report, ticks: pl.DataFrame) -> None:
-    game = log.config.get("game") or {}
-    kind = _log_kind(log)
-    gw, ge = int(ticks["score_west"][-1]), int(ticks["score_east"][-1])
-    side = _learner_side(log)
+def _describe_log(game: dict[str, Any], report: Report, ticks: pl.DataFrame) -> None:
+    """What the log is (its ``games`` row), its goals and metric means (its ``ticks``)."""
     facts = pl.DataFrame(
         {
             "item": ["kind", "west", "east", "seed", "length (s)", "final score", "weights", "learner side",
                      "recovered (damaged or unfinished)"],
             "value": [
-                kind, str(game.get("west", "?")), str(game.get("east", "?")), str(game.get("seed", "?")),
-                f"{ticks['t'][-1]:g}", f"{gw} - {ge}", str(log.config.get("weights_source", "equal")),
-                side or "-", "yes" if log.recovered else "no",
+                game["kind"], str(game["west"] or "?"), str(game["east"] or "?"),
+                "?" if game["seed"] is None else str(game["seed"]), f"{ticks['t'][-1]:g}",
+                f"{game['score_west']} - {game['score_east']}", game["weights_source"] or "equal",
+                game["learner_side"] or "-", "yes" if (game["damaged"] or game["recovered"]) else "no",
             ],
         }
     )
@@ -424,13 +347,12 @@ def _describe_log(log: recorder.Log, report: Report, ticks: pl.DataFrame) -> Non
     else:
         report.table(goals, "Every goal: simulated time (s), the scoring side, the score after it.")
     report.heading("Metrics")
-    cols = [c for c in ticks.columns if "." in c and not c.endswith("PossessionState")]
     means = []
     for m in [*schema.METRIC_NAMES, "reward"]:
         row: dict[str, Any] = {"metric": m}
         for s in schema.SIDES:
             c = f"{s}.{m}"
-            row[f"{s} mean"] = ticks[c].mean() if c in cols else None
+            row[f"{s} mean"] = ticks[c].mean() if c in ticks.columns else None
         means.append(row)
     report.table(pl.DataFrame(means), "Mean over the game's ticks of each metric (each side's perspective) and of "
                  "the reward per tick (under the recorded weights).")
@@ -440,16 +362,17 @@ def report_log(path: Path) -> Report:
     """One log: what it is, its goals, metric means, the timeline and the heatmaps; a learner's actions."""
     report = Report(f"Report: {path.name}")
     with _collected(report):
-        log = _load_log(path)
-        if log.has(schema.TOPIC_INDIVIDUALS):
-            individuals, generations = _run_frames(log)
-            _ga_sections(report, (log.config.get("evolve") or {}), individuals, generations, None)
+        ds = open_dataset(path, use_catalog=False)
+        game = ds.catalog().row(0, named=True)
+        if game["kind"] == "ga-run":
+            settings = _settings_json(path.parent) if (path.parent / "settings.json").is_file() else {}
+            _ga_sections(report, settings, ds.individuals, None)
             return report
-        if not log.has(schema.TOPIC_STATE) or log.n_ticks == 0:
+        if not game["ticks"]:
             raise UserError(f"{path}: no readable game state (/game/state); nothing to report")
-        ticks = log.steps_frame()
-        _describe_log(log, report, ticks)
-        side = _learner_side(log) or "west"
+        ticks = ds.ticks()
+        _describe_log(game, report, ticks)
+        side = game["learner_side"] or "west"
         report.heading("Figures")
         report.figure("timeline", lambda p: figures.game_timeline(ticks, p, side=side, title=path.name),
                       f"Score, rewards and {side}'s metrics over time; dashed lines are goals.")
@@ -462,8 +385,8 @@ def report_log(path: Path) -> Report:
                 f"Correlation of each metric with goals scored / conceded in the next {HORIZON_S:g} s "
                 "(one game: read it as a hint).",
             )
-        if log.has(schema.TOPIC_DECISIONS):
-            decisions = log.decisions_frame()
+        decisions = ds.decisions()
+        if decisions.height:
             _learner_sections(report, decisions)
     return report
 
@@ -482,9 +405,9 @@ def _learner_sections(report: Report, decisions: pl.DataFrame) -> None:
 
 
 def _ga_sections(
-    report: Report, settings: dict[str, Any], individuals: pl.DataFrame, generations: pl.DataFrame,
-    best: dict[str, float] | None,
+    report: Report, settings: dict[str, Any], individuals: pl.DataFrame, best: dict[str, float] | None
 ) -> None:
+    """A GA run's settings, fitness per generation (from its ``individuals``), the best weights, the fittest."""
     flat = _flatten(settings)
     if flat:
         report.heading("Settings")
@@ -493,11 +416,11 @@ def _ga_sections(
     data = report.figure("fitness", lambda p: figures.fitness_per_generation(individuals, p),
                          "Fitness of every individual (dots), the best and the mean per generation, mean +- s.d.")
     if data is not None:
-        report.table(data.join(generations.select("generation", "best_so_far"), on="generation", how="left"),
+        report.table(data.with_columns(best_so_far=pl.col("best").cum_max()),
                      "Per generation: individuals, best, mean, population s.d., worst fitness; best so far.")
-    if best is None and generations.height:
-        last = individuals.sort(["fitness", "generation", "index"], descending=[True, False, False]).row(0, named=True)
-        best = {m: float(last[m]) for m in schema.METRIC_NAMES}
+    if best is None and individuals.height:
+        fittest = individuals.sort(["fitness", "generation", "index"], descending=[True, False, False])
+        best = _weights_of(fittest.row(0, named=True))
     if best is not None:
         report.heading("Best weights")
         frame = pl.DataFrame({m: [best[m]] for m in schema.METRIC_NAMES})
@@ -531,8 +454,8 @@ def report_ga_run(path: Path) -> Report:
     """A GA run folder: settings, fitness per generation, the best weights."""
     report = Report(f"GA run report: {path.name}")
     with _collected(report):
-        settings, individuals, generations = _load_run(path)
-        _ga_sections(report, settings, individuals, generations, _best_json(path))
+        settings = _settings_json(path)
+        _ga_sections(report, settings, _run_individuals([path]), _best_json(path))
     return report
 
 
@@ -561,17 +484,19 @@ def report_reproduction(path: Path) -> Report:
                           "Table 2: mean over GA runs of each best weight, sorted by |mean|, error bars = s.d. over "
                           "runs.")
         if runs:
-            inds = pl.concat([_load_run(r)[1].with_columns(run=pl.lit(r.name)) for r in runs])
+            inds = _run_individuals(runs)
             report.heading("GA runs")
             report.figure("fitness", lambda p: figures.fitness_per_generation(inds, p, run="run"),
                           "Fitness per generation of every GA run.")
     return report
 
 
-def _dataset_sections(report: Report, games: pl.DataFrame, logs: dict[int, recorder.Log]) -> None:
+EVALUATION_KINDS = ("evaluation", "ga-evaluation")
+
+
+def _dataset_sections(report: Report, ds: Dataset, games: pl.DataFrame) -> None:
     """Figures over many game logs: learning, actions, where the ball was, what announces goals."""
-    ticks = _load_ticks(logs)
-    evals = games.filter(pl.col("training_s").is_not_null() & (pl.col("kind") == "evaluation"))
+    evals = games.filter(pl.col("training_s").is_not_null() & pl.col("kind").is_in(EVALUATION_KINDS))
     if evals.height:
         report.heading("Score rate against training length")
         data = report.figure("score_rate_vs_training", lambda p: figures.score_rate_vs_training(evals, p),
@@ -579,12 +504,13 @@ def _dataset_sections(report: Report, games: pl.DataFrame, logs: dict[int, recor
                              "its 95% CI.")
         if data is not None:
             report.table(data)
-    decisions = _load_decisions(logs)
+    decisions = ds.decisions(games)
     if decisions.height:
         _learner_sections(report, decisions)
+    ticks = ds.ticks(games=games)
     if ticks.height:
         report.heading("Where the ball and the teams were")
-        report.figure("heatmaps", lambda p: figures.position_heatmaps(ticks, p, title=f"{len(logs)} games"),
+        report.figure("heatmaps", lambda p: figures.position_heatmaps(ticks, p, title=f"{games.height} games"),
                       "Pooled over the games.")
         if ticks["goal"].is_not_null().any():
             report.heading("Which metrics announce goals")
@@ -598,22 +524,31 @@ def _dataset_sections(report: Report, games: pl.DataFrame, logs: dict[int, recor
                 report.table(data)
 
 
+def _readable_games(ds: Dataset) -> pl.DataFrame:
+    """The report's games table of a dataset: its game logs with at least one readable tick."""
+    games = ds.games
+    for g in games.filter(pl.col("ticks").fill_null(0) == 0)["game"].to_list():
+        warnings.warn(f"{g} left out: no readable tick", stacklevel=2)
+    return _games_table(games.filter(pl.col("ticks").fill_null(0) > 0))
+
+
 def report_logs(path: Path) -> Report:
     """A folder of game logs (training, evaluation): a games table and the figures over them."""
     report = Report(f"Logs report: {path.name}")
     with _collected(report):
-        games, logs = _load_games(_mcaps(path), report)
+        ds = open_dataset(path, use_catalog=False)
+        games = _readable_games(ds)
         if games.is_empty():
             raise UserError(f"{path}: none of its .mcap files is a readable game log")
         report.heading("Games")
-        report.table(games.drop("game"), f"{games.height} game logs.")
-        _dataset_sections(report, games, logs)
+        report.table(games, f"{games.height} game logs.")
+        _dataset_sections(report, ds, games)
     return report
 
 
-def _tournament_games(path: Path) -> pl.DataFrame:
-    """FRAMES (``games`` of a tournament): west, east, seed, goals_west, goals_east from games.parquet or
-    the game files under games/."""
+def _tournament_records(path: Path) -> pl.DataFrame:
+    """The tournament's own records of its games (not logs: ``games.parquet`` or ``games/*.json``): west,
+    east, seed, goals_west, goals_east."""
     if (path / "games.parquet").is_file():
         try:
             return pl.read_parquet(path / "games.parquet")
@@ -629,23 +564,42 @@ def _tournament_games(path: Path) -> pl.DataFrame:
 
 
 def report_tournament(path: Path) -> Report:
-    """A tournament: its cross table as written and as a heatmap; over its logs (DIR/logs/) if recorded."""
+    """A tournament: its cross table as written and as a heatmap, from its logs (DIR/logs/) when every game
+    is logged, else from its records; the figures over its logs."""
     report = Report(f"Tournament report: {path.name}")
     with _collected(report):
-        games = _tournament_games(path)
-        if games.is_empty():
+        records = _tournament_records(path)
+        has_logs = (path / "logs").is_dir() and bool(_mcaps(path / "logs"))
+        ds = open_dataset(path / "logs", use_catalog=False) if has_logs else None
+        logged = _readable_games(ds) if ds is not None else None
+        ended = ds.games.filter(pl.col("ended").fill_null(False)) if ds is not None else None
+        if records.is_empty() and (ended is None or ended.is_empty()):
             raise UserError(f"{path}: the tournament has no finished game yet")
         report.heading("Cross table")
         if (path / "table.md").is_file():
             report.markdown(_read_text(path / "table.md"))
-        report.figure("cross_table", lambda p: figures.cross_table_heatmap(games, p),
-                      "Mean goal difference of the row team against the column team, with its W-D-L.")
-        if (path / "logs").is_dir() and _mcaps(path / "logs"):
-            logged, logs = _load_games(_mcaps(path / "logs"), report)
-            if logged.height:
-                report.heading("Games (from the logs)")
-                report.table(logged.drop("game", "learner", "training_s"), f"{logged.height} game logs.")
-                _dataset_sections(report, logged, logs)
+        if ended is not None and ended.height >= records.height:
+            cells = cross_table(ended)
+            report.figure(
+                "cross_table",
+                lambda p: figures.cross_table_heatmap(
+                    ended.rename({"score_west": "goals_west", "score_east": "goals_east"}), p
+                ),
+                "Mean goal difference of the row team against the column team, with its W-D-L (from the logs).",
+            )
+            report.table(cells, f"The cross table recomputed from the {ended.height} game logs.")
+        else:
+            if ended is not None:
+                report.notes.append(
+                    f"cross table from the tournament's records: only {ended.height} of its {records.height} games "
+                    "have a finished log"
+                )
+            report.figure("cross_table", lambda p: figures.cross_table_heatmap(records, p),
+                          "Mean goal difference of the row team against the column team, with its W-D-L.")
+        if ds is not None and logged is not None and logged.height:
+            report.heading("Games (from the logs)")
+            report.table(logged.drop("learner", "training_s"), f"{logged.height} game logs.")
+            _dataset_sections(report, ds, logged)
     return report
 
 

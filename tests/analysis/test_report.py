@@ -102,7 +102,7 @@ def test_report_of_a_folder_of_training_and_evaluation_logs(tmp_path, ga_run):
     kind, rep = build_report(folder)
     games = tables(rep)[0]
     assert games.height == len(list(folder.glob("*.mcap"))) == 9  # 3 x (training + 2 evaluation games)
-    assert sorted(games["kind"].unique().to_list()) == ["evaluation", "training"]
+    assert sorted(games["kind"].unique().to_list()) == ["ga-evaluation", "ga-training"]
     assert (games.filter(pl.col("kind") == "evaluation")["training_s"] == 20.0).all()
     assert "score_rate_vs_training.png" in figures_of(rep) and "actions_by_region.png" in figures_of(rep)
 
@@ -160,8 +160,8 @@ def test_a_folder_mixing_logs_and_other_files(tmp_path, game_log):
     (d / "b.mcap").write_bytes(b"garbage, not a log")
     (d / "readme.txt").write_text("hello")
     _, rep = build_report(d)
-    assert tables(rep)[0]["file"].to_list() == ["a.mcap"]
-    assert any("b.mcap left out" in n for n in rep.notes)
+    assert tables(rep)[0]["game"].to_list() == ["a.mcap"]
+    assert any("b.mcap" in n and "left out" in n for n in rep.notes)
 
 
 @pytest.mark.parametrize("case", ["empty", "no logs", "not a log", "missing", "only bad logs"])
