@@ -34,12 +34,18 @@ def test_the_sample_dataset_holds_each_kind_and_flags_the_damaged_log() -> None:
         warnings.simplefilter("always")
         games = ds.games
     kinds = dict(games.group_by("kind").len().iter_rows())
-    assert kinds == {"game": 4, "training": 1, "evaluation": 4, "ga-training": 8, "ga-evaluation": 8, "tournament": 6}
+    # ga-*: the GA run (3 x 2 individuals: a training and an evaluation game each) and the reproduction (its two
+    # 2 x 2 GA runs, then 6 policies: one training game and two evaluation games, v null on each side)
+    assert kinds == {
+        "game": 4, "training": 1, "evaluation": 4, "tournament": 6,
+        "ga-training": 6 + 8 + 6, "ga-evaluation": 6 + 8 + 12,
+    }
     damaged = games.filter(games["damaged"])
     assert damaged["game"].to_list() == ["damaged/brian-null-30s-truncated.mcap"]
     assert 0 < damaged["ticks"][0] < damaged["ticks_planned"][0] == 600
     assert any("brian-null-30s-truncated.mcap" in str(w.message) for w in caught)
-    assert ds.individuals.height == 8  # the GA run: 4 x 2
+    runs = dict(ds.individuals.group_by("run").len().iter_rows())
+    assert runs == {"ga-run": 6, "reproduction/ga-0": 4, "reproduction/ga-1": 4}
 
 
 def test_the_truncated_sample_reads_up_to_the_damage() -> None:
