@@ -222,7 +222,7 @@ def position_heatmaps(
                 }
             )
         )
-    fig, axes = plt.subplots(1, 3, figsize=(15, 3.0), layout="constrained")
+    fig, axes = plt.subplots(1, 3, figsize=(12, 2.7), layout="constrained")
     labels = {"ball": "ball", "west": "west robots (all five)", "east": "east robots (all five)"}
     cmaps = {"ball": "Greys", "west": "Blues", "east": "Reds"}
     for ax, name in zip(axes, entities, strict=True):
@@ -316,7 +316,7 @@ def metric_goal_correlation(
     ax.axvline(0, color="0.3", lw=0.8)
     ax.set_xlabel("Pearson correlation r (dimensionless)")
     ax.grid(axis="x", alpha=0.3)
-    ax.legend(fontsize=8, loc="lower right")
+    ax.legend(fontsize=8, loc="upper center", bbox_to_anchor=(0.5, -0.1), ncol=2)
     n_games = ticks["game"].n_unique() if "game" in ticks.columns else 1
     ax.set_title(
         (title or "Which metrics announce goals")
@@ -436,11 +436,21 @@ def score_rate_vs_training(
         pts = frame if key is None else frame.filter(pl.col(group) == key)
         c = colours[k % len(colours)]
         label = "" if key is None else f"{key}: "
-        ax.scatter(pts["training_s"], pts["score_rate"], s=10, alpha=0.35, color=c, label=f"{label}one game")
+        px = pts["training_s"].to_numpy().astype(np.float64)
+        span = float(np.ptp(px)) if px.size and np.ptp(px) > 0 else max(float(np.abs(px).max(initial=1.0)), 1.0)
+        jitter = np.random.default_rng(k).uniform(-0.015, 0.015, px.size) * span  # only spreads the dots
+        ax.scatter(px + jitter, pts["score_rate"], s=14, alpha=0.45, color=c,
+                   label=f"{label}one game (dots, spread sideways)")
         x, m = sub["training_s"].to_numpy(), sub["mean"].to_numpy()
         err = np.vstack([m - sub["ci_lo"].to_numpy(), sub["ci_hi"].to_numpy() - m])
         ax.errorbar(x, m, yerr=err, fmt="o-", color=c, capsize=5, lw=1.5, label=f"{label}mean, 95% CI")
+        for xi, mi, ni in zip(x, m, sub["n"].to_list(), strict=True):
+            ax.annotate(f"n={ni}", (xi, mi), xytext=(8, 0), textcoords="offset points", fontsize=8, color=c,
+                        va="center")
     ax.axhline(0, color="0.4", lw=0.8)
+    lengths = sorted(set(out["training_s"].to_list()))
+    if len(lengths) <= 12:
+        ax.set_xticks(lengths, [f"{v:g}" for v in lengths])  # only the lengths played: the dots' spread is jitter
     ax.set_xlabel("training length (simulated s)")
     ax.set_ylabel("score rate (Equation 3, goals)")
     ax.grid(alpha=0.3)
@@ -542,6 +552,10 @@ def fitness_per_generation(
         ax.fill_between(g, sub["mean"] - sub["std"], sub["mean"] + sub["std"], color=c, alpha=0.15,
                         label="mean +- s.d. (band)" if k == 0 else None)
     ax.axhline(0, color="0.4", lw=0.8)
+    f_all = individuals["fitness"].drop_nulls().to_numpy()
+    if f_all.size and np.ptp(f_all) == 0:
+        ax.text(0.5, 0.62, f"every one of the {f_all.size} individuals has fitness {f_all[0]:g}",
+                transform=ax.transAxes, ha="center", fontsize=10, color="0.25")
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness (mean score rate, goals)")
     ax.xaxis.get_major_locator().set_params(integer=True)
@@ -647,7 +661,9 @@ def table1_bars(results: pl.DataFrame, path: PathLike, *, title: str | None = No
             m = np.array([r["mean"] for r in rs])
             err = np.array([[r["mean"] - r["ci_lo"] for r in rs], [r["ci_hi"] - r["mean"] for r in rs]])
             n = rs[0]["n"]
-            a.bar(x, m, width=0.38, yerr=err, capsize=4, color=colours[grp], label=f"{grp} weights ({n} policies)")
+            bars = a.bar(x, m, width=0.38, yerr=err, capsize=4, color=colours[grp],
+                         label=f"{grp} weights ({n} policies)")
+            a.bar_label(bars, labels=[f"{v:.2f}" for v in m], padding=3, fontsize=8)
     for a, opps in ((ax, opponents), (axt, ["total"])):
         a.set_xticks(range(len(opps)), opps)
         a.axhline(0, color="0.3", lw=0.8)

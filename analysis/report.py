@@ -575,9 +575,10 @@ def report_tournament(path: Path) -> Report:
         ended = ds.games.filter(pl.col("ended").fill_null(False)) if ds is not None else None
         if records.is_empty() and (ended is None or ended.is_empty()):
             raise UserError(f"{path}: the tournament has no finished game yet")
-        report.heading("Cross table")
         if (path / "table.md").is_file():
-            report.markdown(_read_text(path / "table.md"))
+            report.markdown(_read_text(path / "table.md"))  # its own heading, one level down
+        else:
+            report.heading("Cross table")
         if ended is not None and ended.height >= records.height:
             cells = cross_table(ended)
             report.figure(
