@@ -1,7 +1,7 @@
 """Matplotlib figures over polars frames: one function per figure, each writing PNG or SVG (by the output's
 suffix, Agg backend, no display) and returning the data it plotted as a polars DataFrame.
 
-Inputs are the frames of ``analysis.frames`` (or of ``soccerlog export``): a per-tick table (one game, or
+Inputs are the frames of ``analysis.dataset`` (or of ``soccerlog export``): a per-tick table (one game, or
 many with a ``game`` column), goal events, games, decisions, GA individuals, a reproduction's results.
 
 - :func:`game_timeline`: a game's metrics and rewards over time, goals marked.
