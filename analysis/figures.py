@@ -31,6 +31,7 @@ import polars as pl  # noqa: E402
 from matplotlib.figure import Figure  # noqa: E402
 from matplotlib.patches import Rectangle  # noqa: E402
 
+from analysis.tables import cross_table  # noqa: E402
 from recorder.schema import METRIC_NAMES, SIDES  # noqa: E402
 from soccerlog.learn.state import REGION_NAMES  # noqa: E402
 from soccerlog.learn.state import decode as decode_state  # noqa: E402
@@ -332,34 +333,15 @@ def metric_goal_correlation(
 # -------------------------------------------------------------------------------- (d) cross table
 def cross_table_frame(games: pl.DataFrame) -> pl.DataFrame:
     """Each team against each other over both side assignments: team, opponent, games, goal_diff (mean
-    per game, team minus opponent), wins, draws, losses; rows ordered as the standings (points/game)."""
-    a = games.select(
-        pl.col("west").alias("team"), pl.col("east").alias("opponent"),
-        pl.col("goals_west").alias("gf"), pl.col("goals_east").alias("ga"),
-    )
-    b = games.select(
-        pl.col("east").alias("team"), pl.col("west").alias("opponent"),
-        pl.col("goals_east").alias("gf"), pl.col("goals_west").alias("ga"),
-    )
-    both = pl.concat([a, b])
-    pairs = (
-        both.group_by("team", "opponent")
-        .agg(
-            games=pl.len(),
-            goal_diff=(pl.col("gf") - pl.col("ga")).mean(),
-            wins=(pl.col("gf") > pl.col("ga")).sum(),
-            draws=(pl.col("gf") == pl.col("ga")).sum(),
-            losses=(pl.col("gf") < pl.col("ga")).sum(),
-        )
-    )
+    per game, team minus opponent), wins, draws, losses; rows ordered as the standings (points/game).
+    The counts are `analysis.tables.cross_table`'s; input columns goals_west/goals_east or score_west/score_east."""
+    g = games.rename({"goals_west": "score_west", "goals_east": "score_east"}, strict=False)
+    if "ended" not in g.columns:
+        g = g.with_columns(ended=pl.lit(True))
+    pairs = cross_table(g)
     order = (
-        both.group_by("team")
-        .agg(
-            ppg=(
-                3 * (pl.col("gf") > pl.col("ga")).cast(pl.Int64) + (pl.col("gf") == pl.col("ga")).cast(pl.Int64)
-            ).mean(),
-            gd=(pl.col("gf") - pl.col("ga")).mean(),
-        )
+        pairs.group_by("team")
+        .agg(ppg=pl.col("points").sum() / pl.col("games").sum(), gd=pl.col("goal_diff").sum() / pl.col("games").sum())
         .sort(["ppg", "gd", "team"], descending=[True, True, False])["team"]
         .to_list()
     )
@@ -370,8 +352,7 @@ def cross_table_frame(games: pl.DataFrame) -> pl.DataFrame:
             c=pl.col("opponent").replace_strict(rank, return_dtype=pl.Int64),
         )
         .sort("r", "c")
-        .drop("r", "c")
-        .with_columns(pl.col("wins", "draws", "losses").cast(pl.Int64), pl.col("games").cast(pl.Int64))
+        .select("team", "opponent", "games", pl.col("goal_diff_mean").alias("goal_diff"), "wins", "draws", "losses")
     )
 
 
