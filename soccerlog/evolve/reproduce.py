@@ -104,6 +104,28 @@ def quick(preset_fitness: FitnessSettings, preset: str) -> ReproduceSettings:
     )
 
 
+#: The columns of results.parquet, one row per evaluation game.
+RESULTS_SCHEMA: dict[str, Any] = {
+    "weights": pl.String,
+    "run": pl.Int64,
+    "policy": pl.Int64,
+    "train_seed": pl.Int64,
+    "opponent": pl.String,
+    "side": pl.String,
+    "seed": pl.Int64,
+    "goals_for": pl.Int64,
+    "goals_against": pl.Int64,
+    "score_rate": pl.Float64,
+    "log": pl.String,
+}
+
+
+def results_frame(rows: list[dict[str, Any]]) -> pl.DataFrame:
+    """results.parquet's frame of per-game rows (the schema given, not inferred: ``run`` is null for the
+    equal-weights rows, which come first and may be more than polars infers a type from)."""
+    return pl.DataFrame(rows, schema=RESULTS_SCHEMA)
+
+
 @dataclass
 class Reproduction:
     settings: ReproduceSettings
@@ -179,7 +201,7 @@ def _reproduce(out: Path, settings: ReproduceSettings, backend: Backend, on_stag
                     "log": str(Path(game.path).relative_to(out)),
                 }
             )
-    results = pl.DataFrame(rows)
+    results = results_frame(rows)
     tmp = out / f".results.parquet.tmp{os.getpid()}"
     results.write_parquet(tmp)
     os.replace(tmp, out / "results.parquet")
