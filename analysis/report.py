@@ -40,7 +40,10 @@ from analysis.dataset import INDIVIDUAL_SCHEMA, Dataset, DatasetError, open_data
 from analysis.tables import cross_table
 from recorder import schema
 from soccerlog.errors import UserError
+from soccerlog.evolve.run import BEST_JSON
 from soccerlog.outputs import atomic_output, check_output_dir, locked_dir
+from soccerlog.reward import load_weights
+from soccerlog.tournament import GAMES_DIR, games_frame, load_games
 
 KINDS = ("log", "tournament", "ga_run", "reproduction", "logs")
 REPORT_MD = "report.md"
@@ -443,11 +446,11 @@ def _flatten(d: dict[str, Any], prefix: str = "") -> dict[str, Any]:
 
 
 def _best_json(run_dir: Path) -> dict[str, float] | None:
+    """The run's best weights (``best.json``, read as every weights file is), or None if it has none."""
     try:
-        data = json.loads((run_dir / "best.json").read_text(encoding="utf-8"))
-    except (OSError, ValueError):
+        return load_weights(run_dir / BEST_JSON).to_dict()
+    except UserError:
         return None
-    return data if isinstance(data, dict) and all(m in data for m in schema.METRIC_NAMES) else None
 
 
 def report_ga_run(path: Path) -> Report:
@@ -547,20 +550,14 @@ def report_logs(path: Path) -> Report:
 
 
 def _tournament_records(path: Path) -> pl.DataFrame:
-    """The tournament's own records of its games (not logs: ``games.parquet`` or ``games/*.json``): west,
+    """The tournament's own records of its games (not logs: ``games/*.json``, else ``games.parquet``): west,
     east, seed, goals_west, goals_east."""
-    if (path / "games.parquet").is_file():
-        try:
-            return pl.read_parquet(path / "games.parquet")
-        except Exception as exc:  # polars raises several types for a damaged file
-            raise UserError(f"{path / 'games.parquet'} cannot be read ({exc})") from None
-    rows = []
-    for p in sorted((path / "games").glob("*.json")):
-        try:
-            rows.append(json.loads(p.read_text(encoding="utf-8")))
-        except (OSError, ValueError) as exc:
-            raise UserError(f"{p} is not a game record ({exc})") from None
-    return pl.DataFrame(rows)
+    if (path / GAMES_DIR).is_dir():
+        return games_frame(load_games(path))
+    try:
+        return pl.read_parquet(path / "games.parquet")
+    except Exception as exc:  # polars raises several types for a damaged file
+        raise UserError(f"{path / 'games.parquet'} cannot be read ({exc})") from None
 
 
 def report_tournament(path: Path) -> Report:
