@@ -375,16 +375,24 @@ def cross_table_heatmap(games: pl.DataFrame, path: PathLike, *, title: str | Non
     fig, ax = plt.subplots(figsize=(size + 1.2, size))
     im = ax.imshow(m, cmap="RdBu", vmin=-lim, vmax=lim)
     for (i, j), s in text.items():
-        ax.text(j, i, s, ha="center", va="center", fontsize=8 if n <= 8 else 6,
-                color="white" if abs(m[i, j]) > 0.6 * lim else "black")
+        ax.text(
+            j,
+            i,
+            s,
+            ha="center",
+            va="center",
+            fontsize=8 if n <= 8 else 6,
+            color="white" if abs(m[i, j]) > 0.6 * lim else "black",
+        )
     ax.set_xticks(range(n), order, rotation=45, ha="right")
     ax.set_yticks(range(n), order)
     ax.set_xlabel("opponent (column team)")
     ax.set_ylabel("team (row team)")
     cb = fig.colorbar(im, ax=ax, fraction=0.046, pad=0.04)
     cb.set_label("mean goal difference per game (goals)")
-    ax.set_title((title or "Tournament cross table") + f"\n{games.height} games; cells: goal difference, W-D-L",
-                 fontsize=10)
+    ax.set_title(
+        (title or "Tournament cross table") + f"\n{games.height} games; cells: goal difference, W-D-L", fontsize=10
+    )
     fig.tight_layout()
     _save(fig, path)
     return cells
@@ -420,14 +428,16 @@ def score_rate_vs_training(
         px = pts["training_s"].to_numpy().astype(np.float64)
         span = float(np.ptp(px)) if px.size and np.ptp(px) > 0 else max(float(np.abs(px).max(initial=1.0)), 1.0)
         jitter = np.random.default_rng(k).uniform(-0.015, 0.015, px.size) * span  # only spreads the dots
-        ax.scatter(px + jitter, pts["score_rate"], s=14, alpha=0.45, color=c,
-                   label=f"{label}one game (dots, spread sideways)")
+        ax.scatter(
+            px + jitter, pts["score_rate"], s=14, alpha=0.45, color=c, label=f"{label}one game (dots, spread sideways)"
+        )
         x, m = sub["training_s"].to_numpy(), sub["mean"].to_numpy()
         err = np.vstack([m - sub["ci_lo"].to_numpy(), sub["ci_hi"].to_numpy() - m])
         ax.errorbar(x, m, yerr=err, fmt="o-", color=c, capsize=5, lw=1.5, label=f"{label}mean, 95% CI")
         for xi, mi, ni in zip(x, m, sub["n"].to_list(), strict=True):
-            ax.annotate(f"n={ni}", (xi, mi), xytext=(8, 0), textcoords="offset points", fontsize=8, color=c,
-                        va="center")
+            ax.annotate(
+                f"n={ni}", (xi, mi), xytext=(8, 0), textcoords="offset points", fontsize=8, color=c, va="center"
+            )
     ax.axhline(0, color="0.4", lw=0.8)
     lengths = sorted(set(out["training_s"].to_list()))
     if len(lengths) <= 12:
@@ -481,8 +491,15 @@ def action_frequencies(
         ax.barh(range(len(REGION_NAMES)), 100 * share[:, j], left=100 * left, color=cmap(j), label=names[j])
         for i in range(len(REGION_NAMES)):
             if share[i, j] >= 0.08:
-                ax.text(100 * (left[i] + share[i, j] / 2), i, f"{100 * share[i, j]:.0f}", ha="center",
-                        va="center", fontsize=8, color="white")
+                ax.text(
+                    100 * (left[i] + share[i, j] / 2),
+                    i,
+                    f"{100 * share[i, j]:.0f}",
+                    ha="center",
+                    va="center",
+                    fontsize=8,
+                    color="white",
+                )
         left += share[:, j]
     ax.set_yticks(range(len(REGION_NAMES)), [f"{nm} (n={int(totals[i, 0])})" for i, nm in enumerate(REGION_NAMES)])
     ax.invert_yaxis()
@@ -525,18 +542,37 @@ def fitness_per_generation(
         pts = individuals if key is None else individuals.filter(pl.col(run) == key)
         label = "" if key is None else f"{key}: "
         jitter = np.random.default_rng(k).uniform(-0.12, 0.12, pts.height)  # only spreads the dots
-        ax.scatter(pts["generation"].to_numpy() + jitter, pts["fitness"], s=10, alpha=0.35, color=c,
-                   label="individuals (dots)" if k == 0 else None)
+        ax.scatter(
+            pts["generation"].to_numpy() + jitter,
+            pts["fitness"],
+            s=10,
+            alpha=0.35,
+            color=c,
+            label="individuals (dots)" if k == 0 else None,
+        )
         g = sub["generation"].to_numpy()
         ax.plot(g, sub["best"], "o-", color=c, label=f"{label}best")
         ax.plot(g, sub["mean"], "s--", color=c, label=f"{label}mean")
-        ax.fill_between(g, sub["mean"] - sub["std"], sub["mean"] + sub["std"], color=c, alpha=0.15,
-                        label="mean +- s.d. (band)" if k == 0 else None)
+        ax.fill_between(
+            g,
+            sub["mean"] - sub["std"],
+            sub["mean"] + sub["std"],
+            color=c,
+            alpha=0.15,
+            label="mean +- s.d. (band)" if k == 0 else None,
+        )
     ax.axhline(0, color="0.4", lw=0.8)
     f_all = individuals["fitness"].drop_nulls().to_numpy()
     if f_all.size and np.ptp(f_all) == 0:
-        ax.text(0.5, 0.62, f"every one of the {f_all.size} individuals has fitness {f_all[0]:g}",
-                transform=ax.transAxes, ha="center", fontsize=10, color="0.25")
+        ax.text(
+            0.5,
+            0.62,
+            f"every one of the {f_all.size} individuals has fitness {f_all[0]:g}",
+            transform=ax.transAxes,
+            ha="center",
+            fontsize=10,
+            color="0.25",
+        )
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness (mean score rate, goals)")
     ax.xaxis.get_major_locator().set_params(integer=True)
@@ -579,8 +615,15 @@ def weights_bars(weights: pl.DataFrame, path: PathLike, *, title: str | None = N
         ax.errorbar([], [], xerr=[], color="k", capsize=3, label="+- s.d. over runs")
     if w.shape[0] > 1:
         for r in range(w.shape[0]):
-            ax.scatter(w[r, order], y + np.random.default_rng(r).uniform(-0.2, 0.2, y.size), s=12, color="0.2",
-                       zorder=3, marker="o", label="one run's weight" if r == 0 else None)
+            ax.scatter(
+                w[r, order],
+                y + np.random.default_rng(r).uniform(-0.2, 0.2, y.size),
+                s=12,
+                color="0.2",
+                zorder=3,
+                marker="o",
+                label="one run's weight" if r == 0 else None,
+            )
     ax.set_yticks(y, [METRIC_NAMES[i] for i in order], fontsize=9)
     ax.invert_yaxis()
     ax.axvline(0, color="0.3", lw=0.8)
@@ -642,8 +685,9 @@ def table1_bars(results: pl.DataFrame, path: PathLike, *, title: str | None = No
             m = np.array([r["mean"] for r in rs])
             err = np.array([[r["mean"] - r["ci_lo"] for r in rs], [r["ci_hi"] - r["mean"] for r in rs]])
             n = rs[0]["n"]
-            bars = a.bar(x, m, width=0.38, yerr=err, capsize=4, color=colours[grp],
-                         label=f"{grp} weights ({n} policies)")
+            bars = a.bar(
+                x, m, width=0.38, yerr=err, capsize=4, color=colours[grp], label=f"{grp} weights ({n} policies)"
+            )
             a.bar_label(bars, labels=[f"{v:.2f}" for v in m], padding=3, fontsize=8)
     for a, opps in ((ax, opponents), (axt, ["total"])):
         a.set_xticks(range(len(opps)), opps)
@@ -653,8 +697,9 @@ def table1_bars(results: pl.DataFrame, path: PathLike, *, title: str | None = No
     ax.set_ylabel("score rate (mean over policies, goals)")
     axt.set_ylabel("sum over opponents (goals)")
     ax.legend(fontsize=8)
-    fig.suptitle(title or "Table 1: score rates under equal and learned weights (error bars: 95% CI over policies)",
-                 fontsize=10)
+    fig.suptitle(
+        title or "Table 1: score rates under equal and learned weights (error bars: 95% CI over policies)", fontsize=10
+    )
     fig.tight_layout()
     _save(fig, path)
     return out

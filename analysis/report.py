@@ -285,7 +285,11 @@ def _collected(report: Report) -> Iterator[None]:
 def _games_table(games: pl.DataFrame) -> pl.DataFrame:
     """The report's view of a ``games`` frame: one row per game log, the learner's score rate (else west's)."""
     return games.select(
-        "game", "kind", "west", "east", "seed",
+        "game",
+        "kind",
+        "west",
+        "east",
+        "seed",
         pl.col("sim_seconds").alias("seconds"),
         pl.col("score_west").alias("goals_west"),
         pl.col("score_east").alias("goals_east"),
@@ -330,13 +334,27 @@ def _describe_log(game: dict[str, Any], report: Report, ticks: pl.DataFrame) -> 
     """What the log is (its ``games`` row), its goals and metric means (its ``ticks``)."""
     facts = pl.DataFrame(
         {
-            "item": ["kind", "west", "east", "seed", "length (s)", "final score", "weights", "learner side",
-                     "recovered (damaged or unfinished)"],
+            "item": [
+                "kind",
+                "west",
+                "east",
+                "seed",
+                "length (s)",
+                "final score",
+                "weights",
+                "learner side",
+                "recovered (damaged or unfinished)",
+            ],
             "value": [
-                game["kind"], str(game["west"] or "?"), str(game["east"] or "?"),
-                "?" if game["seed"] is None else str(game["seed"]), f"{ticks['t'][-1]:g}",
-                f"{game['score_west']} - {game['score_east']}", game["weights_source"] or "equal",
-                game["learner_side"] or "-", "yes" if (game["damaged"] or game["recovered"]) else "no",
+                game["kind"],
+                str(game["west"] or "?"),
+                str(game["east"] or "?"),
+                "?" if game["seed"] is None else str(game["seed"]),
+                f"{ticks['t'][-1]:g}",
+                f"{game['score_west']} - {game['score_east']}",
+                game["weights_source"] or "equal",
+                game["learner_side"] or "-",
+                "yes" if (game["damaged"] or game["recovered"]) else "no",
             ],
         }
     )
@@ -357,8 +375,11 @@ def _describe_log(game: dict[str, Any], report: Report, ticks: pl.DataFrame) -> 
             c = f"{s}.{m}"
             row[f"{s} mean"] = ticks[c].mean() if c in ticks.columns else None
         means.append(row)
-    report.table(pl.DataFrame(means), "Mean over the game's ticks of each metric (each side's perspective) and of "
-                 "the reward per tick (under the recorded weights).")
+    report.table(
+        pl.DataFrame(means),
+        "Mean over the game's ticks of each metric (each side's perspective) and of "
+        "the reward per tick (under the recorded weights).",
+    )
 
 
 def report_log(path: Path) -> Report:
@@ -377,10 +398,16 @@ def report_log(path: Path) -> Report:
         _describe_log(game, report, ticks)
         side = game["learner_side"] or "west"
         report.heading("Figures")
-        report.figure("timeline", lambda p: figures.game_timeline(ticks, p, side=side, title=path.name),
-                      f"Score, rewards and {side}'s metrics over time; dashed lines are goals.")
-        report.figure("heatmaps", lambda p: figures.position_heatmaps(ticks, p, title=path.name),
-                      "Share of ticks the ball and each team's robots spent in each cell of the field.")
+        report.figure(
+            "timeline",
+            lambda p: figures.game_timeline(ticks, p, side=side, title=path.name),
+            f"Score, rewards and {side}'s metrics over time; dashed lines are goals.",
+        )
+        report.figure(
+            "heatmaps",
+            lambda p: figures.position_heatmaps(ticks, p, title=path.name),
+            "Share of ticks the ball and each team's robots spent in each cell of the field.",
+        )
         if ticks["goal"].is_not_null().any():
             report.figure(
                 "metric_goal_correlation",
@@ -397,14 +424,19 @@ def report_log(path: Path) -> Report:
 def _learner_sections(report: Report, decisions: pl.DataFrame) -> None:
     report.heading("Learner decisions")
     counts = (
-        decisions.group_by("action", "action_name").agg(decisions=pl.len(), mean_reward=pl.col("reward").mean())
+        decisions.group_by("action", "action_name")
+        .agg(decisions=pl.len(), mean_reward=pl.col("reward").mean())
         .sort("action")
         .with_columns(share=pl.col("decisions") / decisions.height)
     )
-    report.table(counts, f"{decisions.height} decisions: how often each action was chosen, and its mean "
-                 "discounted reward.")
-    report.figure("actions_by_region", lambda p: figures.action_frequencies(decisions, p),
-                  "Share of each action among the decisions taken in each region (the learner's attacking frame).")
+    report.table(
+        counts, f"{decisions.height} decisions: how often each action was chosen, and its mean discounted reward."
+    )
+    report.figure(
+        "actions_by_region",
+        lambda p: figures.action_frequencies(decisions, p),
+        "Share of each action among the decisions taken in each region (the learner's attacking frame).",
+    )
 
 
 def _ga_sections(
@@ -416,11 +448,16 @@ def _ga_sections(
         report.heading("Settings")
         report.table(pl.DataFrame({"setting": list(flat), "value": [_fmt(v) for v in flat.values()]}))
     report.heading("Fitness per generation")
-    data = report.figure("fitness", lambda p: figures.fitness_per_generation(individuals, p),
-                         "Fitness of every individual (dots), the best and the mean per generation, mean +- s.d.")
+    data = report.figure(
+        "fitness",
+        lambda p: figures.fitness_per_generation(individuals, p),
+        "Fitness of every individual (dots), the best and the mean per generation, mean +- s.d.",
+    )
     if data is not None:
-        report.table(data.with_columns(best_so_far=pl.col("best").cum_max()),
-                     "Per generation: individuals, best, mean, population s.d., worst fitness; best so far.")
+        report.table(
+            data.with_columns(best_so_far=pl.col("best").cum_max()),
+            "Per generation: individuals, best, mean, population s.d., worst fitness; best so far.",
+        )
     if best is None and individuals.height:
         fittest = individuals.sort(["fitness", "generation", "index"], descending=[True, False, False])
         best = _weights_of(fittest.row(0, named=True))
@@ -472,8 +509,11 @@ def report_reproduction(path: Path) -> Report:
             raise UserError(f"{path / 'results.parquet'} cannot be read ({exc})") from None
         report.heading("Table 1")
         report.markdown(_read_text(path / "table1.md"))
-        data = report.figure("table1", lambda p: figures.table1_bars(results, p),
-                             "Table 1: each cell's mean over policies with its 95% t interval.")
+        data = report.figure(
+            "table1",
+            lambda p: figures.table1_bars(results, p),
+            "Table 1: each cell's mean over policies with its 95% t interval.",
+        )
         if data is not None:
             report.table(data, "The plotted cells.")
         runs = sorted((p for p in path.glob("ga-*") if (p / "run.mcap").is_file()), key=lambda p: p.name)
@@ -483,14 +523,19 @@ def report_reproduction(path: Path) -> Report:
             report.markdown(_read_text(path / "table2.md"))
         if bests:
             frame = pl.DataFrame([{"run": k} | v for k, v in bests.items()])
-            report.figure("table2", lambda p: figures.weights_bars(frame, p),
-                          "Table 2: mean over GA runs of each best weight, sorted by |mean|, error bars = s.d. over "
-                          "runs.")
+            report.figure(
+                "table2",
+                lambda p: figures.weights_bars(frame, p),
+                "Table 2: mean over GA runs of each best weight, sorted by |mean|, error bars = s.d. over runs.",
+            )
         if runs:
             inds = _run_individuals(runs)
             report.heading("GA runs")
-            report.figure("fitness", lambda p: figures.fitness_per_generation(inds, p, run="run"),
-                          "Fitness per generation of every GA run.")
+            report.figure(
+                "fitness",
+                lambda p: figures.fitness_per_generation(inds, p, run="run"),
+                "Fitness per generation of every GA run.",
+            )
     return report
 
 
@@ -502,9 +547,11 @@ def _dataset_sections(report: Report, ds: Dataset, games: pl.DataFrame) -> None:
     evals = games.filter(pl.col("training_s").is_not_null() & pl.col("kind").is_in(EVALUATION_KINDS))
     if evals.height:
         report.heading("Score rate against training length")
-        data = report.figure("score_rate_vs_training", lambda p: figures.score_rate_vs_training(evals, p),
-                             "Each evaluation game's score rate (the learner's), per training length the mean and "
-                             "its 95% CI.")
+        data = report.figure(
+            "score_rate_vs_training",
+            lambda p: figures.score_rate_vs_training(evals, p),
+            "Each evaluation game's score rate (the learner's), per training length the mean and its 95% CI.",
+        )
         if data is not None:
             report.table(data)
     decisions = ds.decisions(games)
@@ -513,8 +560,11 @@ def _dataset_sections(report: Report, ds: Dataset, games: pl.DataFrame) -> None:
     ticks = ds.ticks(games=games)
     if ticks.height:
         report.heading("Where the ball and the teams were")
-        report.figure("heatmaps", lambda p: figures.position_heatmaps(ticks, p, title=f"{games.height} games"),
-                      "Pooled over the games.")
+        report.figure(
+            "heatmaps",
+            lambda p: figures.position_heatmaps(ticks, p, title=f"{games.height} games"),
+            "Pooled over the games.",
+        )
         if ticks["goal"].is_not_null().any():
             report.heading("Which metrics announce goals")
             data = report.figure(
@@ -592,8 +642,11 @@ def report_tournament(path: Path) -> Report:
                     f"cross table from the tournament's records: only {ended.height} of its {records.height} games "
                     "have a finished log"
                 )
-            report.figure("cross_table", lambda p: figures.cross_table_heatmap(records, p),
-                          "Mean goal difference of the row team against the column team, with its W-D-L.")
+            report.figure(
+                "cross_table",
+                lambda p: figures.cross_table_heatmap(records, p),
+                "Mean goal difference of the row team against the column team, with its W-D-L.",
+            )
         if ds is not None and logged is not None and logged.height:
             report.heading("Games (from the logs)")
             report.table(logged.drop("learner", "training_s"), f"{logged.height} game logs.")

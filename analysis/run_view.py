@@ -66,14 +66,19 @@ def send_run(data: RunData, rec: rr.RecordingStream) -> None:
         sel = ind.index == index
         path = f"fitness/individuals/i{int(index):02d}"
         rec.log(path, rr.SeriesPoints(colors=[120, 120, 120], marker_sizes=3.0, markers="circle"), static=True)
-        rec.send_columns(path, indexes=[rr.TimeColumn(TIMELINE_GENERATION, sequence=ind.generation[sel])],
-                         columns=rr.Scalars.columns(scalars=ind.fitness[sel]))
+        rec.send_columns(
+            path,
+            indexes=[rr.TimeColumn(TIMELINE_GENERATION, sequence=ind.generation[sel])],
+            columns=rr.Scalars.columns(scalars=ind.fitness[sel]),
+        )
     colours = {"best": [230, 120, 30], "mean": [60, 120, 220], "best_so_far": [40, 170, 80]}
     for name, colour in colours.items():
-        rec.log(f"fitness/{name}", rr.SeriesLines(colors=colour, names=name.replace("_", " "), widths=2.0),
-                static=True)
-        rec.send_columns(f"fitness/{name}", indexes=[rr.TimeColumn(TIMELINE_GENERATION, sequence=gen.generation)],
-                         columns=rr.Scalars.columns(scalars=getattr(gen, name)))
+        rec.log(f"fitness/{name}", rr.SeriesLines(colors=colour, names=name.replace("_", " "), widths=2.0), static=True)
+        rec.send_columns(
+            f"fitness/{name}",
+            indexes=[rr.TimeColumn(TIMELINE_GENERATION, sequence=gen.generation)],
+            columns=rr.Scalars.columns(scalars=getattr(gen, name)),
+        )
     rec.log("weights/names", rr.TextDocument("Bars in order: " + ", ".join(METRIC_NAMES)), static=True)
     for k in range(len(gen)):
         rec.set_time(TIMELINE_GENERATION, sequence=int(gen.generation[k]))
@@ -85,8 +90,11 @@ def send_run(data: RunData, rec: rr.RecordingStream) -> None:
 
 def run_blueprint(data: RunData) -> rrb.Blueprint:
     """Fitness and weights on the left, the best individual's game (field and rewards) on the right."""
-    fitness = rrb.TimeSeriesView(name="Fitness of every individual; best, mean, best so far", origin="/fitness",
-                                 plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True))
+    fitness = rrb.TimeSeriesView(
+        name="Fitness of every individual; best, mean, best so far",
+        origin="/fitness",
+        plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True),
+    )
     weights = rrb.BarChartView(name="Best weights so far (canonical metric order)", origin="/weights/best_so_far")
     names = rrb.TextDocumentView(name="Metrics", origin="/weights/names")
     left = rrb.Vertical(fitness, weights, names, row_shares=[3, 3, 1])
@@ -94,8 +102,9 @@ def run_blueprint(data: RunData) -> rrb.Blueprint:
         return rrb.Blueprint(left, rrb.TimePanel(timeline=TIMELINE_GENERATION))
     game = view.game_blueprint(data.best_game)
     field = game.root_container.contents[0]  # the game layout's left column: field and events
-    return rrb.Blueprint(rrb.Horizontal(left, field, column_shares=[2, 3]),
-                         rrb.TimePanel(timeline=TIMELINE_GENERATION, state="expanded"))
+    return rrb.Blueprint(
+        rrb.Horizontal(left, field, column_shares=[2, 3]), rrb.TimePanel(timeline=TIMELINE_GENERATION, state="expanded")
+    )
 
 
 def save_run_rrd(data: RunData, path: str | os.PathLike[str]) -> Path:

@@ -42,9 +42,7 @@ def cross_table(games: pl.DataFrame) -> pl.DataFrame:
             draws=(pl.col("own") == pl.col("other")).sum().cast(pl.Int64),
             losses=(pl.col("own") < pl.col("other")).sum().cast(pl.Int64),
         )
-        .with_columns(
-            goal_diff_mean=pl.col("goal_diff") / pl.col("games"), points=3 * pl.col("wins") + pl.col("draws")
-        )
+        .with_columns(goal_diff_mean=pl.col("goal_diff") / pl.col("games"), points=3 * pl.col("wins") + pl.col("draws"))
         .select(list(CROSS_SCHEMA))
         .sort("team", "opponent")
     )

@@ -100,8 +100,17 @@ _GROUP_OF = {name: group for group, _, names in METRIC_GROUPS for name in names}
 REWARD_PARTS: tuple[str, ...] = ("immediate", "delayed", "total")
 
 # Draw order in the field view (higher on top).
-_ORDER = {"zones": 1.0, "lines": 2.0, "vicinity": 3.0, "hull": 4.0, "goals": 5.0, "robots": 10.0,
-          "headings": 11.0, "ball": 12.0, "score": 13.0}
+_ORDER = {
+    "zones": 1.0,
+    "lines": 2.0,
+    "vicinity": 3.0,
+    "hull": 4.0,
+    "goals": 5.0,
+    "robots": 10.0,
+    "headings": 11.0,
+    "ball": 12.0,
+    "score": 13.0,
+}
 
 
 def metric_path(name: str, side: str) -> str:
@@ -193,9 +202,14 @@ class GameData:
             return batch.select(batch.tick < tick)
 
         return GameData(
-            config=self.config, states=cut(self.states), actions=cut(self.actions),
-            metrics={s: cut(m) for s, m in self.metrics.items()}, rewards={s: cut(r) for s, r in self.rewards.items()},
-            events=[e for e in self.events if e.tick < tick], warnings=self.warnings, tick_ns=self.tick_ns,
+            config=self.config,
+            states=cut(self.states),
+            actions=cut(self.actions),
+            metrics={s: cut(m) for s, m in self.metrics.items()},
+            rewards={s: cut(r) for s, r in self.rewards.items()},
+            events=[e for e in self.events if e.tick < tick],
+            warnings=self.warnings,
+            tick_ns=self.tick_ns,
         )
 
     @property
@@ -453,15 +467,25 @@ def send_game(data: GameData, rec: rr.RecordingStream) -> None:
     for side in SIDES:
         static(
             f"field/goals/{side}",
-            rr.LineStrips2D([goal_strip(g, side)], colors=COLOURS[side], radii=0.01, draw_order=_ORDER["goals"],
-                            labels=f"{data.team(side)} goal", show_labels=False),
+            rr.LineStrips2D(
+                [goal_strip(g, side)],
+                colors=COLOURS[side],
+                radii=0.01,
+                draw_order=_ORDER["goals"],
+                labels=f"{data.team(side)} goal",
+                show_labels=False,
+            ),
         )
     goal_centres = {"west": WEST_GOAL_XY, "east": EAST_GOAL_XY}
     for side in SIDES:
         static(
             f"field/vicinity/{side}_goal",
-            rr.LineStrips2D([goal_vicinity_strip(g, goal_centres[side], params.goal_vicinity_radius_m)],
-                            colors=VICINITY_COLOUR + (140,), radii=0.003, draw_order=_ORDER["vicinity"]),
+            rr.LineStrips2D(
+                [goal_vicinity_strip(g, goal_centres[side], params.goal_vicinity_radius_m)],
+                colors=VICINITY_COLOUR + (140,),
+                radii=0.003,
+                draw_order=_ORDER["vicinity"],
+            ),
         )
 
     # -- states ----------------------------------------------------------------------------------------
@@ -474,40 +498,69 @@ def send_game(data: GameData, rec: rr.RecordingStream) -> None:
         for s, side in enumerate(SIDES):
             sl = slice(s * N_PLAYERS, (s + 1) * N_PLAYERS)
             lengths = np.full(n, N_PLAYERS)
-            static(f"field/robots/{side}", rr.Points2D.from_fields(
-                radii=g.robot_radius_m, colors=COLOURS[side], show_labels=True, draw_order=_ORDER["robots"]))
+            static(
+                f"field/robots/{side}",
+                rr.Points2D.from_fields(
+                    radii=g.robot_radius_m, colors=COLOURS[side], show_labels=True, draw_order=_ORDER["robots"]
+                ),
+            )
             pos = st.robot_xy[:, sl].reshape(-1, 2)
             lab = _take_rows(labels, n, 10, sl)
-            columns(f"field/robots/{side}", st.tick,
-                    rr.Points2D.columns(positions=pos, labels=lab).partition(lengths))
-            static(f"field/headings/{side}", rr.Arrows2D.from_fields(
-                colors=(255, 255, 255), radii=0.006, draw_order=_ORDER["headings"]))
-            columns(f"field/headings/{side}", st.tick,
-                    rr.Arrows2D.columns(origins=pos, vectors=arrows[:, sl].reshape(-1, 2)).partition(lengths))
+            columns(f"field/robots/{side}", st.tick, rr.Points2D.columns(positions=pos, labels=lab).partition(lengths))
+            static(
+                f"field/headings/{side}",
+                rr.Arrows2D.from_fields(colors=(255, 255, 255), radii=0.006, draw_order=_ORDER["headings"]),
+            )
+            columns(
+                f"field/headings/{side}",
+                st.tick,
+                rr.Arrows2D.columns(origins=pos, vectors=arrows[:, sl].reshape(-1, 2)).partition(lengths),
+            )
             verts, hull_len = hull_strips(st.robot_xy[:, sl])
-            static(f"field/hull/{side}", rr.LineStrips2D.from_fields(
-                colors=COLOURS[side] + (200,), radii=0.005, draw_order=_ORDER["hull"]))
-            columns(f"field/hull/{side}", st.tick,
-                    [rr.ComponentColumn(rr.LineStrips2D.descriptor_strips(), _Arrow(_strips_array(verts, hull_len)))])
-        static("field/ball", rr.Points2D.from_fields(radii=g.ball_radius_m, colors=BALL_COLOUR,
-                                                     draw_order=_ORDER["ball"]))
+            static(
+                f"field/hull/{side}",
+                rr.LineStrips2D.from_fields(colors=COLOURS[side] + (200,), radii=0.005, draw_order=_ORDER["hull"]),
+            )
+            columns(
+                f"field/hull/{side}",
+                st.tick,
+                [rr.ComponentColumn(rr.LineStrips2D.descriptor_strips(), _Arrow(_strips_array(verts, hull_len)))],
+            )
+        static(
+            "field/ball", rr.Points2D.from_fields(radii=g.ball_radius_m, colors=BALL_COLOUR, draw_order=_ORDER["ball"])
+        )
         columns("field/ball", st.tick, rr.Points2D.columns(positions=st.ball_xy))
         r = params.ball_vicinity_radius_m
-        static("field/vicinity/ball", rr.Ellipses2D.from_fields(
-            half_sizes=[r, r], colors=VICINITY_COLOUR, line_radii=0.003, draw_order=_ORDER["vicinity"]))
+        static(
+            "field/vicinity/ball",
+            rr.Ellipses2D.from_fields(
+                half_sizes=[r, r], colors=VICINITY_COLOUR, line_radii=0.003, draw_order=_ORDER["vicinity"]
+            ),
+        )
         columns("field/vicinity/ball", st.tick, rr.Ellipses2D.columns(centers=st.ball_xy))
         for s, side in enumerate(SIDES):
-            static(f"score/{side}", rr.SeriesLines(colors=COLOURS[side], names=f"{data.team(side)} ({side})",
-                                                   interpolation_mode="StepAfter"))
+            static(
+                f"score/{side}",
+                rr.SeriesLines(
+                    colors=COLOURS[side], names=f"{data.team(side)} ({side})", interpolation_mode="StepAfter"
+                ),
+            )
             columns(f"score/{side}", st.tick, rr.Scalars.columns(scalars=st.score[:, s].astype(np.float64)))
         # The score on the field: one row where it changes.
         change = np.ones(n, dtype=bool)
         change[1:] = (st.score[1:] != st.score[:-1]).any(axis=1)
         ch = np.flatnonzero(change)
         texts = [f"{data.team('west')} {w} - {e} {data.team('east')}" for w, e in st.score[ch].tolist()]
-        static("field/score", rr.Points2D.from_fields(
-            positions=[[0.0, g.half_width_m + 0.08]], radii=0.002, colors=(255, 255, 255), show_labels=True,
-            draw_order=_ORDER["score"]))
+        static(
+            "field/score",
+            rr.Points2D.from_fields(
+                positions=[[0.0, g.half_width_m + 0.08]],
+                radii=0.002,
+                colors=(255, 255, 255),
+                show_labels=True,
+                draw_order=_ORDER["score"],
+            ),
+        )
         columns("field/score", st.tick[ch], rr.Points2D.columns(labels=texts))
 
     # -- metrics and rewards ---------------------------------------------------------------------------
@@ -521,9 +574,14 @@ def send_game(data: GameData, rec: rr.RecordingStream) -> None:
         rw = data.rewards.get(side)
         if rw is not None and len(rw):
             for part in REWARD_PARTS:
-                static(f"rewards/{side}/{part}", rr.SeriesLines(colors=_reward_colour(side, part),
-                                                                names=f"{side} {part}",
-                                                                widths=2.0 if part == "total" else 1.0))
+                static(
+                    f"rewards/{side}/{part}",
+                    rr.SeriesLines(
+                        colors=_reward_colour(side, part),
+                        names=f"{side} {part}",
+                        widths=2.0 if part == "total" else 1.0,
+                    ),
+                )
                 columns(f"rewards/{side}/{part}", rw.tick, rr.Scalars.columns(scalars=getattr(rw, part)))
 
     # -- events ----------------------------------------------------------------------------------------
@@ -614,24 +672,33 @@ def game_blueprint(
         origin="/events",
         columns=rrb.TextLogColumns(
             timeline_columns=[rrbe.TimelineColumn(TIMELINE_TIME)],
-            text_log_columns=[rrbe.TextLogColumn("EntityPath", visible=False), rrbe.TextLogColumn("LogLevel"),
-                              rrbe.TextLogColumn("Body")],
+            text_log_columns=[
+                rrbe.TextLogColumn("EntityPath", visible=False),
+                rrbe.TextLogColumn("LogLevel"),
+                rrbe.TextLogColumn("Body"),
+            ],
         ),
     )
-    rewards = rrb.TimeSeriesView(name="Rewards", origin="/rewards", axis_x=window,
-                                 plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True))
+    rewards = rrb.TimeSeriesView(
+        name="Rewards", origin="/rewards", axis_x=window, plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True)
+    )
     so_far = rrb.TimeAxis(  # the score plot: the whole game up to the cursor
         view_range=rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.cursor_relative())
     )
-    score = rrb.TimeSeriesView(name="Score", origin="/score", axis_x=so_far,
-                               plot_legend=rrb.PlotLegend(corner="LeftTop"))
+    score = rrb.TimeSeriesView(
+        name="Score", origin="/score", axis_x=so_far, plot_legend=rrb.PlotLegend(corner="LeftTop")
+    )
     tabs = []
     for group, group_title, names in METRIC_GROUPS:
         y_range = _GROUP_RANGE[group]
         views = [
-            rrb.TimeSeriesView(name=name, origin=f"/metrics/{group}/{name}", axis_x=window,
-                               axis_y=rrb.ScalarAxis(range=y_range) if y_range else None,
-                               plot_legend=rrb.PlotLegend(visible=False))
+            rrb.TimeSeriesView(
+                name=name,
+                origin=f"/metrics/{group}/{name}",
+                axis_x=window,
+                axis_y=rrb.ScalarAxis(range=y_range) if y_range else None,
+                plot_legend=rrb.PlotLegend(visible=False),
+            )
             for name in names
         ]
         tabs.append(rrb.Grid(*views, grid_columns=2 if len(views) > 1 else 1, name=group_title))
@@ -740,8 +807,9 @@ class WebServer:
         self.workdir.cleanup()
 
 
-def serve_web(data: GameData, *, web_port: int = 9090, grpc_port: int = 9876, bind: str = "127.0.0.1",
-              timeout_s: float = 60.0) -> WebServer:
+def serve_web(
+    data: GameData, *, web_port: int = 9090, grpc_port: int = 9876, bind: str = "127.0.0.1", timeout_s: float = 60.0
+) -> WebServer:
     """Serve the game to Rerun's web viewer, listening on ``bind`` only (localhost by default).
 
     rerun-sdk 0.41's ``serve_grpc`` and ``serve_web_viewer`` take no bind address (they listen on every
@@ -759,13 +827,18 @@ def serve_web(data: GameData, *, web_port: int = 9090, grpc_port: int = 9876, bi
         raise OSError("the rerun binary is not installed (rerun-sdk's rerun_cli)")
     workdir = tempfile.TemporaryDirectory(prefix="soccerlog-view-")
     rrd = save_rrd(data, Path(workdir.name) / "game.rrd")
-    cmd = [exe, "--serve-web", "--bind", bind, "--web-viewer-port", str(web_port), "--port", str(grpc_port),
-           str(rrd)]
+    cmd = [exe, "--serve-web", "--bind", bind, "--web-viewer-port", str(web_port), "--port", str(grpc_port), str(rrd)]
     env = dict(os.environ, RUST_LOG="warn")
     log_path = Path(workdir.name) / "rerun.log"  # a file, not a pipe: a chatty server never blocks on it
     with open(log_path, "w") as log_file:
-        proc = subprocess.Popen(cmd, stdin=subprocess.DEVNULL, stdout=subprocess.DEVNULL, stderr=log_file, env=env,
-                                preexec_fn=_die_with_parent)
+        proc = subprocess.Popen(
+            cmd,
+            stdin=subprocess.DEVNULL,
+            stdout=subprocess.DEVNULL,
+            stderr=log_file,
+            env=env,
+            preexec_fn=_die_with_parent,
+        )
     host = _url_host(bind)
     server = WebServer(
         f"http://{host}:{web_port}/?url={quote(f'rerun+http://{host}:{grpc_port}/proxy', safe='')}", proc, workdir

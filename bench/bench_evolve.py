@@ -30,13 +30,17 @@ def main() -> None:
     tmp = Path(tempfile.mkdtemp())
     fitness = FitnessSettings()
     pop = make_optimizer(EvolveSettings(population=args.evals)).ask()
-    inds = [Individual(str(tmp / "evals"), 0, i, tuple(map(float, pop[i])), 1000 + i, fitness, "bench")
-            for i in range(args.evals)]
+    inds = [
+        Individual(str(tmp / "evals"), 0, i, tuple(map(float, pop[i])), 1000 + i, fitness, "bench")
+        for i in range(args.evals)
+    ]
     t0 = time.perf_counter()
     LocalBackend(args.workers).map(inds, lambda r: None)
     dt = time.perf_counter() - t0
-    print(f"{args.evals} fitness evaluations (600 s training + 200 s evaluation each) on {args.workers} workers: "
-          f"{dt:.1f} s = {args.evals / dt * 60:.1f} evaluations per minute")
+    print(
+        f"{args.evals} fitness evaluations (600 s training + 200 s evaluation each) on {args.workers} workers: "
+        f"{dt:.1f} s = {args.evals / dt * 60:.1f} evaluations per minute"
+    )
     est = args.population * args.generations / (args.evals / dt) / 60
     print(f"a GA run of {args.population} x {args.generations} at this rate: about {est:.1f} minutes")
     if args.full:

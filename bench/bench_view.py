@@ -26,8 +26,10 @@ def record(path: Path, seconds: float) -> None:
 
     t0 = time.perf_counter()
     result = play_game(GameConfig("sibhetero", "kechze", seconds=seconds, seed=0), sinks=[RecordingSink(path)])
-    print(f"recorded {path.name}: {result.ticks} ticks, score {result.score_west}-{result.score_east} "
-          f"({time.perf_counter() - t0:.1f} s, not timed)")
+    print(
+        f"recorded {path.name}: {result.ticks} ticks, score {result.score_west}-{result.score_east} "
+        f"({time.perf_counter() - t0:.1f} s, not timed)"
+    )
 
 
 def main() -> None:
@@ -58,8 +60,10 @@ def main() -> None:
     verdict = "goal met" if best < GOAL_S else ("must met, goal missed" if best < MUST_S else "MUST MISSED")
     print(f"read log        best {min(reads):.3f} s")
     print(f"build+write rrd best {min(writes):.3f} s  ({size:.1f} MB)")
-    print(f"log -> .rrd: {best:.3f} s for {n} ticks (best of {args.repeats}; must < {MUST_S} s, "
-          f"goal < {GOAL_S} s: {verdict})")
+    print(
+        f"log -> .rrd: {best:.3f} s for {n} ticks (best of {args.repeats}; must < {MUST_S} s, "
+        f"goal < {GOAL_S} s: {verdict})"
+    )
 
 
 if __name__ == "__main__":

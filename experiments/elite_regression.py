@@ -42,8 +42,10 @@ def main(argv: list[str]) -> int:
             selected.append(f_sel)
             again.append(f_again)
             means.append(f_mean)
-            print(f"{run_dir} g{g:02d}: elite selected at {f_sel:.2f}, re-evaluated {f_again:.2f}, "
-                  f"next generation's mean {f_mean:.2f}")
+            print(
+                f"{run_dir} g{g:02d}: elite selected at {f_sel:.2f}, re-evaluated {f_again:.2f}, "
+                f"next generation's mean {f_mean:.2f}"
+            )
     for name, xs in (("selected at", selected), ("re-evaluated", again), ("generation mean", means)):
         lo, hi = mean_ci(xs)
         print(f"{name}: mean {np.mean(xs):.2f} [95% CI {lo:.2f}, {hi:.2f}] over {len(xs)} elites")

@@ -39,33 +39,57 @@ def main() -> int:
     args = ap.parse_args()
     s = json.loads((args.beside / "settings.json").read_text())
     f = dict(s["evolve"]["fitness"])
-    f.update(eval_games=s["eval_games"], eval_seconds=s["eval_seconds"], eval_opponents=tuple(s["opponents"]),
-             eval_sides=("west", "east"))
+    f.update(
+        eval_games=s["eval_games"],
+        eval_seconds=s["eval_seconds"],
+        eval_opponents=tuple(s["opponents"]),
+        eval_sides=("west", "east"),
+    )
     fitness = FitnessSettings(**f)
     w = tuple(float(x) for x in load_weights(args.weights).vector)
-    inds = [Individual(str(args.output), 0, k, w, POLICY_SEED0 + 100 * k, fitness, "table1_of", folder_name="learned")
-            for k in range(s["policies"])]
+    inds = [
+        Individual(str(args.output), 0, k, w, POLICY_SEED0 + 100 * k, fitness, "table1_of", folder_name="learned")
+        for k in range(s["policies"])
+    ]
     done = LocalBackend(args.workers).map(inds, lambda r: print(f"  policy {r.index} done", flush=True))
-    rows = [{"weights": "new", "policy": r.index, "opponent": g.opponent, "score_rate": g.score_rate,
-             "goals_for": g.goals_for, "goals_against": g.goals_against, "side": g.side, "run": None, "seed": g.seed,
-             "train_seed": 0, "log": g.path} for r in done for g in r.games]
+    rows = [
+        {
+            "weights": "new",
+            "policy": r.index,
+            "opponent": g.opponent,
+            "score_rate": g.score_rate,
+            "goals_for": g.goals_for,
+            "goals_against": g.goals_against,
+            "side": g.side,
+            "run": None,
+            "seed": g.seed,
+            "train_seed": 0,
+            "log": g.path,
+        }
+        for r in done
+        for g in r.games
+    ]
     mine = pl.DataFrame(rows, infer_schema_length=None)
     base = pl.read_parquet(args.beside / "results.parquet").filter(pl.col("weights") == "equal")
     print("| opponent | these weights | equal weights | difference [95% CI] | Welch p | paired difference [95% CI] |")
     print("|---|---|---|---|---|---|")
     for opp in [*s["opponents"], None]:
+
         def means(frame: pl.DataFrame, opp: str | None = opp) -> np.ndarray:
             sub = frame if opp is None else frame.filter(pl.col("opponent") == opp)
             g = sub.group_by("policy", "opponent").agg(pl.col("score_rate").mean())
             return g.group_by("policy").agg(pl.col("score_rate").sum()).sort("policy")["score_rate"].to_numpy()
+
         a, b = means(mine), means(base)
         t = welch(a, b)
         lo, hi = mean_ci(a)
         blo, bhi = mean_ci(b)
         plo, phi = mean_ci(a - b)
-        print(f"| {opp or '**total**'} | {a.mean():.2f} [{lo:.2f}, {hi:.2f}] | {b.mean():.2f} [{blo:.2f}, {bhi:.2f}] | "
-              f"{t.diff:+.2f} [{t.ci95[0]:.2f}, {t.ci95[1]:.2f}] | {t.p:.3f} | "
-              f"{(a - b).mean():+.2f} [{plo:.2f}, {phi:.2f}] |")
+        print(
+            f"| {opp or '**total**'} | {a.mean():.2f} [{lo:.2f}, {hi:.2f}] | {b.mean():.2f} [{blo:.2f}, {bhi:.2f}] | "
+            f"{t.diff:+.2f} [{t.ci95[0]:.2f}, {t.ci95[1]:.2f}] | {t.p:.3f} | "
+            f"{(a - b).mean():+.2f} [{plo:.2f}, {phi:.2f}] |"
+        )
     return 0
 
 

@@ -900,9 +900,7 @@ class Log:
         state_frames = []
         reward_frames = []
         for side in schema.SIDES:
-            need_metrics = wanted is None or any(
-                c.startswith(f"{side}.") and c != f"{side}.reward" for c in wanted
-            )
+            need_metrics = wanted is None or any(c.startswith(f"{side}.") and c != f"{side}.reward" for c in wanted)
             need_reward = wanted is None or f"{side}.reward" in wanted
             topic = schema.metrics_topic(side)
             if not need_metrics:

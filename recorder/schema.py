@@ -109,6 +109,7 @@ N_METRICS = len(METRIC_NAMES)
 POSSESSION_STATES: tuple[str, ...] = ("NONE", "BOTH", "OWN", "GAINED", "LOST", "OPP")
 POSSESSION_CODES: dict[str, int] = {name: code for code, name in enumerate(POSSESSION_STATES)}
 
+
 def _step_columns() -> tuple[str, ...]:
     robots = [f"{side[0]}{k}_{q}" for side in SIDES for k in range(N_PLAYERS) for q in ("x", "y", "heading")]
     per_side = [

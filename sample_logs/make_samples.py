@@ -74,9 +74,7 @@ def _build(root: Path) -> None:
         print(f"{path.name}: {west} {result.score_west} - {result.score_east} {east}")
     training = root / TRAINING
     training.parent.mkdir(parents=True, exist_ok=True)
-    _, result = train(
-        PAPER_WEIGHTS, path=training, seconds=60.0, seed=0, weights_source="paper.json", background=False
-    )
+    _, result = train(PAPER_WEIGHTS, path=training, seconds=60.0, seed=0, weights_source="paper.json", background=False)
     print(f"{TRAINING}: learner {result.score_west} - {result.score_east} schemademo")
     spec = parse_policy(str(training))
     for k, opponent in enumerate(TABLE1_OPPONENTS):
@@ -108,8 +106,11 @@ def _build(root: Path) -> None:
 def files(root: Path) -> set[str]:
     """Every sample file under `root`, relative (this script and the README are not samples)."""
     skip = {"make_samples.py", "README.md", ".soccerlog.lock"}
-    return {str(p.relative_to(root)) for p in root.rglob("*") if p.is_file() and p.name not in skip
-            and "__pycache__" not in p.parts}
+    return {
+        str(p.relative_to(root))
+        for p in root.rglob("*")
+        if p.is_file() and p.name not in skip and "__pycache__" not in p.parts
+    }
 
 
 def check() -> int:

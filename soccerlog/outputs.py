@@ -169,9 +169,7 @@ def lock_partial(path: PathLike, *, force: bool) -> OutputLock:
     lock = OutputLock.acquire(partial, f"{out}: another process is writing it ({partial.name} is locked)")
     if os.fstat(lock.fd).st_size and not force:
         lock.release()
-        raise UserError(
-            f"{partial} exists: the unfinished output of an earlier run; pass --force to replace it"
-        )
+        raise UserError(f"{partial} exists: the unfinished output of an earlier run; pass --force to replace it")
     os.ftruncate(lock.fd, 0)
     return lock
 

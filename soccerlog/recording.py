@@ -211,9 +211,7 @@ class _BackgroundWriter:
         ctx = multiprocessing.get_context("fork")
         self._conn, child = ctx.Pipe()
         self._failed = False
-        self._process = ctx.Process(
-            target=_writer_process, args=(child, self._conn, args), name="soccerlog-writer"
-        )
+        self._process = ctx.Process(target=_writer_process, args=(child, self._conn, args), name="soccerlog-writer")
         self._process.start()
         child.close()
         try:

@@ -140,7 +140,13 @@ def play_fixture(fixture: Fixture, seconds: float, logs_dir: Path | None = None)
     config = GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed)
     result = play_game(config, sinks=sinks)
     return GameRecord(
-        fixture.west, fixture.east, fixture.seed, seconds, result.score_west, result.score_east, result.ticks,
+        fixture.west,
+        fixture.east,
+        fixture.seed,
+        seconds,
+        result.score_west,
+        result.score_east,
+        result.ticks,
         time.perf_counter() - start,
     )
 
@@ -220,8 +226,14 @@ def load_games(out_dir: Path) -> list[GameRecord]:
 def games_frame(records: Iterable[GameRecord]) -> pl.DataFrame:
     rows = [asdict(r) for r in records]
     schema = {
-        "west": pl.Utf8, "east": pl.Utf8, "seed": pl.Int64, "seconds": pl.Float64,
-        "goals_west": pl.Int64, "goals_east": pl.Int64, "ticks": pl.Int64, "wall_s": pl.Float64,
+        "west": pl.Utf8,
+        "east": pl.Utf8,
+        "seed": pl.Int64,
+        "seconds": pl.Float64,
+        "goals_west": pl.Int64,
+        "goals_east": pl.Int64,
+        "ticks": pl.Int64,
+        "wall_s": pl.Float64,
     }
     return pl.DataFrame(rows, schema=schema)
 
@@ -422,8 +434,14 @@ def record_from_log(path: str | os.PathLike[str]) -> GameRecord | None:
     if end is None:
         return None
     return GameRecord(
-        str(game["west"]), str(game["east"]), int(game["seed"]), float(game["seconds"]),
-        int(end.detail["west"]), int(end.detail["east"]), int(end.detail["ticks"]), 0.0,
+        str(game["west"]),
+        str(game["east"]),
+        int(game["seed"]),
+        float(game["seconds"]),
+        int(end.detail["west"]),
+        int(end.detail["east"]),
+        int(end.detail["ticks"]),
+        0.0,
     )
 
 

@@ -599,24 +599,55 @@ def test_vicinity_occupancy_counts_robots_within_the_radius():
 def test_separation_is_computed_in_double_whatever_the_input_dtype():
     """float32 positions (exact in double) give the double result: the spec's predicate is in IEEE double.
     This nearly collinear case (the ball on a west pair's segment) differs in float32 arithmetic."""
-    a = np.array([[0.507026195526123, 0.07628662884235382], [-0.34053656458854675, 0.5768573880195618],
-                  [-0.3936103284358978, -0.09300421923398972], [-0.731916606426239, -0.1937740296125412],
-                  [-0.5930895209312439, -0.4753733277320862]], dtype=np.float32)
-    b = np.array([[0.24036845564842224, -0.407042920589447], [0.6889321208000183, 0.8948889970779419],
-                  [0.0934087410569191, -0.09391344338655472], [-0.2268781065940857, -0.24982255697250366],
-                  [0.7282668948173523, 0.4242338240146637]], dtype=np.float32)
+    a = np.array(
+        [
+            [0.507026195526123, 0.07628662884235382],
+            [-0.34053656458854675, 0.5768573880195618],
+            [-0.3936103284358978, -0.09300421923398972],
+            [-0.731916606426239, -0.1937740296125412],
+            [-0.5930895209312439, -0.4753733277320862],
+        ],
+        dtype=np.float32,
+    )
+    b = np.array(
+        [
+            [0.24036845564842224, -0.407042920589447],
+            [0.6889321208000183, 0.8948889970779419],
+            [0.0934087410569191, -0.09391344338655472],
+            [-0.2268781065940857, -0.24982255697250366],
+            [0.7282668948173523, 0.4242338240146637],
+        ],
+        dtype=np.float32,
+    )
     o = np.array([-0.33975669741630554, 0.5763968229293823], dtype=np.float32)
     double = separation_hits(a.astype(np.float64), b.astype(np.float64), o.astype(np.float64))
-    for args in ((a, b.astype(np.float64), o.astype(np.float64)), (a.astype(np.float64), b, o.astype(np.float64)),
-                 (a.astype(np.float64), b.astype(np.float64), o), (a, b, o)):
+    for args in (
+        (a, b.astype(np.float64), o.astype(np.float64)),
+        (a.astype(np.float64), b, o.astype(np.float64)),
+        (a.astype(np.float64), b.astype(np.float64), o),
+        (a, b, o),
+    ):
         assert np.array_equal(separation_hits(*args), double)
     # team A alone in float32: the differences between A's own players would be rounded to float32
-    a = np.array([[0.6100058555603027, 0.6158815622329712], [0.030651122331619263, -0.4283972382545471],
-                  [-0.8921386003494263, -0.23326224088668823], [-0.18305358290672302, -0.9094496369361877],
-                  [-0.9024845957756042, 0.9983522295951843]], dtype=np.float32)
-    b = np.array([[-0.16288234293460846, 0.2655045688152313], [-0.007924632169306278, -0.7361160516738892],
-                  [-0.8579044938087463, -0.971442461013794], [0.6741235256195068, 0.7301008701324463],
-                  [-0.7098687291145325, 0.8773532509803772]])
+    a = np.array(
+        [
+            [0.6100058555603027, 0.6158815622329712],
+            [0.030651122331619263, -0.4283972382545471],
+            [-0.8921386003494263, -0.23326224088668823],
+            [-0.18305358290672302, -0.9094496369361877],
+            [-0.9024845957756042, 0.9983522295951843],
+        ],
+        dtype=np.float32,
+    )
+    b = np.array(
+        [
+            [-0.16288234293460846, 0.2655045688152313],
+            [-0.007924632169306278, -0.7361160516738892],
+            [-0.8579044938087463, -0.971442461013794],
+            [0.6741235256195068, 0.7301008701324463],
+            [-0.7098687291145325, 0.8773532509803772],
+        ]
+    )
     o = np.array([0.1914045363664627, -0.13864146173000336])
     assert np.array_equal(separation_hits(a, b, o), separation_hits(a.astype(np.float64), b, o))
 
@@ -627,11 +658,13 @@ def test_separation_broadcasts_each_argument_s_leading_axes():
     full = separation_hits(a, b, o)
     assert full.shape == (3, 10, 5)
     for k in range(3):
-        assert np.array_equal(separation_hits(a, b[k], o[k]), np.stack([separation_hits(a[t], b[k], o[k])
-                                                                        for t in range(3)]))
+        assert np.array_equal(
+            separation_hits(a, b[k], o[k]), np.stack([separation_hits(a[t], b[k], o[k]) for t in range(3)])
+        )
         assert np.array_equal(separation_hits(a[k], b[k], o)[k], separation_hits(a[k], b[k], o[k]))
-        assert np.array_equal(separation_hits(a[k], b, o[k]), np.stack([separation_hits(a[k], b[t], o[k])
-                                                                        for t in range(3)]))
+        assert np.array_equal(
+            separation_hits(a[k], b, o[k]), np.stack([separation_hits(a[k], b[t], o[k]) for t in range(3)])
+        )
     grid = separation_hits(a[:, None], b[None, :], o[0])  # (3, 3, 10, 5): every a against every b
     assert grid.shape == (3, 3, 10, 5)
     assert np.array_equal(grid[2, 1], separation_hits(a[2], b[1], o[0]))

@@ -103,9 +103,15 @@ def test_atomic_output_removes_or_keeps_the_partial_file_on_failure(tmp_path: Pa
 def test_a_second_writer_of_the_same_output_gets_a_clear_error(tmp_path: Path) -> None:
     out = tmp_path / "o.txt"
     holder = subprocess.Popen(
-        [sys.executable, "-c", "import sys, time; from soccerlog.outputs import lock_partial; "
-         "lock_partial(sys.argv[1], force=False); print('locked', flush=True); time.sleep(60)", str(out)],
-        stdout=subprocess.PIPE, text=True,
+        [
+            sys.executable,
+            "-c",
+            "import sys, time; from soccerlog.outputs import lock_partial; "
+            "lock_partial(sys.argv[1], force=False); print('locked', flush=True); time.sleep(60)",
+            str(out),
+        ],
+        stdout=subprocess.PIPE,
+        text=True,
     )
     try:
         assert holder.stdout is not None and holder.stdout.readline().strip() == "locked"

@@ -204,8 +204,16 @@ def test_score_rate_rejects_bad_goals():
 
 @pytest.mark.parametrize(
     ("value", "described"),
-    [(None, "null"), (True, "a boolean"), (3, "a number"), (2.5, "a number"), ("w", "a string"),
-     ([1], "an array"), ((1,), "an array"), (object(), "object")],
+    [
+        (None, "null"),
+        (True, "a boolean"),
+        (3, "a number"),
+        (2.5, "a number"),
+        ("w", "a string"),
+        ([1], "an array"),
+        ((1,), "an array"),
+        (object(), "object"),
+    ],
 )
 def test_a_non_object_weights_value_is_named_by_its_json_type(value, described):
     with pytest.raises(UserError) as err:

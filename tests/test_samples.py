@@ -37,8 +37,12 @@ def test_the_sample_dataset_holds_each_kind_and_flags_the_damaged_log() -> None:
     # ga-*: the GA run (3 x 2 individuals: a training and an evaluation game each) and the reproduction (its two
     # 2 x 2 GA runs, then 6 policies: one training game and two evaluation games, v null on each side)
     assert kinds == {
-        "game": 4, "training": 1, "evaluation": 4, "tournament": 6,
-        "ga-training": 6 + 8 + 6, "ga-evaluation": 6 + 8 + 12,
+        "game": 4,
+        "training": 1,
+        "evaluation": 4,
+        "tournament": 6,
+        "ga-training": 6 + 8 + 6,
+        "ga-evaluation": 6 + 8 + 12,
     }
     damaged = games.filter(games["damaged"])
     assert damaged["game"].to_list() == ["damaged/brian-null-30s-truncated.mcap"]

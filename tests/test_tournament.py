@@ -93,8 +93,10 @@ def test_bad_seeds_say_what_is_wrong(text: str, message: str) -> None:
 
 
 def test_bad_teams_say_what_is_wrong() -> None:
-    for text, message in (("null,brian,null", "--teams lists a team twice: 'null,brian,null'"),
-                          ("null", "--teams needs at least two teams, got 'null'")):
+    for text, message in (
+        ("null,brian,null", "--teams lists a team twice: 'null,brian,null'"),
+        ("null", "--teams needs at least two teams, got 'null'"),
+    ):
         with pytest.raises(UserError) as err:
             parse_teams(text)
         assert str(err.value) == message
@@ -119,8 +121,14 @@ def rec(west, east, gw, ge, seed=1):
 
 
 def test_cross_table_and_standings_from_hand_made_results():
-    records = [rec("a", "b", 3, 1), rec("b", "a", 2, 2), rec("a", "c", 1, 0), rec("c", "a", 0, 0),
-               rec("b", "c", 0, 1), rec("c", "b", 1, 1)]
+    records = [
+        rec("a", "b", 3, 1),
+        rec("b", "a", 2, 2),
+        rec("a", "c", 1, 0),
+        rec("c", "a", 0, 0),
+        rec("b", "c", 0, 1),
+        rec("c", "b", 1, 1),
+    ]
     stats = cross_stats(records)
     ab = stats["a"]["b"]
     assert (ab.games, ab.goal_diff, ab.wins, ab.draws, ab.losses) == (2, 2, 1, 1, 0)
@@ -281,8 +289,22 @@ def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch
 
 def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resumable_folder(tmp_path: Path) -> None:
     out = tmp_path / "t"
-    cmd = [sys.executable, "-m", "soccerlog.cli.main", "tournament", "--teams", ",".join(TEAMS), "--seeds", "1-3",
-           "--seconds", "120", "--workers", "2", "-o", str(out)]
+    cmd = [
+        sys.executable,
+        "-m",
+        "soccerlog.cli.main",
+        "tournament",
+        "--teams",
+        ",".join(TEAMS),
+        "--seeds",
+        "1-3",
+        "--seconds",
+        "120",
+        "--workers",
+        "2",
+        "-o",
+        str(out),
+    ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 120
     while len(list((out / "games").glob("*.json"))) < 2 and time.monotonic() < deadline:
@@ -293,8 +315,9 @@ def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resum
     assert proc.returncode == 130, err
     lines = [line for line in err.splitlines() if "interrupted" in line]
     assert len(lines) == 1 and "run the same command again to resume" in lines[0] and "Traceback" not in err
-    assert all(not Path(f"/proc/{pid}").exists() or "State:\tZ" in Path(f"/proc/{pid}/status").read_text()
-               for pid in workers)
+    assert all(
+        not Path(f"/proc/{pid}").exists() or "State:\tZ" in Path(f"/proc/{pid}/status").read_text() for pid in workers
+    )
     stored = load_games(out)
     assert 2 <= len(stored) < 18 and pl.read_parquet(out / "games.parquet").height == len(stored)
     assert f"{len(stored)} games" in (out / "table.md").read_text()
@@ -358,15 +381,30 @@ def test_stored_games_round_trip_sorted_and_damage_is_named(tmp_path: Path) -> N
         save_game(tmp_path, r)
     stored = tmp_path / "games" / "a__b__1.json"
     assert json.loads(stored.read_text()) == {
-        "west": "a", "east": "b", "seed": 1, "seconds": 600.0, "goals_west": 2, "goals_east": 2,
-        "ticks": 12000, "wall_s": 1.0,
+        "west": "a",
+        "east": "b",
+        "seed": 1,
+        "seconds": 600.0,
+        "goals_west": 2,
+        "goals_east": 2,
+        "ticks": 12000,
+        "wall_s": 1.0,
     }
     assert stored.read_text().endswith("\n") and list(json.loads(stored.read_text())) == sorted(
-        json.loads(stored.read_text()))
+        json.loads(stored.read_text())
+    )
     assert [(r.seed, r.west) for r in load_games(tmp_path)] == [(1, "a"), (1, "b"), (2, "b")]
     frame = games_frame(load_games(tmp_path))
-    assert frame.schema == {"west": pl.Utf8, "east": pl.Utf8, "seed": pl.Int64, "seconds": pl.Float64,
-                            "goals_west": pl.Int64, "goals_east": pl.Int64, "ticks": pl.Int64, "wall_s": pl.Float64}
+    assert frame.schema == {
+        "west": pl.Utf8,
+        "east": pl.Utf8,
+        "seed": pl.Int64,
+        "seconds": pl.Float64,
+        "goals_west": pl.Int64,
+        "goals_east": pl.Int64,
+        "ticks": pl.Int64,
+        "wall_s": pl.Float64,
+    }
     assert games_frame([]).height == 0 and games_frame([]).width == 8
     (tmp_path / "games" / "x__y__1.json").write_text('{"west": "x"}')  # valid JSON, not a record
     with pytest.raises(UserError, match=r"x__y__1\.json is not a game record .*; delete it to replay that game"):
@@ -431,8 +469,12 @@ def test_standings_break_ties_by_goal_difference_then_name() -> None:
 
 def test_the_cross_table_text_in_full() -> None:
     """Every line of table.md, for results of two seeds and two lengths with a team that played once."""
-    records = [rec("a", "x", 1, 0), rec("x", "c", 0, 3), rec("b", "y", 1, 0),
-               GameRecord("a", "y", 2, 300.0, 2, 2, 6000, 1.0)]
+    records = [
+        rec("a", "x", 1, 0),
+        rec("x", "c", 0, 3),
+        rec("b", "y", 1, 0),
+        GameRecord("a", "y", 2, 300.0, 2, 2, 6000, 1.0),
+    ]
     assert render_table(records) == (
         "# Tournament cross table\n"
         "\n"

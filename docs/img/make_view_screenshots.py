@@ -48,8 +48,9 @@ def main() -> None:
             play_game(GameConfig("sibhetero", "kechze", seconds=600.0, seed=0), sinks=[RecordingSink(log)])
         data = view.open_log(log).before(args.tick)
         display = ":97"
-        server = subprocess.Popen([xvfb, display, "-screen", "0", f"{args.size}x24"],
-                                  stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+        server = subprocess.Popen(
+            [xvfb, display, "-screen", "0", f"{args.size}x24"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
+        )
         try:
             time.sleep(2)
             for name, tab in SHOTS.items():
@@ -57,10 +58,19 @@ def main() -> None:
                 view.save_rrd(data, rrd, blueprint=view.game_blueprint(data, play_state="following", metrics_tab=tab))
                 png = tmp / name
                 subprocess.run(
-                    [view.viewer_executable() or "rerun", "--window-size", args.size, "--screenshot-to", str(png),
-                     str(rrd)],
-                    env={**os.environ, "DISPLAY": display}, check=True, timeout=300,
-                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL,
+                    [
+                        view.viewer_executable() or "rerun",
+                        "--window-size",
+                        args.size,
+                        "--screenshot-to",
+                        str(png),
+                        str(rrd),
+                    ],
+                    env={**os.environ, "DISPLAY": display},
+                    check=True,
+                    timeout=300,
+                    stdout=subprocess.DEVNULL,
+                    stderr=subprocess.DEVNULL,
                 )
                 img = Image.open(png).convert("RGB")
                 img = img.resize((args.width, round(img.height * args.width / img.width)), Image.LANCZOS)

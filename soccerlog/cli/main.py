@@ -70,8 +70,12 @@ def one_line_warnings(command: str) -> Callable[..., None]:
     """A ``warnings.showwarning`` that prints ``soccerlog CMD: warning: message`` (no source line or path)."""
 
     def show(
-        message: Warning | str, category: type[Warning], filename: str, lineno: int,
-        file: TextIO | None = None, line: str | None = None,
+        message: Warning | str,
+        category: type[Warning],
+        filename: str,
+        lineno: int,
+        file: TextIO | None = None,
+        line: str | None = None,
     ) -> None:
         text = " ".join(str(message).split())
         print(f"soccerlog {command}: warning: {text}", file=file or sys.stderr)

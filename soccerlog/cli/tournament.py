@@ -43,9 +43,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--teams", required=True, metavar="A,B,...", help=f"comma-separated team names ({', '.join(team_names())})"
     )
-    p.add_argument(
-        "--seeds", default="1-5", help="game seeds, 0..2**63-1: a range 1-5 or a list 1,3,7 (default 1-5)"
-    )
+    p.add_argument("--seeds", default="1-5", help="game seeds, 0..2**63-1: a range 1-5 or a list 1,3,7 (default 1-5)")
     p.add_argument(
         "--seconds",
         type=float,
@@ -89,7 +87,6 @@ def run(args: argparse.Namespace) -> int:
     bar.close()
     print(
         f"{report.played} games played, {report.already_done} already in {out}; "
-        f"table: {out / TABLE_MD}, games: {out / GAMES_PARQUET}"
-        + (f", logs: {out / LOGS_DIR}/" if args.logs else "")
+        f"table: {out / TABLE_MD}, games: {out / GAMES_PARQUET}" + (f", logs: {out / LOGS_DIR}/" if args.logs else "")
     )
     return 0

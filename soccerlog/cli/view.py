@@ -32,14 +32,25 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("log", metavar="LOG|RUN_DIR", help="the .mcap game log, or a GA run directory")
     p.add_argument("--save", metavar="OUT.rrd", help="write the recording (with its layout) to OUT.rrd")
     p.add_argument("--force", action="store_true", help="overwrite OUT.rrd (or LOG.rrd) if it exists")
-    p.add_argument("--web", action="store_true", help="serve Rerun's web viewer and print its URL (runs until "
-                   "interrupted); it listens on --bind only")
-    p.add_argument("--bind", default="127.0.0.1", metavar="ADDRESS",
-                   help="address the --web servers listen on (default 127.0.0.1: this machine only; 0.0.0.0 "
-                   "for every interface)")
+    p.add_argument(
+        "--web",
+        action="store_true",
+        help="serve Rerun's web viewer and print its URL (runs until interrupted); it listens on --bind only",
+    )
+    p.add_argument(
+        "--bind",
+        default="127.0.0.1",
+        metavar="ADDRESS",
+        help="address the --web servers listen on (default 127.0.0.1: this machine only; 0.0.0.0 for every interface)",
+    )
     p.add_argument("--web-port", type=int, default=9090, metavar="PORT", help="web viewer port (default 9090)")
-    p.add_argument("--grpc-port", type=int, default=9876, metavar="PORT",
-                   help="port of the data server the web viewer reads from (default 9876)")
+    p.add_argument(
+        "--grpc-port",
+        type=int,
+        default=9876,
+        metavar="PORT",
+        help="port of the data server the web viewer reads from (default 9876)",
+    )
     add_strict_option(p)
     p.set_defaults(func=run)
 
@@ -101,8 +112,11 @@ def run(args: argparse.Namespace) -> int:
         return 0
     if out is not None:
         if not args.save:
-            print(f"soccerlog view: no display here (DISPLAY is not set); saving {out} instead "
-                  f"(open it with `rerun {out}`)", file=sys.stderr)
+            print(
+                f"soccerlog view: no display here (DISPLAY is not set); saving {out} instead "
+                f"(open it with `rerun {out}`)",
+                file=sys.stderr,
+            )
         with atomic_output(out, force=args.force) as tmp:
             view.save_rrd(data, tmp)
         print(f"{out}: {what}, {out.stat().st_size / 1e6:.1f} MB")
@@ -114,8 +128,7 @@ def run(args: argparse.Namespace) -> int:
                 print(f"serving {what} at {server.url}  (Ctrl-C to stop)", flush=True)
                 while server.process.poll() is None:
                     time.sleep(0.5)
-                print(f"soccerlog view: the web server ended (exit code {server.process.returncode})",
-                      file=sys.stderr)
+                print(f"soccerlog view: the web server ended (exit code {server.process.returncode})", file=sys.stderr)
                 return 1
             except KeyboardInterrupt:
                 print("soccerlog view: stopped serving", file=sys.stderr)

@@ -218,7 +218,7 @@ class AIKHomoG:
         f = add(f, (WALL_G / (r2 * r2) - WALL_G / (r1 * r1), 0.0))
         gp = (self._goalie_x - px, -py)
         gpb = sub(o.ball, gp)  # the ball seen from the goalie line's centre
-        k = ((-1.0 if gpb[1] < 0.0 else 1.0) if self.is_behind(gpb[0], 0.0) else math.sin(angle(gpb)))
+        k = (-1.0 if gpb[1] < 0.0 else 1.0) if self.is_behind(gpb[0], 0.0) else math.sin(angle(gpb))
         gp = (self._goalie_x - px, k * GOAL_WIDTH_M / 2 - py)
         if norm(gp) < MARGIN_M:
             return (0.0, 0.0)
@@ -244,4 +244,3 @@ def kick_position(ball: Vec, target: Vec) -> Vec:
         turn = math.pi / 2.0 - between
         v = polar(KICK_BEHIND_M, angle(v) + (turn if cross(ball, v) > 0.0 else -turn))
     return add(v, ball)
-

@@ -160,4 +160,3 @@ class _Robot:
 def behind_point(point: Vec, orient: Vec) -> bool:
     """Raw, unwrapped: the directions to `point` and to `orient` within pi/10."""
     return abs(angle(point) - angle(orient)) < BEHIND_RAD
-

@@ -81,8 +81,11 @@ def test_heatmaps_count_every_position(tmp_path, game, ticks):
     s = game.states()
     xe = np.linspace(-cfg.half_length_m, cfg.half_length_m, 11)
     ye = np.linspace(-cfg.half_width_m, cfg.half_width_m, 7)
-    for entity, xy in (("ball", s.ball_xy), ("west", s.robot_xy[:, :5].reshape(-1, 2)),
-                       ("east", s.robot_xy[:, 5:].reshape(-1, 2))):
+    for entity, xy in (
+        ("ball", s.ball_xy),
+        ("west", s.robot_xy[:, :5].reshape(-1, 2)),
+        ("east", s.robot_xy[:, 5:].reshape(-1, 2)),
+    ):
         x = np.clip(xy[:, 0], xe[0], xe[-1])
         y = np.clip(xy[:, 1], ye[0], ye[-1])
         expect = np.zeros((10, 6), dtype=np.int64)
@@ -132,7 +135,10 @@ def test_cross_table_matches_the_tournament_table(tmp_path):
     teams = ["basic", "brian", "kechze", "null"]
     records = [
         GameRecord(w, e, s, 30.0, int(rng.integers(0, 5)), int(rng.integers(0, 5)), 600, 0.1)
-        for s in range(3) for w in teams for e in teams if w != e
+        for s in range(3)
+        for w in teams
+        for e in teams
+        if w != e
     ]
     games = pl.DataFrame([r.__dict__ for r in records])
     out = figures.cross_table_heatmap(games, tmp_path / "d.png")
@@ -210,11 +216,15 @@ def test_fitness_per_generation_equals_the_run_log(tmp_path, ga_run):
 
 
 def test_fitness_per_generation_by_run(tmp_path):
-    frame = pl.DataFrame({"run": ["a"] * 4 + ["b"] * 2, "generation": [0, 0, 1, 1, 0, 0],
-                          "fitness": [1.0, 3.0, 2.0, 2.0, -1.0, 1.0]})
+    frame = pl.DataFrame(
+        {"run": ["a"] * 4 + ["b"] * 2, "generation": [0, 0, 1, 1, 0, 0], "fitness": [1.0, 3.0, 2.0, 2.0, -1.0, 1.0]}
+    )
     out = figures.fitness_per_generation(frame, tmp_path / "f.png", run="run")
     assert out.select("run", "generation", "best", "mean", "std", "worst").rows() == [
-        ("a", 0, 3.0, 2.0, 1.0, 1.0), ("a", 1, 2.0, 2.0, 0.0, 2.0), ("b", 0, 1.0, 0.0, 1.0, -1.0)]
+        ("a", 0, 3.0, 2.0, 1.0, 1.0),
+        ("a", 1, 2.0, 2.0, 0.0, 2.0),
+        ("b", 0, 1.0, 0.0, 1.0, -1.0),
+    ]
 
 
 def test_weights_bars_sorted_by_magnitude_with_spread(tmp_path):
@@ -234,17 +244,33 @@ def test_weights_bars_sorted_by_magnitude_with_spread(tmp_path):
 def test_table1_bars_cells(tmp_path):
     rng = np.random.default_rng(3)
     rows = [
-        {"weights": w, "run": None if w == "equal" else int(w[-1]), "policy": p, "opponent": o, "side": side,
-         "goals_for": 1, "goals_against": 0, "score_rate": float(rng.normal(0.5 if w != "equal" else 0, 1))}
-        for w in ("equal", "ga-0", "ga-1") for p in range(3) for o in ("null", "brian") for side in ("west", "east")
+        {
+            "weights": w,
+            "run": None if w == "equal" else int(w[-1]),
+            "policy": p,
+            "opponent": o,
+            "side": side,
+            "goals_for": 1,
+            "goals_against": 0,
+            "score_rate": float(rng.normal(0.5 if w != "equal" else 0, 1)),
+        }
+        for w in ("equal", "ga-0", "ga-1")
+        for p in range(3)
+        for o in ("null", "brian")
+        for side in ("west", "east")
     ]
     results = pl.DataFrame(rows)
     out = figures.table1_bars(results, tmp_path / "t1.png")
     assert written(tmp_path / "t1.png")
     pp = per_policy(results)
     assert out.select("group", "opponent").rows() == [
-        ("equal", "null"), ("equal", "brian"), ("equal", "total"),
-        ("learned", "null"), ("learned", "brian"), ("learned", "total")]
+        ("equal", "null"),
+        ("equal", "brian"),
+        ("equal", "total"),
+        ("learned", "null"),
+        ("learned", "brian"),
+        ("learned", "total"),
+    ]
     for r in out.iter_rows(named=True):
         sel = pp.filter(pl.col("group") == r["group"])
         if r["opponent"] == "total":

@@ -113,8 +113,13 @@ def test_report_of_a_reproduction(tmp_path, reproduction):
     assert figures_of(rep) == ["table1.png", "table2.png", "fitness.png"]
     cells = next(t for t in tables(rep) if "ci_lo" in t.columns)
     assert cells.select("group", "opponent", "n").rows() == [
-        ("equal", "null", 2), ("equal", "brian", 2), ("equal", "total", 2),
-        ("learned", "null", 4), ("learned", "brian", 4), ("learned", "total", 4)]
+        ("equal", "null", 2),
+        ("equal", "brian", 2),
+        ("equal", "total", 2),
+        ("learned", "null", 4),
+        ("learned", "brian", 4),
+        ("learned", "total", 4),
+    ]
     results = pl.read_parquet(reproduction / "results.parquet")
     equal_null = results.filter((pl.col("weights") == "equal") & (pl.col("opponent") == "null"))
     per_policy = equal_null.group_by("policy").agg(pl.col("score_rate").mean())["score_rate"]
@@ -200,8 +205,10 @@ def test_output_folder_is_checked_first(tmp_path, game_log, capsys):
 
 def test_markdown_to_html_tables_and_paragraphs():
     page = markdown_to_html("# T\n\nline one\nline two\n\n| a | b |\n|---|---|\n| 1 | **2** |\n")
-    assert page == ("<h1>T</h1>\n<p>line one line two</p>\n<table><thead><tr><th>a</th><th>b</th></tr></thead>"
-                    "<tbody><tr><td>1</td><td><strong>2</strong></td></tr></tbody></table>")
+    assert page == (
+        "<h1>T</h1>\n<p>line one line two</p>\n<table><thead><tr><th>a</th><th>b</th></tr></thead>"
+        "<tbody><tr><td>1</td><td><strong>2</strong></td></tr></tbody></table>"
+    )
 
 
 def test_unwritable_or_busy_output_is_refused_before_the_work(tmp_path, game_log, capsys, make_unwritable):

@@ -166,8 +166,15 @@ def test_hull_strips_random_against_the_metric() -> None:
 
 def test_field_is_static_and_inside_its_walls(saved: tuple[recorder.Log, Rrd]) -> None:
     _, rrd = saved
-    for entity in ("/field/walls", "/field/lines", "/field/defence_zones", "/field/goals/west", "/field/goals/east",
-                   "/field/vicinity/west_goal", "/field/vicinity/east_goal"):
+    for entity in (
+        "/field/walls",
+        "/field/lines",
+        "/field/defence_zones",
+        "/field/goals/west",
+        "/field/goals/east",
+        "/field/vicinity/west_goal",
+        "/field/vicinity/east_goal",
+    ):
         assert entity in rrd.static and entity not in rrd.temporal, entity
         strips = rrd.static_value(entity, "LineStrips2D:strips")
         xy = np.array([p for strip in strips for p in strip])
@@ -218,11 +225,27 @@ def _small_log(path: Path, n: int = 40) -> recorder.Log:
     kick = rng.random((n, 10)) < 0.3
     tm = compute_metrics(robot[:, :5], robot[:, 5:], ball)
     with recorder.LogWriter(path, config={"game": {"west": "w", "east": "e", "seed": 1, "tick_s": 0.05}}) as w:
-        w.write_states(StateArrays(tick=tick, ball_xy=ball, ball_vxy=np.zeros((n, 2)), robot_xy=robot,
-                                   robot_heading_rad=np.zeros((n, 10)), robot_vxy=np.zeros((n, 10, 2)),
-                                   score=np.zeros((n, 2), dtype=np.int64)))
-        w.write_actions(ActionArrays(tick=tick, heading_rad=np.zeros((n, 10)), speed=np.zeros((n, 10)), kick=kick,
-                                     action=action, state=np.full((n, 10), -1)))
+        w.write_states(
+            StateArrays(
+                tick=tick,
+                ball_xy=ball,
+                ball_vxy=np.zeros((n, 2)),
+                robot_xy=robot,
+                robot_heading_rad=np.zeros((n, 10)),
+                robot_vxy=np.zeros((n, 10, 2)),
+                score=np.zeros((n, 2), dtype=np.int64),
+            )
+        )
+        w.write_actions(
+            ActionArrays(
+                tick=tick,
+                heading_rad=np.zeros((n, 10)),
+                speed=np.zeros((n, 10)),
+                kick=kick,
+                action=action,
+                state=np.full((n, 10), -1),
+            )
+        )
         for side in SIDES:
             w.write_metrics(side, MetricArrays(tick=tick, values=tm.values(side), possession=tm.possession(side)))
             v = tm.values(side).sum(axis=1)

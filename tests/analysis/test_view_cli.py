@@ -59,9 +59,7 @@ def test_with_display_spawns_the_viewer(
     assert "opened in the Rerun viewer" in capsys.readouterr().out
 
 
-def test_damaged_log_warns_like_the_reader(
-    game_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_damaged_log_warns_like_the_reader(game_log: Path, tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     import recorder
 
     cut = tmp_path / "cut.mcap"
@@ -130,9 +128,23 @@ def test_web_serves_the_viewer_on_localhost_only_and_leaves_no_server_behind(gam
     web, grpc = _free_port(), _free_port()
     env = {k: v for k, v in os.environ.items() if k not in ("DISPLAY", "WAYLAND_DISPLAY")}
     proc = subprocess.Popen(
-        [sys.executable, "-m", "soccerlog.cli.main", "view", str(game_log), "--web", "--web-port", str(web),
-         "--grpc-port", str(grpc)],
-        stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env, start_new_session=True,
+        [
+            sys.executable,
+            "-m",
+            "soccerlog.cli.main",
+            "view",
+            str(game_log),
+            "--web",
+            "--web-port",
+            str(web),
+            "--grpc-port",
+            str(grpc),
+        ],
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+        text=True,
+        env=env,
+        start_new_session=True,
     )
     try:
         assert proc.stdout is not None
@@ -161,5 +173,7 @@ def test_web_on_a_busy_port_is_one_line_exit_2(game_log: Path, capsys: pytest.Ca
         port = busy.getsockname()[1]
         assert main(["view", str(game_log), "--web", "--web-port", str(port), "--grpc-port", str(_free_port())]) == 2
     line = one_line_error(capsys.readouterr().err)
-    assert line == f"soccerlog view: error: --web-port {port}: the port is in use on 127.0.0.1 (another server " \
+    assert (
+        line == f"soccerlog view: error: --web-port {port}: the port is in use on 127.0.0.1 (another server "
         "holds it); choose another"
+    )

@@ -94,9 +94,7 @@ def test_export_reports_the_missing_ticks(corrupt: Path, tmp_path: Path, capsys:
     ]
 
 
-def test_export_marks_cells_of_a_damaged_channel_as_empty(
-    tmp_path: Path, capsys: pytest.CaptureFixture[str]
-) -> None:
+def test_export_marks_cells_of_a_damaged_channel_as_empty(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
     path = tmp_path / "metrics-hit.mcap"
     shutil.copyfile(SAMPLE, path)
     _, offset, length = [c for c in _chunks(path) if c[0] == schema.metrics_topic("west")][0]
@@ -183,7 +181,10 @@ def test_recover_of_a_whole_log_says_nothing_was_damaged(tmp_path: Path, capsys:
 )
 @pytest.mark.parametrize("damaged", ["corrupt", "truncated"])
 def test_strict_exits_2_on_any_damage_and_writes_nothing(
-    argv: list[str], damaged: str, request: pytest.FixtureRequest, tmp_path: Path,
+    argv: list[str],
+    damaged: str,
+    request: pytest.FixtureRequest,
+    tmp_path: Path,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     log: Path = request.getfixturevalue(damaged)
@@ -191,6 +192,7 @@ def test_strict_exits_2_on_any_damage_and_writes_nothing(
     assert main([*args, "--strict"]) == 2
     err = capsys.readouterr().err
     assert "--strict refuses it" in err.splitlines()[-1] and "Traceback" not in err
-    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(["cut.mcap" if damaged == "truncated" else
-                                                                 "corrupt.mcap"])
+    assert sorted(p.name for p in tmp_path.iterdir()) == sorted(
+        ["cut.mcap" if damaged == "truncated" else "corrupt.mcap"]
+    )
     assert main([*[a.format(log=SAMPLE, tmp=tmp_path) for a in argv], "--strict"]) == 0  # a whole log passes

@@ -202,6 +202,15 @@ def test_outputs_follow_the_one_rule(train_log, tmp_path, capsys):
     link.symlink_to(train_log)
     err = _error(capsys, "learn", "--from", str(train_log), "--weights", PAPER, "-o", str(link), "--force")
     assert "input" in err
-    err = _error(capsys, "train", "--continue", str(train_log), "-o", f"{train_log.parent}/./{train_log.name}",
-                 "--force", "--seconds", "1")
+    err = _error(
+        capsys,
+        "train",
+        "--continue",
+        str(train_log),
+        "-o",
+        f"{train_log.parent}/./{train_log.name}",
+        "--force",
+        "--seconds",
+        "1",
+    )
     assert "input" in err

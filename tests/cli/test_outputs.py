@@ -94,7 +94,11 @@ def test_record_does_not_write_over_its_weights_file(tmp_path: Path, capsys: pyt
 @pytest.mark.parametrize("place", ["missing-folder", "under-a-file", "unwritable-folder"])
 @pytest.mark.parametrize("command", list(COMMANDS))
 def test_an_output_that_cannot_be_written_is_exit_2_before_the_work(
-    command: str, place: str, log: Path, tmp_path: Path, request: pytest.FixtureRequest,
+    command: str,
+    place: str,
+    log: Path,
+    tmp_path: Path,
+    request: pytest.FixtureRequest,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     suffix, argv = COMMANDS[command]
@@ -142,7 +146,9 @@ def test_view_without_display_keeps_an_existing_rrd_unless_force(
 
 
 def test_view_without_display_next_to_a_log_in_a_read_only_folder_is_exit_2(
-    log: Path, make_unwritable: Callable[[Path], Path], monkeypatch: pytest.MonkeyPatch,
+    log: Path,
+    make_unwritable: Callable[[Path], Path],
+    monkeypatch: pytest.MonkeyPatch,
     capsys: pytest.CaptureFixture[str],
 ) -> None:
     monkeypatch.delenv("DISPLAY", raising=False)

@@ -84,8 +84,19 @@ def test_view_of_a_run_directory(repro, tmp_path, capsys):
 def test_results_frame_takes_more_equal_weight_rows_than_polars_infers_from() -> None:
     from soccerlog.evolve.reproduce import results_frame
 
-    row = {"weights": "equal", "run": None, "policy": 0, "train_seed": 1, "opponent": "null", "side": "west",
-           "seed": 2, "goals_for": 3, "goals_against": 0, "score_rate": 3.0, "log": "x.mcap"}
+    row = {
+        "weights": "equal",
+        "run": None,
+        "policy": 0,
+        "train_seed": 1,
+        "opponent": "null",
+        "side": "west",
+        "seed": 2,
+        "goals_for": 3,
+        "goals_against": 0,
+        "score_rate": 3.0,
+        "log": "x.mcap",
+    }
     rows = [dict(row, policy=k) for k in range(160)] + [dict(row, weights="ga-0", run=0)]
     frame = results_frame(rows)
     assert frame.height == 161

@@ -532,7 +532,8 @@ def test_a_corrupt_chunk_of_a_scanned_file_counts_its_lost_messages(tmp_path, ga
         problems = log.verify()
     assert log.recovered
     assert f"scanned.mcap: corrupt chunk at byte {offset} (/game/state, ticks 200..399): CRC mismatch (stored " in (
-        " ".join(problems))
+        " ".join(problems)
+    )
     assert any(m.endswith("its 200 messages were skipped") for m in problems)
     assert log.message_counts["/game/state"] == N - 200 and log.message_counts["/game/actions"] == N
     assert len({str(w.message) for w in caught}) == len(problems)

@@ -205,8 +205,9 @@ def test_the_schema_built_from_code_is_the_one_in_the_golden_logs():
     sample = Path(__file__).resolve().parents[2] / "sample_logs" / "brian-null-30s.mcap"
     with sample.open("rb") as f:
         schemas = make_reader(f).get_summary().schemas
-    assert {s.name for s in schemas.values()} == {f"{schema.PACKAGE}.{m}" for m in
-                                                  ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent")}
+    assert {s.name for s in schemas.values()} == {
+        f"{schema.PACKAGE}.{m}" for m in ("GameState", "Actions", "TeamMetrics", "TeamReward", "GameEvent")
+    }
     for s in schemas.values():
         assert s.encoding == "protobuf" and s.data == fresh
 
@@ -235,9 +236,10 @@ def test_our_fixed_layout_messages_in_mixed_chunks_are_read(tmp_path):
             batches[schema.metrics_topic(side)] = game.metrics[side]
         for k in range(game.n):
             for topic, batch in batches.items():
-                raw, times = codecs[topic].encode(batch.select(slice(k, k + 1)), sequence0=k, start_time_ns=0,
-                                                  tick_ns=50_000_000)
-                w.add_message(ids[topic], int(times[0]), raw[_wire.MESSAGE_HEADER_SIZE:], int(times[0]), k)
+                raw, times = codecs[topic].encode(
+                    batch.select(slice(k, k + 1)), sequence0=k, start_time_ns=0, tick_ns=50_000_000
+                )
+                w.add_message(ids[topic], int(times[0]), raw[_wire.MESSAGE_HEADER_SIZE :], int(times[0]), k)
             if k % 40 == 0:
                 w.add_message(debug, (k + 1) * 50_000_000, b"{}", (k + 1) * 50_000_000, k)
         w.finish()

@@ -16,8 +16,14 @@ HOME = {0: (-1.25, 0.0), 1: (-0.6, 0.3), 2: (-0.3, 0.6), 3: (-0.3, -0.2), 4: (-0
 def team_obs(ball, positions=HOME, opponents=(), time_s=10.0, heading=0.0, can_kick=frozenset()):
     return [
         make_obs(
-            positions[p], ball, player=p, mates=[positions[q] for q in range(5) if q != p], opponents=opponents,
-            time_s=time_s, heading=heading, can_kick=p in can_kick,
+            positions[p],
+            ball,
+            player=p,
+            mates=[positions[q] for q in range(5) if q != p],
+            opponents=opponents,
+            time_s=time_s,
+            heading=heading,
+            can_kick=p in can_kick,
         )
         for p in range(5)
     ]
@@ -144,12 +150,13 @@ def test_closest_to_the_centre_waits_behind_it_for_a_far_ball():
 
 
 def test_east_team_waits_on_its_own_side_of_the_centre():
-    positions = {p: (-x, y) for p, (x, y) in {0: (-1.25, 0.0), 1: (-0.5, 0.3), 2: (0.9, 0.6),
-                                               3: (1.0, -0.5), 4: (-0.4, -0.6)}.items()}
+    positions = {
+        p: (-x, y)
+        for p, (x, y) in {0: (-1.25, 0.0), 1: (-0.5, 0.3), 2: (0.9, 0.6), 3: (1.0, -0.5), 4: (-0.4, -0.6)}.items()
+    }
     team = fresh("east")
     obs = [
-        make_obs(positions[p], (-1.2, -0.6), player=p, side="east",
-                 mates=[positions[q] for q in range(5) if q != p])
+        make_obs(positions[p], (-1.2, -0.6), player=p, side="east", mates=[positions[q] for q in range(5) if q != p])
         for p in range(5)
     ]
     cmds = team.act(obs)
