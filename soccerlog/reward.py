@@ -261,6 +261,23 @@ def delayed_reward(goal_by: np.ndarray, side: str) -> np.ndarray:
     return (codes == own).astype(np.float64) - (codes == opp)
 
 
+def potential_shaping(phi: np.ndarray, gamma_per_tick: float, prev_phi: float = 0.0) -> np.ndarray:
+    """``(T,)`` potential-based shaping (Ng, Harada and Russell 1999) of a potential per tick:
+    ``F(t) = gamma * phi(t) - phi(t - 1)``, ``phi(-1) = prev_phi`` (the previous batch's last potential, 0
+    at the start of a game). Over a decision of n ticks from tick k the discounted sum telescopes to
+    ``gamma**n * phi(k + n - 1) - phi(k - 1)``: the shaping cannot change which policy is best.
+
+    >>> potential_shaping(np.array([1.0, 3.0, 3.0]), 0.5).tolist()
+    [0.5, 0.5, -1.5]
+    """
+    phi = np.asarray(phi, dtype=np.float64)
+    before = np.empty_like(phi)
+    if phi.shape[0]:
+        before[0] = prev_phi
+        before[1:] = phi[:-1]
+    return gamma_per_tick * phi - before
+
+
 def total_reward(values: np.ndarray, weights: Weights, goal_by: np.ndarray, side: str) -> np.ndarray:
     """``(T,)`` reward(t) = immediate(t) + delayed(t) of ``side``; ``values`` are that side's metrics."""
     return immediate_reward(values, weights) + delayed_reward(goal_by, side)

@@ -3,26 +3,43 @@
 Two credit settings:
 
 - ``team`` (the paper's): every learner gets the team's total reward, ``immediate + delayed``.
-- ``difference``: learner j gets the team's total reward minus the team's total reward computed from the
-  same ticks with j *put back where it was when it took its current decision* (every other robot and
+- ``difference``: learner j gets the team's shaped reward minus the team's shaped reward computed from
+  the same ticks with j *put back where it was when it took its current decision* (every other robot and
   the ball as they were). That counterfactual is "j stood still instead of acting", so the difference
   is what j's action did to the team's metrics; everything the others did cancels. Goals cannot be
   re-simulated, so the counterfactual keeps them and their +-1 cancels too; on a goal tick (the robots
-  are placed for the kick-off) the counterfactual is the actual state, so the difference is 0.
+  are placed for the kick-off) the counterfactual is the actual state.
 
-``TickRewards`` scores a game batch by batch, carrying the possession history of the actual game and of
-each learner's counterfactual game, so one call over a whole game (offline) gives the same numbers bit
-for bit as one call per 200-tick batch (online).
+The reward variants of ``LearnerSettings`` (docs/learning.md, "A reward the learner can learn from"), all
+functions of the logged states and goal events:
+
+- ``goal_weight``: a goal is worth +-goal_weight instead of the paper's +-1.
+- ``goal_credit="scorer"``: a goal *for* the team goes, +goal_weight, to the last learner of the team to
+  touch the ball before it (robot centre within ``TOUCH_M`` of the ball's; nobody if none touched it in
+  the game so far); a goal against costs every learner -goal_weight. Under difference credit the goal is
+  then kept rather than cancelled.
+- ``shaping="potential"``: the weighted metrics are a potential Phi and the shaped reward is
+  ``gamma Phi(t) - Phi(t - 1)`` (``reward.potential_shaping``, gamma the learner's discount per tick)
+  instead of the paper's ``Phi(t)``.
+
+``TickRewards`` scores a game batch by batch, carrying the possession history, the last potential and
+the last toucher of the actual game and of each learner's counterfactual game, so one call over a whole
+game (offline) gives the same numbers bit for bit as one call per 200-tick batch (online).
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from soccerlog.learn.qlearning import N_LEARNERS, Credit
+from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
-from soccerlog.reward import Goal, Weights
+from soccerlog.reward import Goal, Weights, potential_shaping
 from soccerlog.scoring import score_ticks
+from soccerlog.sim.config import SimConfig
+
+_SIM = SimConfig()
+#: A robot touches the ball when its centre is within this of the ball's (rims 1 cm apart or closer).
+TOUCH_M = _SIM.robot_radius_m + _SIM.ball_radius_m + 0.01
 
 
 def learner_robots(side: str) -> np.ndarray:
@@ -43,16 +60,58 @@ def hold_positions(ticks: np.ndarray, decision_ticks: np.ndarray, decision_xy: n
     return out
 
 
+def last_toucher(robot_xy: np.ndarray, ball_xy: np.ndarray, skip: np.ndarray, before: int = -1) -> np.ndarray:
+    """``(T,)`` index (0..K-1) of the last of K robots ``(T, K, 2)`` to touch the ball at or before each
+    tick (the closest when several touch at once), ``before`` where none has yet; ticks where `skip` is
+    true (goal ticks: the kick-off placement) touch nothing.
+
+    >>> xy = np.array([[[0.0, 0.0], [1.0, 0.0]], [[0.0, 0.0], [1.0, 0.0]], [[0.0, 0.0], [1.0, 0.0]]])
+    >>> last_toucher(xy, np.array([[0.5, 0.0], [0.95, 0.0], [0.5, 0.0]]), np.zeros(3, bool)).tolist()
+    [-1, 1, 1]
+    """
+    n = robot_xy.shape[0]
+    d2 = ((robot_xy - ball_xy[:, None, :]) ** 2).sum(axis=-1)
+    touch = (d2 <= TOUCH_M * TOUCH_M) & ~np.asarray(skip)[:, None]
+    closest = np.where(touch, d2, np.inf).argmin(axis=1)
+    who = np.where(touch.any(axis=1), closest, -1)
+    at = np.maximum.accumulate(np.where(who >= 0, np.arange(n), -1))
+    return np.where(at >= 0, who[np.maximum(at, 0)], before)
+
+
 class TickRewards:
     """Streams a game's ticks in order and returns each learner's per-tick reward ``(T, 4)``."""
 
     def __init__(
-        self, side: str, weights: Weights, credit: Credit = "team", params: MetricParams = DEFAULT_PARAMS
+        self,
+        side: str,
+        weights: Weights,
+        credit: Credit = "team",
+        params: MetricParams = DEFAULT_PARAMS,
+        settings: LearnerSettings | None = None,
     ) -> None:
+        """`settings` gives the reward variant (goal weight, goal credit, shaping) and the discount; its
+        credit is `credit`'s (the default settings: the paper's reward)."""
         self.side, self.weights, self.credit, self.params = side, weights, credit, params
+        self.settings = settings or LearnerSettings()
         self.robots = learner_robots(side)
         self._prev_has = (False, False)
         self._prev_has_cf = [(False, False)] * N_LEARNERS
+        self._phi = 0.0
+        self._phi_cf = [0.0] * N_LEARNERS
+        self._toucher = -1
+
+    def _shaped(self, immediate: np.ndarray, stream: int) -> np.ndarray:
+        """The shaped part of one stream (-1 the actual game, j learner j's counterfactual)."""
+        if self.settings.shaping == "immediate":
+            return immediate
+        prev = self._phi if stream < 0 else self._phi_cf[stream]
+        out = potential_shaping(immediate, self.settings.tick_discount, prev)
+        if immediate.shape[0]:
+            if stream < 0:
+                self._phi = float(immediate[-1])
+            else:
+                self._phi_cf[stream] = float(immediate[-1])
+        return out
 
     def add(
         self,
@@ -65,15 +124,31 @@ class TickRewards:
         """Rewards of the next T ticks: robot_xy ``(T, 10, 2)``, ball_xy ``(T, 2)``, goal_by ``(T,)`` Goal
         codes; hold_xy ``(T, 4, 2)`` each learner's position at its current decision (difference only);
         `actions` (the learners' current actions per tick) is not used: the reward reads states only."""
+        s = self.settings
         scored = score_ticks(robot_xy, ball_xy, goal_by, self.weights, self.params, self._prev_has)
         self._prev_has = scored.metrics.last_has
-        total = scored.total(self.side)
+        shaped = self._shaped(scored.immediate[self.side], -1)
+        delayed = scored.delayed[self.side]
+        goal = delayed if s.goal_weight == 1.0 else s.goal_weight * delayed
+        goal_tick = goal_by != Goal.NONE
+        if s.goal_credit == "scorer":
+            toucher = last_toucher(robot_xy[:, self.robots], ball_xy, goal_tick, self._toucher)
+            if toucher.shape[0]:
+                self._toucher = int(toucher[-1])
+            conceded = np.minimum(goal, 0.0)
+            scored_for = np.maximum(goal, 0.0)
+            goal_part = np.repeat(conceded[:, None], N_LEARNERS, axis=1)
+            for j in range(N_LEARNERS):
+                goal_part[:, j] += np.where(toucher == j, scored_for, 0.0)
         if self.credit == "team":
-            return np.repeat(total[:, None], N_LEARNERS, axis=1)
+            if s.goal_credit == "scorer":
+                return shaped[:, None] + goal_part
+            return np.repeat((shaped + goal)[:, None], N_LEARNERS, axis=1)
         if hold_xy is None:
             raise ValueError("difference credit needs each learner's decision positions (hold_xy)")
-        out = np.empty((len(total), N_LEARNERS))
-        goal_tick = goal_by != Goal.NONE
+        out = np.empty((len(shaped), N_LEARNERS))
+        paper = s.shaping == "immediate" and s.goal_credit == "team"  # the goal cancels, whatever its weight
+        total = scored.total(self.side)
         for j, robot in enumerate(self.robots):
             cf = robot_xy.copy()
             held = hold_xy[:, j]
@@ -81,5 +156,10 @@ class TickRewards:
             cf[use, robot] = held[use]
             cf_scored = score_ticks(cf, ball_xy, goal_by, self.weights, self.params, self._prev_has_cf[j])
             self._prev_has_cf[j] = cf_scored.metrics.last_has
-            out[:, j] = total - cf_scored.total(self.side)
+            if paper:
+                out[:, j] = total - cf_scored.total(self.side)  # the paper's arithmetic, bit for bit
+            else:
+                out[:, j] = shaped - self._shaped(cf_scored.immediate[self.side], j)
+        if s.goal_credit == "scorer":
+            out += goal_part
         return out

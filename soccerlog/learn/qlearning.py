@@ -19,18 +19,24 @@ same tables bit for bit.
 
 from __future__ import annotations
 
+import json
 import math
-from dataclasses import asdict, dataclass, fields
+from collections.abc import Sequence
+from dataclasses import asdict, dataclass, fields, replace
 from typing import Any, Literal
 
 import numpy as np
 
 from soccerlog.errors import UserError
 from soccerlog.learn.actions import N_ACTIONS
-from soccerlog.learn.state import N_STATES
+from soccerlog.learn.state import N_STATES, STATE_ENCODINGS, StateEncoding, project_states
 
 Credit = Literal["team", "difference"]
 CREDITS: tuple[str, ...] = ("team", "difference")
+Shaping = Literal["immediate", "potential"]
+SHAPINGS: tuple[str, ...] = ("immediate", "potential")
+GoalCredit = Literal["team", "scorer"]
+GOAL_CREDITS: tuple[str, ...] = ("team", "scorer")
 N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
 
 
@@ -53,6 +59,11 @@ class LearnerSettings:
     shared_table: bool = False  # one table for the four learners instead of one each
     credit: Credit = "team"  # "team": the paper's team reward; "difference": see learn/credit.py
     initial_q: float = 0.0
+    # The reward variants of docs/learning.md (learn/credit.py); the defaults are the paper's reward.
+    goal_weight: float = 1.0  # a goal is worth +-goal_weight (the paper's +-1)
+    goal_credit: GoalCredit = "team"  # "scorer": a goal for goes to the last learner to touch the ball before it
+    shaping: Shaping = "immediate"  # "potential": the weighted metrics as a potential, F = g Phi(s') - Phi(s)
+    state_encoding: StateEncoding = "full"  # "region", "region_ball": coarser projections of the full state
 
     def __post_init__(self) -> None:
         def bad(name: str, why: str) -> UserError:
@@ -72,6 +83,24 @@ class LearnerSettings:
             raise bad("credit", f"must be one of {', '.join(CREDITS)}")
         if not (isinstance(self.initial_q, int | float) and math.isfinite(self.initial_q)):
             raise bad("initial_q", "must be a finite number")
+        if not (
+            isinstance(self.goal_weight, int | float)
+            and not isinstance(self.goal_weight, bool)
+            and math.isfinite(self.goal_weight)
+            and 0.0 <= self.goal_weight <= 1e6
+        ):
+            raise bad("goal_weight", "must be a number in [0, 1e6]")
+        for name, allowed in (
+            ("goal_credit", GOAL_CREDITS),
+            ("shaping", SHAPINGS),
+            ("state_encoding", STATE_ENCODINGS),
+        ):
+            if getattr(self, name) not in allowed:
+                raise bad(name, f"must be one of {', '.join(allowed)}")
+        if isinstance(self.shared_table, int) and not isinstance(self.shared_table, bool):
+            raise bad("shared_table", "must be true or false")
+        if not isinstance(self.centre_rewards, bool):
+            raise bad("centre_rewards", "must be true or false")
 
     @property
     def n_tables(self) -> int:
@@ -85,12 +114,50 @@ class LearnerSettings:
         f = min(1.0, tick / decay_ticks)
         return self.epsilon_start + (self.epsilon_end - self.epsilon_start) * f
 
+    @property
+    def tick_discount(self) -> float:
+        """The discount per tick, ``discount ** (1 / decision_ticks)`` (potential shaping uses it)."""
+        return float(self.discount ** (1.0 / self.decision_ticks))
+
     def discounts(self, n: int) -> np.ndarray:
         """``gamma**(j / D)`` for j = 0..n: the weights of a decision's n ticks and, last, its bootstrap."""
         return self.discount ** (np.arange(n + 1) / self.decision_ticks)
 
     def to_dict(self) -> dict[str, Any]:
-        return asdict(self)
+        """Every setting; the reward-variant settings only where they differ from the paper's reward, so a
+        log of the paper's learner is byte for byte what it was before they existed."""
+        d = asdict(self)
+        for name in _VARIANT_FIELDS:
+            if d[name] == _PAPER_VARIANT[name]:
+                del d[name]
+        return d
+
+    def changed(self, assignments: Sequence[str]) -> LearnerSettings:
+        """These settings with ``NAME=VALUE`` assignments applied (the CLI's ``--set``); values are JSON
+        (``true``, ``0.05``) or bare words (``difference``). A bad name or value is a UserError.
+
+        >>> LearnerSettings().changed(["learning_rate=0.05", "credit=difference"]).learning_rate
+        0.05
+        """
+        known = {f.name: f for f in fields(self)}
+        new: dict[str, Any] = {}
+        for item in assignments:
+            name, sep, text = item.partition("=")
+            name = name.strip().replace("-", "_")
+            if not sep or not name:
+                raise UserError(f"--set {item[:60]!r}: expected NAME=VALUE")
+            if name not in known:
+                raise UserError(f"--set {name[:60]!r}: unknown learner setting; known: {', '.join(sorted(known))}")
+            text = text.strip()
+            try:
+                value = json.loads(text)
+            except ValueError:
+                value = text
+            default = getattr(self, name)
+            if isinstance(default, float) and isinstance(value, int) and not isinstance(value, bool):
+                value = float(value)
+            new[name] = value
+        return replace(self, **new)
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> LearnerSettings:
@@ -100,6 +167,10 @@ class LearnerSettings:
         if unknown:
             raise UserError(f"learner settings: unknown key {unknown[0]!r}; known: {', '.join(sorted(known))}")
         return cls(**d)
+
+
+_VARIANT_FIELDS = ("goal_weight", "goal_credit", "shaping", "state_encoding")
+_PAPER_VARIANT = {f.name: f.default for f in fields(LearnerSettings) if f.name in _VARIANT_FIELDS}
 
 
 @dataclass(eq=False)
@@ -175,6 +246,8 @@ def apply_updates(
     alpha, gamma, d = settings.learning_rate, settings.discount, settings.decision_ticks
     rate = settings.baseline_rate if settings.centre_rewards else 0.0
     shared = q.shape[0] == 1
+    state = project_states(np.asarray(state), settings.state_encoding)
+    next_state = project_states(np.asarray(next_state), settings.state_encoding)
     for i in range(len(state)):
         t = 0 if shared else int(learner[i])
         s, a, r = int(state[i]), int(action[i]), float(reward[i])

@@ -27,7 +27,9 @@ is left out: it always sits by its own goal); a tie for closest counts as mine.
 
 from __future__ import annotations
 
-from typing import NamedTuple
+from typing import Literal, NamedTuple
+
+import numpy as np
 
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.sim.types import Observation, Vec
@@ -37,6 +39,14 @@ N_REGIONS = 6
 N_VICINITY = 3  # own majority, even, opponent majority
 N_BITS = 8
 N_STATES = N_REGIONS * N_VICINITY**3 * N_BITS  # 1296
+
+#: Coarser encodings, each a projection of the full state onto a representative full state (so tables keep
+#: their shape and a log's full states can be relearned under any encoding): "region" keeps the region
+#: only (6 classes), "region_ball" the region and the "I am closest to the ball" bit (12 classes).
+StateEncoding = Literal["full", "region", "region_ball"]
+STATE_ENCODINGS: tuple[str, ...] = ("full", "region", "region_ball")
+_PER_REGION = N_VICINITY**3 * N_BITS  # 216
+_BALL_BIT = 4
 
 FIELD_LENGTH_M = 2.74
 ROBOT_RADIUS_M = 0.06
@@ -150,3 +160,31 @@ def observe(o: Observation, params: MetricParams = DEFAULT_PARAMS) -> StateParts
 def state_of(o: Observation, params: MetricParams = DEFAULT_PARAMS) -> int:
     """The state index (0..1295) of one observation."""
     return encode(*observe(o, params))
+
+
+def project_states(states: np.ndarray, encoding: str) -> np.ndarray:
+    """Each full state's representative under `encoding` (negative entries, "no state", kept).
+
+    >>> project_states(np.array([1295, 7, -1]), "region").tolist()
+    [1080, 0, -1]
+    >>> project_states(np.array([1295, 3]), "region_ball").tolist()
+    [1084, 0]
+    """
+    states = np.asarray(states, dtype=np.int64)
+    if encoding == "full":
+        return states
+    base = (states // _PER_REGION) * _PER_REGION
+    if encoding == "region":
+        out = base
+    elif encoding == "region_ball":
+        out = base + (states % N_BITS & _BALL_BIT)
+    else:
+        raise ValueError(f"unknown state encoding {encoding!r}; known: {', '.join(STATE_ENCODINGS)}")
+    return np.where(states < 0, states, out)
+
+
+def project_state(state: int, encoding: str) -> int:
+    """``project_states`` of one state."""
+    if encoding == "full":
+        return state
+    return int(project_states(np.array([state]), encoding)[0])

@@ -42,7 +42,7 @@ from soccerlog.learn.control import LearnerControl
 from soccerlog.learn.credit import TickRewards, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name
 from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, apply_updates, choose, decision_return
-from soccerlog.learn.state import state_of
+from soccerlog.learn.state import project_state, state_of
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.reward import Weights
 from soccerlog.scoring import goal_codes
@@ -135,7 +135,7 @@ class LearnerTeam:
         self._buf_goals: list[tuple[int, str]] = []
         self._rewards = np.zeros((0, N_LEARNERS))
         self._rewards_tick0 = 0
-        self._scorer = self.rewards or TickRewards(side, self.weights, self.settings.credit, self.params)
+        self._scorer = self.rewards or TickRewards(side, self.weights, self.settings.credit, self.params, self.settings)
         self._trained_before = self.policy.trained_ticks  # the epsilon schedule goes on over training games
 
     def act(self, observations: Sequence[Observation]) -> list[Command]:
@@ -161,7 +161,8 @@ class LearnerTeam:
             elif self.mode == "random":
                 a = int(self.rng.integers(N_ACTIONS))
             else:
-                a = choose(self.tables.q[self.tables.table_of(j), s], epsilon, self.rng)
+                row = self.tables.q[self.tables.table_of(j), project_state(s, self.settings.state_encoding)]
+                a = choose(row, epsilon, self.rng)
             actions.append(a)
         xy = np.array([o.position for o in field], dtype=np.float64)
         self._current = _Round(tick, states, actions, epsilon, xy)

@@ -1,0 +1,379 @@
+"""A reward the learner can learn from (issue 18, docs/learning.md): resumable, every game recorded.
+
+    .venv/bin/python experiments/learnability.py -o runs/learnability [--part data|offline|online|all]
+        [--datasets 10] [--workers 2] [--only VARIANT ...]
+
+- data: behaviour games of random actions (the learning team's ``random`` mode, every decision logged),
+  600 s each, against null, brian and schemademo, one per side and opponent per dataset: ``--datasets``
+  independent datasets (seeds ``10000 d + ...``), the data offline relearning sweeps over.
+- offline: each reward variant (``VARIANTS``: weights and learner settings) learned offline from each
+  dataset with ``learn_offline`` (the same updates as online training): one policy per dataset, so
+  intervals are over independent policies. Each policy is evaluated greedy in 8 games of 200 s, one per
+  side and seed against null and brian (evaluation seeds ``5000 + 2 k``, ``5000 + 2 k + 1`` for policy
+  k; the reference teams random and fixed:attack play the same games).
+- online: the variants of ``ONLINE`` trained online by ``train`` for ``TRAIN_GAMES`` 600-s games in
+  sequence (against the same three opponents in turn), one policy per training seed.
+
+Everything lands under OUT (data/, policies/, train/, eval/), `results.parquet` (one row per evaluation
+game) and `summary.md`. Rerun it to continue: finished logs are read back, not played again.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import sys
+import time
+from collections.abc import Sequence
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import polars as pl
+
+ROOT = Path(__file__).resolve().parent.parent
+sys.path.insert(0, str(ROOT))
+
+from soccerlog.learn.actions import Action  # noqa: E402
+from soccerlog.learn.evaluate import EvalGame, evaluate  # noqa: E402
+from soccerlog.learn.games import PolicySpec, parse_policy, play_policy, train  # noqa: E402
+from soccerlog.learn.offline import learn_offline, write_policy_log  # noqa: E402
+from soccerlog.learn.policy import Policy, load_policy  # noqa: E402
+from soccerlog.learn.qlearning import LearnerSettings  # noqa: E402
+from soccerlog.learn.state import N_BITS, project_states  # noqa: E402
+from soccerlog.pool import run_tasks  # noqa: E402
+from soccerlog.reward import PAPER_WEIGHTS, Weights  # noqa: E402
+from soccerlog.stats import mean_ci, welch  # noqa: E402
+
+OPPONENTS = ("null", "brian", "schemademo")
+EVAL_OPPONENTS = ("null", "brian")
+DATA_SECONDS = 600.0
+EVAL_SECONDS = 200.0
+TRAIN_GAMES = 10
+WEIGHTS = {"paper": PAPER_WEIGHTS, "equal": Weights.equal(), "zero": Weights(np.zeros(12))}
+
+
+@dataclass(frozen=True)
+class Variant:
+    """A reward variant: weights and learner settings (``LearnerSettings.changed`` assignments)."""
+
+    name: str
+    weights: str
+    settings: tuple[str, ...] = field(default_factory=tuple)
+    question: str = ""
+
+    def learner(self) -> LearnerSettings:
+        return LearnerSettings().changed(list(self.settings))
+
+
+def _v(question: str, name: str, weights: str, *settings: str) -> Variant:
+    return Variant(name, weights, tuple(settings), question)
+
+
+#: In the order they are measured (the most informative first, so a partial run says most).
+VARIANTS: tuple[Variant, ...] = (
+    _v("reference", "paper-team", "paper"),
+    _v("reference", "paper-diff", "paper", "credit=difference"),
+    _v("goal", "paper-team-g100", "paper", "goal_weight=100"),
+    _v("goal", "goals-team", "zero"),
+    _v("scorer", "paper-diff-scorer-g1", "paper", "credit=difference", "goal_credit=scorer"),
+    _v("scorer", "paper-diff-scorer-g100", "paper", "credit=difference", "goal_credit=scorer", "goal_weight=100"),
+    _v("scorer", "goals-scorer", "zero", "goal_credit=scorer"),
+    _v("potential", "paper-team-pot", "paper", "shaping=potential"),
+    _v("potential", "paper-diff-pot", "paper", "credit=difference", "shaping=potential"),
+    _v("potential", "paper-team-pot-g100", "paper", "shaping=potential", "goal_weight=100"),
+    _v(
+        "potential",
+        "paper-diff-pot-scorer-g100",
+        "paper",
+        "credit=difference",
+        "shaping=potential",
+        "goal_credit=scorer",
+        "goal_weight=100",
+    ),
+    _v("goal", "paper-team-g10", "paper", "goal_weight=10"),
+    _v("goal", "paper-team-g1000", "paper", "goal_weight=1000"),
+    _v("goal", "paper-diff-g100", "paper", "credit=difference", "goal_weight=100"),
+    _v("state", "paper-diff-region", "paper", "credit=difference", "state_encoding=region"),
+    _v("state", "paper-diff-regionball", "paper", "credit=difference", "state_encoding=region_ball"),
+    _v("state", "goals-scorer-regionball", "zero", "goal_credit=scorer", "state_encoding=region_ball"),
+    _v(
+        "state",
+        "paper-diff-scorer-g100-regionball",
+        "paper",
+        "credit=difference",
+        "goal_credit=scorer",
+        "goal_weight=100",
+        "state_encoding=region_ball",
+    ),
+    _v("horizon", "goals-team-d099", "zero", "discount=0.99"),
+    _v("horizon", "goals-scorer-d099", "zero", "goal_credit=scorer", "discount=0.99"),
+    _v(
+        "horizon",
+        "paper-diff-scorer-g100-d099",
+        "paper",
+        "credit=difference",
+        "goal_credit=scorer",
+        "goal_weight=100",
+        "discount=0.99",
+    ),
+    _v("horizon", "paper-diff-pot-d099", "paper", "credit=difference", "shaping=potential", "discount=0.99"),
+)
+REFERENCES = ("random", "fixed:attack")
+
+
+def data_paths(out: Path, d: int) -> list[tuple[Path, str, str, int]]:
+    """Dataset d's behaviour games: (path, opponent, side, seed)."""
+    rows = []
+    for i, opp in enumerate(OPPONENTS):
+        for j, side in enumerate(("west", "east")):
+            seed = 10000 * d + 10 * i + j
+            rows.append((out / "data" / f"d{d:02d}" / f"random-{opp}-{side}-s{seed}.mcap", opp, side, seed))
+    return rows
+
+
+def _play_data(args: tuple[str, str, str, int]) -> str:
+    path, opp, side, seed = args
+    play_policy(
+        parse_policy("random"),
+        opponent=opp,
+        side=side,  # type: ignore[arg-type]  # "west" or "east" by construction
+        seconds=DATA_SECONDS,
+        seed=seed,
+        path=path,
+        background=False,
+        force=True,
+    )
+    return path
+
+
+def eval_games(label: str, k: int, out: Path) -> list[EvalGame]:
+    return [
+        EvalGame(opp, side, seed, EVAL_SECONDS, str(out / "eval" / label / f"{opp}-{side}-s{seed}.mcap"))
+        for opp in EVAL_OPPONENTS
+        for side in ("west", "east")
+        for seed in (5000 + 2 * k, 5000 + 2 * k + 1)
+    ]
+
+
+def _offline(args: tuple[Variant, int, str]) -> str:
+    """Learn variant v from dataset d (or read its policy log back); returns the policy log's path."""
+    v, d, out_s = args
+    out = Path(out_s)
+    path = out / "policies" / v.name / f"d{d:02d}.mcap"
+    if path.exists():
+        return str(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    logs = [p for p, *_ in data_paths(out, d)]
+    policy = learn_offline(logs, WEIGHTS[v.weights], settings=v.learner())
+    tmp = path.with_suffix(".tmp.mcap")
+    write_policy_log(tmp, policy, variant=v.name)
+    tmp.replace(path)
+    return str(path)
+
+
+def _online(args: tuple[Variant, int, str]) -> str:
+    """Train variant v online, TRAIN_GAMES games of 600 s in sequence from training seed k."""
+    v, k, out_s = args
+    out = Path(out_s)
+    folder = out / "train" / v.name / f"k{k:02d}"
+    folder.mkdir(parents=True, exist_ok=True)
+    start: Policy | None = None
+    last = ""
+    for g in range(TRAIN_GAMES):
+        opp = OPPONENTS[g % len(OPPONENTS)]
+        side = ("west", "east")[(g // len(OPPONENTS)) % 2]
+        path = folder / f"g{g:02d}-{opp}-{side}.mcap"
+        last = str(path)
+        if path.exists():
+            start = load_policy(path)
+            continue
+        start, _ = train(
+            WEIGHTS[v.weights],
+            path=path,
+            opponent=opp,
+            side=side,  # type: ignore[arg-type]  # "west" or "east" by construction
+            seconds=DATA_SECONDS,
+            seed=20000 + 100 * k + g,
+            settings=v.learner(),
+            start=start,
+            start_source="untrained" if g == 0 else f"g{g - 1:02d}",
+            weights_source=v.weights,
+            background=False,
+            force=True,
+        )
+    return last
+
+
+def _eval(args: tuple[str, str, int, str]) -> list[dict]:
+    label, source, k, out_s = args
+    out = Path(out_s)
+    spec = parse_policy(source) if source in REFERENCES else PolicySpec(source, "greedy", load_policy(source))
+    games = eval_games(label, k, out)
+    Path(games[0].path).parent.mkdir(parents=True, exist_ok=True)
+    rows = []
+    for r in evaluate(spec, games):
+        rows.append({"label": label, "k": k, **r.to_dict()})
+    return rows
+
+
+def policy_values(path: str) -> dict[str, float]:
+    """What a policy's values separate: in visited states where the learner is closest to the ball, the share
+    whose greedy action is attack and the mean Q gap attack - best pass; over all visited cells, the share
+    greedy on each action."""
+    p = load_policy(path)
+    q, visits = p.tables.q, p.tables.visits
+    states = np.unique(project_states(np.arange(q.shape[1]), p.settings.state_encoding))
+    q, visits = q[:, states], visits[:, states]
+    seen = visits.sum(axis=-1) > 0
+    greedy = q.argmax(axis=-1)
+    closest = (states % N_BITS & 4) > 0
+    sel = seen & closest[None, :]
+    out = {f"greedy_{a.name.lower()}": float((greedy[seen] == a).mean()) if seen.any() else math.nan for a in Action}
+    if sel.any():
+        gap = q[..., Action.ATTACK] - np.maximum(q[..., Action.PASS_CLOSEST], q[..., Action.PASS_FORWARD])
+        out["ball_greedy_attack"] = float((greedy[sel] == Action.ATTACK).mean())
+        out["ball_gap_attack_pass"] = float(gap[sel].mean())
+    return out
+
+
+def run(out: Path, parts: Sequence[str], datasets: int, workers: int, only: Sequence[str]) -> None:
+    t0 = time.perf_counter()
+    variants = [v for v in VARIANTS if not only or v.name in only]
+    if "data" in parts or "offline" in parts:
+        todo = [
+            (str(p), opp, side, seed)
+            for d in range(datasets)
+            for p, opp, side, seed in data_paths(out, d)
+            if not p.exists()
+        ]
+        for d in range(datasets):
+            (out / "data" / f"d{d:02d}").mkdir(parents=True, exist_ok=True)
+        print(f"data: {len(todo)} behaviour games to play", flush=True)
+        for i, _ in enumerate(run_tasks(_play_data, todo, workers)):
+            if (i + 1) % 10 == 0:
+                print(f"data: {i + 1}/{len(todo)} ({time.perf_counter() - t0:.0f} s)", flush=True)
+    refs = [(label, label, k, str(out)) for label in REFERENCES for k in range(datasets)]
+    rows: list[dict] = []
+    for batch in run_tasks(_eval, refs, workers):
+        rows += batch
+    save(out, rows, {})
+    values: dict[tuple[str, int], dict[str, float]] = {}
+    if "offline" in parts:
+        for v in variants:
+            paths = run_tasks(_offline, [(v, d, str(out)) for d in range(datasets)], workers)
+            tasks = [(v.name, p, int(Path(p).stem[1:]), str(out)) for p in paths]
+            for batch in run_tasks(_eval, tasks, workers):
+                rows += batch
+            for p in paths:
+                values[(v.name, int(Path(p).stem[1:]))] = policy_values(p)
+            save(out, rows, values)
+            print(f"offline {v.name}: done ({time.perf_counter() - t0:.0f} s)", flush=True)
+    if "online" in parts:
+        for v in variants:
+            if v.name not in ONLINE:
+                continue
+            paths = run_tasks(_online, [(v, k, str(out)) for k in range(datasets)], workers)
+            label = f"online:{v.name}"
+            tasks = [(label, p, int(Path(p).parent.name[1:]), str(out)) for p in paths]
+            for batch in run_tasks(_eval, tasks, workers):
+                rows += batch
+            for p in paths:
+                values[(label, int(Path(p).parent.name[1:]))] = policy_values(p)
+            save(out, rows, values)
+            print(f"online {v.name}: done ({time.perf_counter() - t0:.0f} s)", flush=True)
+
+
+#: The variants confirmed by online training (set from the offline results).
+ONLINE: tuple[str, ...] = ("paper-team", "paper-diff-scorer-g100", "goals-scorer")
+
+
+def save(out: Path, rows: list[dict], values: dict[tuple[str, int], dict[str, float]]) -> None:
+    if not rows:
+        return
+    frame = pl.DataFrame(rows).select(
+        "label", "k", "opponent", "side", "seed", "goals_for", "goals_against", "score_rate"
+    )
+    frame.write_parquet(out / "results.parquet")
+    vals = pl.DataFrame([{"label": lab, "k": k, **v} for (lab, k), v in values.items()]) if values else None
+    if vals is not None:
+        vals.write_parquet(out / "values.parquet")
+    (out / "summary.md").write_text(summary(frame, vals))
+
+
+def _fmt_ci(xs: list[float]) -> str:
+    m = sum(xs) / len(xs)
+    lo, hi = mean_ci(xs)
+    return f"{m:.2f} [{lo:.2f}, {hi:.2f}]"
+
+
+def per_policy(frame: pl.DataFrame) -> pl.DataFrame:
+    """Each policy's null+brian score rate: the sum over the two opponents of its mean score rate."""
+    return (
+        frame.group_by("label", "k", "opponent")
+        .agg(pl.col("score_rate").mean())
+        .group_by("label", "k")
+        .agg(pl.col("score_rate").sum().alias("null_brian"), pl.len().alias("n_opp"))
+        .sort("label", "k")
+    )
+
+
+def summary(frame: pl.DataFrame, values: pl.DataFrame | None) -> str:
+    pol = per_policy(frame)
+    by = {lab: pol.filter(pl.col("label") == lab)["null_brian"].to_list() for lab in pol["label"].unique()}
+    rnd, att = by.get("random", []), by.get("fixed:attack", [])
+    lines = [
+        "| variant | n | null+brian [95% CI] | vs random (diff, Welch p) | vs fixed:attack / 2 | "
+        "greedy attack (ball) | Q attack - pass (ball) |",
+        "|---|---|---|---|---|---|---|",
+    ]
+    order = [*REFERENCES, *[v.name for v in VARIANTS], *[f"online:{n}" for n in ONLINE]]
+    for lab in order:
+        xs = by.get(lab)
+        if not xs:
+            continue
+        cmp_r = cmp_a = ""
+        if lab != "random" and len(rnd) > 1 and len(xs) > 1:
+            w = welch(xs, rnd)
+            cmp_r = f"{w.diff:+.2f}, p = {w.p:.3g}"
+        if lab not in REFERENCES and len(att) > 1 and len(xs) > 1:
+            half = [a / 2 for a in att]
+            w = welch(xs, half)
+            cmp_a = f"{w.diff:+.2f}, p = {w.p:.3g}"
+        g = gap = ""
+        if values is not None and "ball_greedy_attack" in values.columns:
+            vv = values.filter(pl.col("label") == lab)
+            if len(vv):
+                g = f"{vv['ball_greedy_attack'].mean():.2f}"
+                gap = f"{vv['ball_gap_attack_pass'].mean():+.3g}"
+        lines.append(f"| {lab} | {len(xs)} | {_fmt_ci(xs)} | {cmp_r} | {cmp_a} | {g} | {gap} |")
+    side = (
+        frame.filter(pl.col("label").is_in(list(REFERENCES)))
+        .group_by("label", "opponent", "side")
+        .agg(pl.col("goals_for").mean().alias("goals_for"), pl.col("goals_against").mean().alias("goals_against"))
+        .sort("label", "opponent", "side")
+    )
+    side_lines = ["| reference | opponent | side | goals for | goals against |", "|---|---|---|---|---|"]
+    for r in side.iter_rows(named=True):
+        side_lines.append(
+            f"| {r['label']} | {r['opponent']} | {r['side']} | {r['goals_for']:.2f} | {r['goals_against']:.2f} |"
+        )
+    return "\n".join(["# Learnability", "", *lines, "", "## By side (reference teams)", "", *side_lines, ""])
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("-o", "--output", type=Path, required=True)
+    ap.add_argument("--part", choices=("data", "offline", "online", "all"), default="all")
+    ap.add_argument("--datasets", type=int, default=10)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--only", nargs="*", default=[], help="variant names to run (default all)")
+    a = ap.parse_args()
+    parts = ("data", "offline", "online") if a.part == "all" else (a.part,)
+    a.output.mkdir(parents=True, exist_ok=True)
+    run(a.output, parts, a.datasets, a.workers, a.only)
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
