@@ -5,9 +5,11 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+from dataclasses import replace
 
 from tqdm import tqdm
 
+from soccerlog.cli.options import add_learner_options, learner_settings_from
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import FitnessSettings
@@ -23,7 +25,15 @@ def add_fitness_options(p: argparse.ArgumentParser) -> None:
         default=d.train_seconds,
         help=f"simulated length of each individual's training game in s (default {d.train_seconds:g})",
     )
-    p.add_argument("--opponent", default=d.opponent, metavar="TEAM", help=f"training opponent (default {d.opponent})")
+    p.add_argument(
+        "--opponent", metavar="TEAM", help=f"training opponent (default: the preset's, {d.opponent} for paper)"
+    )
+    p.add_argument(
+        "--train-games",
+        type=int,
+        metavar="N",
+        help="training games in sequence per individual (default: the learner preset's, 1 for paper)",
+    )
     p.add_argument(
         "--eval-games",
         type=int,
@@ -51,21 +61,35 @@ def add_fitness_options(p: argparse.ArgumentParser) -> None:
     p.add_argument(
         "--credit",
         choices=("team", "difference"),
-        default=d.credit,
-        help=f"the learners' credit assignment (default {d.credit})",
+        help=f"the learners' credit assignment (default: the preset's, {d.credit} for paper)",
+    )
+    add_learner_options(p)
+
+
+def with_learner(args: argparse.Namespace, fitness: FitnessSettings) -> FitnessSettings:
+    """`fitness` with the learner options applied: --learner-preset, --credit, --set, --train-games, --opponent."""
+    settings, preset = learner_settings_from(args, fitness.credit)
+    train_games, opponent = getattr(args, "train_games", None), getattr(args, "opponent", None)
+    games = preset.train_games if train_games is None else train_games
+    opponent = opponent or (preset.opponent if preset.name != "paper" else fitness.opponent)
+    return replace(
+        fitness,
+        credit=settings.credit,
+        learner=settings.assignments(leave_out=["credit"]),
+        train_games=games,
+        opponent=opponent,
     )
 
 
 def fitness_from(args: argparse.Namespace) -> FitnessSettings:
-    return FitnessSettings(
+    fitness = FitnessSettings(
         train_seconds=args.train_seconds,
-        opponent=args.opponent,
         eval_games=args.eval_games,
         eval_seconds=args.eval_seconds,
         eval_opponents=tuple(o.strip() for o in args.eval_opponents.split(",") if o.strip()),
         eval_sides=tuple(s.strip() for s in args.eval_sides.split(",") if s.strip()),  # type: ignore[arg-type]
-        credit=args.credit,
     )
+    return with_learner(args, fitness)
 
 
 def add_run_options(p: argparse.ArgumentParser) -> None:

@@ -5,7 +5,9 @@ from __future__ import annotations
 import argparse
 
 from soccerlog.cli.logs import warnings_reported
+from soccerlog.cli.options import add_learner_options
 from soccerlog.learn.offline import learn_offline, write_policy_log
+from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS
 from soccerlog.outputs import atomic_output, check_output
 from soccerlog.reward import load_weights
@@ -26,6 +28,12 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--from", dest="logs", nargs="+", required=True, metavar="LOG", help="logs with learner decisions")
     p.add_argument("--weights", required=True, metavar="W.json", help="reward weights file")
     p.add_argument("--credit", choices=CREDITS, help="credit assignment (default: the first log's setting)")
+    p.add_argument(
+        "--start",
+        metavar="POLICY",
+        help="continue the policy a log carries (its tables and settings) instead of fresh tables",
+    )
+    add_learner_options(p, preset=False)
     p.add_argument("-o", "--output", required=True, metavar="POLICY.mcap", help="the policy log to write")
     p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
     p.set_defaults(func=run)
@@ -33,9 +41,11 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     weights = load_weights(args.weights)
-    out = check_output(args.output, force=args.force, inputs=args.logs)
+    inputs = [*args.logs, args.weights, *([args.start] if args.start else [])]
+    out = check_output(args.output, force=args.force, inputs=inputs)
     with warnings_reported("learn"):
-        policy = learn_offline(args.logs, weights, credit=args.credit)
+        start = load_policy(args.start) if args.start else None
+        policy = learn_offline(args.logs, weights, credit=args.credit, start=start, changes=args.learner_set)
     with atomic_output(out, force=args.force) as tmp:
         write_policy_log(tmp, policy, weights_source=args.weights)
     visited = int((policy.tables.visits.sum(axis=-1) > 0).sum())

@@ -3,9 +3,14 @@
 from __future__ import annotations
 
 import argparse
+from typing import TYPE_CHECKING
 
 from soccerlog.game import MAX_GAME_SECONDS, GameConfig, check_game_values
 from soccerlog.teams import make_team, team_names
+
+if TYPE_CHECKING:
+    from soccerlog.learn.presets import LearnerPreset
+    from soccerlog.learn.qlearning import LearnerSettings
 
 
 def add_game_options(p: argparse.ArgumentParser, west: str, east: str) -> None:
@@ -34,3 +39,43 @@ def game_config_from(args: argparse.Namespace) -> GameConfig:
         check_team(name)
     check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
     return GameConfig(west=args.west, east=args.east, seconds=args.seconds, seed=args.seed)
+
+
+def add_learner_options(p: argparse.ArgumentParser, *, preset: bool = True) -> None:
+    """``--set NAME=VALUE`` (repeatable) and, with `preset`, ``--learner-preset NAME``."""
+    if preset:
+        from soccerlog.learn.presets import LEARNER_PRESETS
+
+        p.add_argument(
+            "--learner-preset",
+            choices=tuple(LEARNER_PRESETS),
+            default="paper",
+            help="the learner's configuration: "
+            + "; ".join(f"{n}: {q.description}" for n, q in LEARNER_PRESETS.items())
+            + " (default paper)",
+        )
+    p.add_argument(
+        "--set",
+        dest="learner_set",
+        action="append",
+        default=[],
+        metavar="NAME=VALUE",
+        help="change one learner setting (repeatable), after the preset: e.g. learning_rate=0.05, discount=0.99, "
+        "goal_weight=100, goal_credit=scorer, shaping=potential, state_encoding=region (docs/learning.md)",
+    )
+
+
+def learner_settings_from(args: argparse.Namespace, credit: str | None = None) -> tuple[LearnerSettings, LearnerPreset]:
+    """The learner settings of the options: `--learner-preset`'s over the defaults (with `credit`, e.g. a
+    fitness preset's), then ``--credit`` if given, then each ``--set``."""
+    from dataclasses import replace
+
+    from soccerlog.learn.presets import learner_preset
+    from soccerlog.learn.qlearning import LearnerSettings
+
+    preset = learner_preset(getattr(args, "learner_preset", "paper"))
+    base = LearnerSettings() if credit is None else LearnerSettings(credit=credit)  # type: ignore[arg-type]
+    settings = preset.settings(base)
+    if getattr(args, "credit", None) is not None:
+        settings = replace(settings, credit=args.credit)
+    return settings.changed(args.learner_set), preset

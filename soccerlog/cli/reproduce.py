@@ -8,7 +8,8 @@ from dataclasses import replace
 
 from tqdm import tqdm
 
-from soccerlog.cli.evolve import add_run_options, sigterm_as_interrupt
+from soccerlog.cli.evolve import add_run_options, sigterm_as_interrupt, with_learner
+from soccerlog.cli.options import add_learner_options
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import PRESETS
@@ -61,6 +62,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         action="store_true",
         help="a small budget (2 GA runs of 6 x 2 generations, 60-s training, 3 policies) to try it out",
     )
+    add_learner_options(p)
     add_run_options(p)
     p.set_defaults(func=run)
 
@@ -68,7 +70,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
-    fitness = PRESETS[args.preset]
+    fitness = with_learner(args, PRESETS[args.preset])
     if args.quick:
         settings = quick(fitness, args.preset)
         settings = replace(settings, evolve=replace(settings.evolve, optimizer=args.optimizer))

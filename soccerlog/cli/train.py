@@ -4,15 +4,18 @@ from __future__ import annotations
 
 import argparse
 import sys
+from dataclasses import replace
 
 from tqdm import tqdm
 
 from soccerlog.cli.logs import warnings_reported
-from soccerlog.cli.options import check_team
+from soccerlog.cli.options import add_learner_options, check_team
 from soccerlog.cli.record import StopRequest
+from soccerlog.errors import UserError
 from soccerlog.game import check_game_values
-from soccerlog.learn.games import train
+from soccerlog.learn.games import sequence_paths, train
 from soccerlog.learn.policy import load_policy
+from soccerlog.learn.presets import LearnerPreset, learner_preset
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import check_output
 from soccerlog.reward import Weights, load_weights
@@ -32,15 +35,14 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
-    p.add_argument("--opponent", default="schemademo", metavar="TEAM", help="scripted opponent (default schemademo)")
+    p.add_argument("--opponent", metavar="TEAM", help="scripted opponent (default: the preset's, schemademo for paper)")
     p.add_argument("--side", choices=("west", "east"), default="west", help="the learners' side (default west)")
     p.add_argument("--seconds", type=float, default=600.0, help="simulated training length in s (default 600)")
     p.add_argument("--seed", type=int, default=0, help="game seed (default 0)")
     p.add_argument(
         "--credit",
         choices=CREDITS,
-        default=d.credit,
-        help=f"credit assignment (default {d.credit}): "
+        help=f"credit assignment (default: the preset's; {d.credit} for paper): "
         "team = every learner gets the team reward (the paper's); difference = the team reward minus "
         "the team reward with that learner put back where it decided",
     )
@@ -48,8 +50,15 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument(
         "--decision-ticks",
         type=int,
-        default=d.decision_ticks,
         help=f"ticks between decisions (default {d.decision_ticks} = 0.5 s)",
+    )
+    add_learner_options(p)
+    p.add_argument(
+        "--games",
+        type=int,
+        metavar="N",
+        help="training games in sequence (default: the preset's, 1 for paper); games 1..N-1 are logged beside "
+        "the output as OUT.gKK.mcap, the last (with the policy) as OUT",
     )
     p.add_argument(
         "--continue",
@@ -63,20 +72,44 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def settings_from(args: argparse.Namespace) -> tuple[LearnerSettings, LearnerPreset]:
+    """The learner settings of `train`'s options: the preset's, then --credit, --shared-table,
+    --decision-ticks, then each --set."""
+    preset = learner_preset(args.learner_preset)
+    settings = preset.settings()
+    changes: dict[str, object] = {}
+    if args.credit is not None:
+        changes["credit"] = args.credit
+    if args.shared_table:
+        changes["shared_table"] = True
+    if args.decision_ticks is not None:
+        changes["decision_ticks"] = args.decision_ticks
+    return replace(settings, **changes).changed(args.learner_set), preset
+
+
 def run(args: argparse.Namespace) -> int:
-    check_team(args.opponent)
+    settings, preset = settings_from(args)
+    opponent = args.opponent or preset.opponent
+    games = preset.train_games if args.games is None else args.games
+    if games < 1:
+        raise UserError(f"--games must be >= 1, got {games}")
+    check_team(opponent)
     check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
+    check_game_values(args.seconds, args.seed + games - 1, names=("--seconds", "--seed"))
+    inputs = [args.start] if args.start else []
+    if args.weights:
+        inputs.append(args.weights)
+    paths = [check_output(p, force=args.force, inputs=inputs) for p in sequence_paths(args.output, games)]
+    out = paths[-1]
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
-    out = check_output(args.output, force=args.force, inputs=[args.start] if args.start else [])
     with warnings_reported("train"):
         start = load_policy(args.start) if args.start else None
-    settings = LearnerSettings(credit=args.credit, shared_table=args.shared_table, decision_ticks=args.decision_ticks)
-    if start is not None and (start.settings.credit, start.settings.shared_table) != (args.credit, args.shared_table):
+    if start is not None and start.settings != settings:
         settings = start.settings
         print(f"soccerlog train: note: continuing {args.start} with its own learner settings", file=sys.stderr)
     n_ticks = round(args.seconds / 0.05)
     bar = tqdm(
-        total=n_ticks,
+        total=n_ticks * games,
         unit="tick",
         desc=f"training v {args.opponent}",
         file=sys.stderr,
@@ -86,27 +119,33 @@ def run(args: argparse.Namespace) -> int:
     stop = StopRequest.install()
     try:
         with bar:
-            policy, result = train(
-                weights,
-                path=out,
-                opponent=args.opponent,
-                side=args.side,
-                seconds=args.seconds,
-                seed=args.seed,
-                settings=settings,
-                start=start,
-                start_source=args.start or "untrained",
-                weights_source=str(source),
-                on_tick=lambda done: bar.update(done - bar.n),
-                stop=stop,
-                force=args.force,
-            )
+            for g, path in enumerate(paths):
+                start, result = train(
+                    weights,
+                    path=path,
+                    opponent=opponent,
+                    side=args.side,
+                    seconds=args.seconds,
+                    seed=args.seed + g,
+                    settings=settings,
+                    start=start,
+                    start_source=(args.start or "untrained") if g == 0 else paths[g - 1].name,
+                    weights_source=str(source),
+                    on_tick=lambda done, g=g: bar.update(g * n_ticks + done - bar.n),
+                    stop=stop,
+                    force=args.force,
+                )
+                if stop.requested:
+                    out = path
+                    break
     finally:
         stop.restore()
+    policy = start
+    assert policy is not None
     own, opp = (result.score_west, result.score_east) if args.side == "west" else (result.score_east, result.score_west)
     visited = int((policy.tables.visits.sum(axis=-1) > 0).sum())
     print(
-        f"{out}: learner ({args.side}) {own} - {opp} {args.opponent}, {result.ticks} ticks, seed {args.seed}; "
+        f"{out}: learner ({args.side}) {own} - {opp} {opponent}, {result.ticks} ticks, seed {args.seed + g}; "
         f"{policy.decisions} decisions, {visited} (table, state) cells visited"
     )
     if stop.requested:

@@ -29,7 +29,7 @@ import recorder
 from recorder import open_quietly
 from soccerlog.errors import UserError
 from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
-from soccerlog.learn.games import PolicySpec, play_policy, train
+from soccerlog.learn.games import PolicySpec, play_policy, sequence_paths, train
 from soccerlog.learn.policy import Policy, policy_from_log
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import partial_path
@@ -51,6 +51,8 @@ class FitnessSettings:
     eval_sides: tuple[Side, ...] = ("west",)
     side: Side = "west"  # the learners' side in training
     credit: str = "team"
+    learner: tuple[str, ...] = ()  # LearnerSettings.changed assignments after credit (--learner-preset, --set)
+    train_games: int = 1  # training games of train_seconds in sequence per individual
 
     def __post_init__(self) -> None:
         for name in ("train_seconds", "eval_seconds"):
@@ -67,21 +69,35 @@ class FitnessSettings:
             raise UserError("sides must be west or east")
         if self.credit not in CREDITS:
             raise UserError(f"credit must be one of {', '.join(CREDITS)}, got {self.credit!r}")
+        if self.train_games < 1:
+            raise UserError(f"train games must be >= 1, got {self.train_games}")
+        self.learner_settings()  # a bad assignment is a UserError now, not in a worker
+
+    def learner_settings(self) -> LearnerSettings:
+        """The learners' settings: the defaults with this credit, then the ``learner`` assignments."""
+        return LearnerSettings(credit=self.credit).changed(list(self.learner))  # type: ignore[arg-type]  # checked
 
     def to_dict(self) -> dict[str, Any]:
+        """The settings as JSON; ``learner`` and ``train_games`` only when not the paper's (so a run folder's
+        settings.json from before they existed still matches)."""
         d = asdict(self)
         d["eval_opponents"], d["eval_sides"] = list(self.eval_opponents), list(self.eval_sides)
+        d["learner"] = list(self.learner)
+        for name, default in (("learner", []), ("train_games", 1)):
+            if d[name] == default:
+                del d[name]
         return d
 
     @classmethod
     def from_dict(cls, d: dict[str, Any]) -> FitnessSettings:
         d = dict(d)
         d["eval_opponents"], d["eval_sides"] = tuple(d["eval_opponents"]), tuple(d["eval_sides"])
+        d["learner"] = tuple(d.get("learner", ()))
         return cls(**d)
 
     @property
     def games_per_individual(self) -> int:
-        return 1 + self.eval_games * len(self.eval_opponents) * len(self.eval_sides)
+        return self.train_games + self.eval_games * len(self.eval_opponents) * len(self.eval_sides)
 
 
 #: Named fitness settings (``reproduce --preset``). "paper": the paper's reading. "signal": the variant the
@@ -126,7 +142,16 @@ class Individual:
 
     @property
     def train_path(self) -> Path:
+        """The (last) training log, which carries the policy."""
         return self.folder / f"{self.stem}-train.mcap"
+
+    def train_paths(self) -> list[Path]:
+        """Every training log, in the order played (``sequence_paths``: the last is ``train_path``)."""
+        return sequence_paths(self.train_path, self.fitness.train_games)
+
+    def train_seed(self, game: int) -> int:
+        """The seed of training game `game` (the individual's seed for the first)."""
+        return self.seed if game == 0 else self.seed + 1000 + game
 
     def eval_games(self) -> list[EvalGame]:
         f = self.fitness
@@ -139,7 +164,7 @@ class Individual:
         return out
 
     def paths(self) -> list[Path]:
-        return [self.train_path] + [Path(g.path) for g in self.eval_games()]
+        return self.train_paths() + [Path(g.path) for g in self.eval_games()]
 
 
 @dataclass(frozen=True)
@@ -165,7 +190,8 @@ def _trained_policy(ind: Individual) -> Policy | None:
     end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
     if log.recovered or end is None or end.detail.get("reason") != "complete":
         return None
-    if log.config.get("weights") != Weights(np.array(ind.weights)).to_dict() or log.config["game"]["seed"] != ind.seed:
+    last_seed = ind.train_seed(ind.fitness.train_games - 1)
+    if log.config.get("weights") != Weights(np.array(ind.weights)).to_dict() or log.config["game"]["seed"] != last_seed:
         return None
     try:
         return policy_from_log(log, ind.fitness.side)
@@ -209,18 +235,23 @@ def evaluate_individual(ind: Individual) -> IndividualResult:
                 os.remove(stale)
     f = ind.fitness
     weights = Weights(np.array(ind.weights))
-    policy, _ = train(
-        weights,
-        path=ind.train_path,
-        opponent=f.opponent,
-        side=f.side,
-        seconds=f.train_seconds,
-        seed=ind.seed,
-        settings=LearnerSettings(credit=f.credit),
-        weights_source=f"{ind.folder.name}/{ind.stem}",
-        background=False,
-        extra_config=ind.log_config("train"),
-    )
+    policy: Policy | None = None
+    for g, path in enumerate(ind.train_paths()):
+        policy, _ = train(
+            weights,
+            path=path,
+            opponent=f.opponent,
+            side=f.side,
+            seconds=f.train_seconds,
+            seed=ind.train_seed(g),
+            settings=f.learner_settings(),
+            start=policy,
+            start_source="untrained" if g == 0 else ind.train_paths()[g - 1].name,
+            weights_source=f"{ind.folder.name}/{ind.stem}",
+            background=False,
+            extra_config=ind.log_config("train"),
+        )
+    assert policy is not None
     spec = _spec(ind, policy)
     results = []
     for g in ind.eval_games():

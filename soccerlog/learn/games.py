@@ -134,6 +134,16 @@ def play_learner_game(
     return play_game(config, sinks=[sink], teams=teams, on_tick=on_tick, stop=stop)
 
 
+def sequence_paths(path: str | Path, games: int) -> list[Path]:
+    """The logs of `games` training games in sequence: ``OUT.g01.mcap`` ... then OUT itself (the last).
+
+    >>> [p.name for p in sequence_paths("runs/train.mcap", 3)]
+    ['train.g01.mcap', 'train.g02.mcap', 'train.mcap']
+    """
+    path = Path(path)
+    return [path.with_name(f"{path.stem}.g{k + 1:02d}{path.suffix}") for k in range(games - 1)] + [path]
+
+
 def train(
     weights: Weights,
     *,

@@ -121,12 +121,14 @@ def learn_offline(
     settings: LearnerSettings | None = None,
     credit: Credit | None = None,
     start: Policy | None = None,
+    changes: Sequence[str] = (),
 ) -> Policy:
     """A policy learned from the decisions of `logs` (in order) with rewards under `weights`.
 
     `settings` default to the first log's learner settings (or `start`'s), with `credit` replaced if given
-    (the decisions and states are what the logs hold, whatever the credit they were played with);
-    `start` continues an existing policy.
+    (the decisions and states are what the logs hold, whatever the credit they were played with), then
+    `changes` applied (``NAME=VALUE``, ``LearnerSettings.changed``: any reward variant, state encoding or
+    learning setting); `start` continues an existing policy.
     """
     if not logs:
         raise UserError("offline learning needs at least one log")
@@ -140,6 +142,7 @@ def learn_offline(
     settings = settings or (start.settings if start is not None else log_settings(first, learner_side(first)))
     if credit is not None:
         settings = replace(settings, credit=credit)
+    settings = settings.changed(changes)
     if start is None:
         policy = Policy(settings, QTables.zeros(settings), weights)
     else:

@@ -132,6 +132,19 @@ class LearnerSettings:
                 del d[name]
         return d
 
+    def assignments(self, *, leave_out: Sequence[str] = ()) -> tuple[str, ...]:
+        """``NAME=VALUE`` for every setting that differs from the defaults (``changed`` takes them back).
+
+        >>> LearnerSettings(goal_weight=100.0, credit="difference").assignments(leave_out=["credit"])
+        ('goal_weight=100.0',)
+        """
+        d = LearnerSettings()
+        return tuple(
+            f"{f.name}={json.dumps(getattr(self, f.name))}"
+            for f in fields(self)
+            if f.name not in leave_out and getattr(self, f.name) != getattr(d, f.name)
+        )
+
     def changed(self, assignments: Sequence[str]) -> LearnerSettings:
         """These settings with ``NAME=VALUE`` assignments applied (the CLI's ``--set``); values are JSON
         (``true``, ``0.05``) or bare words (``difference``). A bad name or value is a UserError.

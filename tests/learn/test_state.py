@@ -5,10 +5,12 @@ from __future__ import annotations
 import itertools
 import math
 
+import numpy as np
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from soccerlog.learn import state as S
+from soccerlog.learn.state import N_STATES, STATE_ENCODINGS, decode, project_state, project_states
 from tests.teams.obs import make_obs
 
 FIELD = ((-1.2, 0.0), (-0.5, 0.6), (-0.5, -0.6), (-0.9, 0.6))
@@ -96,3 +98,17 @@ def test_a_mirrored_situation_gives_the_same_state_for_either_side(me, ball, mat
         _mirror(me), _mirror(ball), mates=[_mirror(m) for m in mates], opponents=[_mirror(p) for p in opps], side="east"
     )
     assert S.state_of(west) == S.state_of(east)
+
+
+@settings(max_examples=200, deadline=None)
+@given(st.integers(0, N_STATES - 1), st.sampled_from(STATE_ENCODINGS))
+def test_a_projection_is_idempotent_and_keeps_what_its_encoding_keeps(state, encoding):
+    once = project_state(state, encoding)
+    assert project_state(once, encoding) == once and 0 <= once < N_STATES
+    a, b = decode(state), decode(once)
+    assert a["region"] == b["region"]
+    if encoding == "full":
+        assert once == state
+    if encoding == "region_ball":
+        assert (a["bits"] & 4) == (b["bits"] & 4) and b["ball_vo"] == b["own_goal_vo"] == b["opp_goal_vo"] == 0
+    assert project_states(np.array([state, -1]), encoding).tolist() == [once, -1]

@@ -70,6 +70,35 @@ def test_offline_equals_online_under_the_training_weights_and_differs_under_othe
     assert np.array_equal(other.tables.visits, online.tables.visits)  # the same decisions, other rewards
 
 
+@pytest.mark.parametrize(
+    ("changes", "seconds", "seed"),
+    [
+        (("credit=difference", "goal_credit=scorer", "goal_weight=100", "state_encoding=region_ball"), 120.0, 3),
+        (("shaping=potential", "goal_weight=10", "discount=0.99"), 60.0, 2),
+    ],
+)
+def test_offline_equals_online_for_the_reward_variants(tmp_path, changes, seconds, seed):
+    """Every variant is a function of the logged states and events: relearned from the log bit for bit,
+    and recorded in the log's config."""
+    path = tmp_path / "t.mcap"
+    settings = LearnerSettings().changed(list(changes))
+    online, result = train(PAPER_WEIGHTS, path=path, opponent="brian", seconds=seconds, seed=seed, settings=settings)
+    assert result.score_west + result.score_east > 0  # goals happen, so the goal terms count
+    assert recorder.open(path).config["learner"]["west"]["settings"] == settings.to_dict()
+    offline = learn_offline([path], PAPER_WEIGHTS)
+    assert offline.settings == settings and offline.tables.equals(online.tables)
+    paper = learn_offline([path], PAPER_WEIGHTS, settings=LearnerSettings(credit=settings.credit))
+    assert not np.array_equal(paper.tables.q, online.tables.q)
+
+
+def test_a_coarse_state_encoding_learns_one_row_per_class(tmp_path):
+    path = tmp_path / "t.mcap"
+    settings = LearnerSettings(state_encoding="region")
+    policy, _ = train(Weights.equal(), path=path, opponent="null", seconds=30.0, seed=1, settings=settings)
+    visited_rows = np.flatnonzero(policy.tables.visits.sum(axis=(0, 2)))
+    assert len(visited_rows) >= 2 and (visited_rows % 216 == 0).all()
+
+
 def test_offline_over_two_games_equals_training_them_in_sequence(tmp_path):
     first, second = tmp_path / "1.mcap", tmp_path / "2.mcap"
     p1, _ = train(PAPER_WEIGHTS, path=first, opponent="brian", seconds=40.0, seed=1)
