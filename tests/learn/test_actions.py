@@ -5,6 +5,8 @@ from __future__ import annotations
 import math
 
 import pytest
+from hypothesis import assume, given, settings
+from hypothesis import strategies as st
 
 from soccerlog.learn import actions as A
 from soccerlog.learn.actions import Action, act, action_by_name
@@ -115,3 +117,47 @@ def test_aggression_settles_at_the_target():
     assert A.aggression((0.0, 0.0)) == (0.0, 0.0)
     assert math.isclose(math.hypot(*A.aggression((0.05, 0.0))), 0.5)
     assert math.isclose(math.hypot(*A.aggression((1.0, 1.0))), 1.0)
+
+
+def _half_turn(p):
+    return (-p[0], -p[1])
+
+
+_xy = st.tuples(st.floats(-1.25, 1.25), st.floats(-0.65, 0.65))
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(
+    st.sampled_from(list(Action)),
+    _xy,
+    _xy,
+    st.lists(_xy, min_size=4, max_size=4),
+    st.lists(_xy, min_size=0, max_size=5),
+    st.floats(-math.pi, math.pi),
+    st.booleans(),
+    st.booleans(),
+)
+def test_every_action_is_the_same_for_either_side_of_a_half_turned_field(
+    action, me, ball, mates, opponents, heading, can_kick, ball_player
+):
+    """The side question of docs/learning.md: a mirror error in any action's geometry would make one
+    side play differently from the other. The field turned half round (x, y -> -x, -y) with the sides
+    swapped must give the same command turned half round, for every action."""
+    assume(math.hypot(me[0] - ball[0], me[1] - ball[1]) > 1e-3)
+    west = act(
+        action, make_obs(me, ball, mates=mates, opponents=opponents, heading=heading, can_kick=can_kick), ball_player
+    )
+    east_obs = make_obs(
+        _half_turn(me),
+        _half_turn(ball),
+        side="east",
+        mates=[_half_turn(m) for m in mates],
+        opponents=[_half_turn(o) for o in opponents],
+        heading=heading + math.pi,
+        can_kick=can_kick,
+    )
+    east = act(action, east_obs, ball_player)
+    assert math.isclose(east.speed, west.speed, abs_tol=1e-9)
+    assert east.kick == west.kick
+    if west.speed > 1e-9:
+        assert same_angle(east.heading_rad, west.heading_rad + math.pi, 1e-6)
