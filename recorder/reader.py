@@ -34,10 +34,9 @@ import zlib
 from collections.abc import Iterator, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import TYPE_CHECKING, Any
 
 import numpy as np
-import polars as pl
 from mcap.data_stream import ReadDataStream
 from mcap.records import (
     AttachmentIndex,
@@ -61,6 +60,9 @@ from recorder.arrays import (
     RewardArrays,
     StateArrays,
 )
+
+if TYPE_CHECKING:
+    import polars as pl  # imported by the two table methods: opening and reading arrays does not load polars
 
 __all__ = [
     "ChannelHealth",
@@ -871,6 +873,8 @@ class Log:
         which); ticks a channel lacks (damage) are null. With ``columns``, only those columns are returned,
         in that order, and only the channels they come from are read (the state channel always: it gives the
         rows); a name that is no column of the table is a KeyError."""
+        import polars as pl
+
         wanted = None if columns is None else list(columns)
         if wanted is not None:
             unknown = [c for c in wanted if c not in schema.STEP_COLUMNS]
@@ -939,6 +943,8 @@ class Log:
     def decisions_frame(self, t_range_ns: tuple[int, int] | None = None) -> pl.DataFrame:
         """The learners' decisions as a table, one row each: tick, t, robot, team, player, state, action,
         action_name (from the config's ``learner.<side>.action_names``, null without), reward, epsilon, x, y."""
+        import polars as pl
+
         d = self.decisions(t_range_ns)
         names: dict[str, list[str]] = {}
         for side, entry in (self.config.get("learner") or {}).items():

@@ -27,11 +27,11 @@ import struct
 import weakref
 import zlib
 from collections.abc import Mapping
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from types import TracebackType
 from typing import Any
 
+import mcap
 import numpy as np
 from mcap.records import (
     Attachment,
@@ -64,14 +64,8 @@ from recorder.arrays import (
 __all__ = ["LogWriter", "LIBRARY"]
 
 
-def _package_version(name: str) -> str:
-    try:
-        return version(name)
-    except PackageNotFoundError:  # pragma: no cover
-        return "unknown"
-
-
-LIBRARY = f"soccerlog-recorder/{schema.FORMAT_VERSION} (mcap-python {_package_version('mcap')})"
+# mcap's own __version__, not importlib.metadata's (which costs every command that only reads a log ~30 ms)
+LIBRARY = f"soccerlog-recorder/{schema.FORMAT_VERSION} (mcap-python {mcap.__version__})"
 MAX_CHUNK_BYTES = 4 * 1024 * 1024  # uncompressed; larger buffers are split
 
 # Writers not closed yet: finished at interpreter exit (normal exit, sys.exit, an uncaught exception or

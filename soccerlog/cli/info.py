@@ -11,7 +11,6 @@ import recorder
 from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
 from soccerlog.damage import describe_damage
 from soccerlog.errors import UserError
-from soccerlog.learn.policy import attachment_name, policy_sides, snapshot_times_s
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -49,6 +48,10 @@ def _game_value(config: dict[str, Any], key: str) -> Any:
 
 def describe_learners(log: recorder.Log) -> dict[str, Any]:
     """Per learning side: its mode, credit, settings, where its policy came from, and what the log carries."""
+    if not isinstance(log.config.get("learner"), dict):
+        return {}  # no learning side (policy_sides would say so), without loading the simulator to ask
+    from soccerlog.learn.policy import attachment_name, policy_sides, snapshot_times_s
+
     out: dict[str, Any] = {}
     names = set(log.attachment_names)
     for side in policy_sides(log):

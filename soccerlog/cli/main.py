@@ -3,6 +3,10 @@
 Each subcommand module exposes ``register(subparsers)`` which adds its parser and sets
 ``func`` (a callable taking the parsed namespace and returning an exit code).
 
+Only the module of the subcommand being run is imported (with its libraries: numpy, polars, pymunk, ...):
+the others are listed in ``soccerlog --help`` by the one-line summaries of ``HELP``, so that ``--help`` and a
+light command such as ``info`` do not pay for every subcommand's imports (bench/bench_startup.py).
+
 Exit codes, the same for every command (README, "Exit codes"):
 
 - 0: done.
@@ -45,6 +49,26 @@ COMMANDS: tuple[str, ...] = (
     "report",
 )
 
+# Each subcommand's one-line summary in `soccerlog --help`, the same as its module's ``add_parser(help=...)``
+# (tests/cli/test_startup.py checks they agree): the top-level help is printed without importing the modules.
+HELP: dict[str, str] = {
+    "play": "play a headless game and print the final score",
+    "record": "play a game and record it as an MCAP log",
+    "rescore": "recompute a log's rewards under other weights",
+    "tournament": "play every ordered pair of teams for each seed; write games.parquet and table.md",
+    "train": "train the learning team in one recorded game; the log carries its Q-tables",
+    "evaluate": "play a learned policy (frozen, greedy) against opponents on both sides",
+    "learn": "learn a policy offline from training logs under other weights",
+    "evolve": "search reward weights with the paper's GA (or CMA-ES); resumable run directory",
+    "reproduce": "the paper's experiment: GA runs, then Table 1 and 2 over seeds with confidence intervals",
+    "info": "describe a game log: teams, seed, length, score, channels, damage",
+    "export": "write a log's per-tick table (state, metrics, rewards) as Parquet or CSV",
+    "index": "write DIR/catalog.parquet: every log under DIR with its per-game summaries",
+    "recover": "save what reads back of a damaged or unfinished log as a finished log",
+    "view": "show a game log in Rerun: field, players, metrics, rewards",
+    "report": "write a Markdown and a self-contained HTML report (tables, figures) of a log or a folder of logs",
+}
+
 
 class _Parser(argparse.ArgumentParser):
     """argparse with usage errors on one line and exit code 2 (argparse's own convention)."""
@@ -54,7 +78,18 @@ class _Parser(argparse.ArgumentParser):
         self.exit(2, f"{self.prog}: error: {message}\n")
 
 
-def build_parser() -> argparse.ArgumentParser:
+def command_in(argv: Sequence[str]) -> str | None:
+    """The subcommand `argv` names: its first word that is not an option (``soccerlog`` itself takes only
+    ``-h`` and ``--version``, neither with a value), if that is a known command."""
+    for word in argv:
+        if word == "--" or not word.startswith("-"):
+            return word if word in COMMANDS else None
+    return None
+
+
+def build_parser(command: str | None = None, *, full: bool = False) -> argparse.ArgumentParser:
+    """The parser; only `command`'s module is imported and registers its real parser (every module with
+    `full`), the other subcommands are listed by their summary (``HELP``) and parse nothing."""
     parser = _Parser(
         prog="soccerlog",
         description="Record, replay, rescore and analyse simulated SoccerBots games.",
@@ -62,7 +97,10 @@ def build_parser() -> argparse.ArgumentParser:
     parser.add_argument("--version", action="version", version=f"soccerlog {__version__}")
     sub = parser.add_subparsers(dest="command", metavar="COMMAND", parser_class=_Parser)
     for name in COMMANDS:
-        importlib.import_module(f"soccerlog.cli.{name}").register(sub)
+        if full or name == command:
+            importlib.import_module(f"soccerlog.cli.{name}").register(sub)
+        else:
+            sub.add_parser(name, help=HELP[name])
     return parser
 
 
@@ -84,7 +122,8 @@ def one_line_warnings(command: str) -> Callable[..., None]:
 
 
 def main(argv: Sequence[str] | None = None) -> int:
-    parser = build_parser()
+    argv = sys.argv[1:] if argv is None else list(argv)
+    parser = build_parser(command_in(argv))
     args = parser.parse_args(argv)
     if not getattr(args, "func", None):
         parser.print_help()

@@ -85,6 +85,4 @@ def test_the_library_string_names_the_mcap_version():
 
     from recorder import writer
 
-    assert writer._package_version("mcap") == version("mcap")
-    assert writer._package_version("no-such-package-soccerlog") == "unknown"
     assert f"soccerlog-recorder/1 (mcap-python {version('mcap')})" == writer.LIBRARY
