@@ -135,7 +135,8 @@ def game_timeline(
     for s in SIDES:
         axes[0].step(t, out[f"score_{s}"], where="post", color=SIDE_COLOURS[s], label=f"{s} goals")
     axes[0].set_ylabel("goals")
-    axes[0].set_ylim(-0.3, max(int(out["score_west"].max() or 0), int(out["score_east"].max() or 0), 1) + 0.3)
+    top = max(int(out["score_west"].max() or 0), int(out["score_east"].max() or 0), 1)  # type: ignore[arg-type]  # max of an int column: int or None
+    axes[0].set_ylim(-0.3, top + 0.3)
     axes[0].yaxis.get_major_locator().set_params(integer=True)
     for s in SIDES:
         if f"{s}.reward" in out.columns:
@@ -421,8 +422,8 @@ def score_rate_vs_training(
     keys = out[group].unique(maintain_order=True).to_list() if group else [None]
     colours = plt.rcParams["axes.prop_cycle"].by_key()["color"]
     for k, key in enumerate(keys):
-        sub = out if key is None else out.filter(pl.col(group) == key)
-        pts = frame if key is None else frame.filter(pl.col(group) == key)
+        sub = out if key is None or group is None else out.filter(pl.col(group) == key)
+        pts = frame if key is None or group is None else frame.filter(pl.col(group) == key)
         c = colours[k % len(colours)]
         label = "" if key is None else f"{key}: "
         px = pts["training_s"].to_numpy().astype(np.float64)
@@ -538,8 +539,8 @@ def fitness_per_generation(
     keys = out[run].unique(maintain_order=True).to_list() if run else [None]
     for k, key in enumerate(keys):
         c = colours[k % len(colours)]
-        sub = out if key is None else out.filter(pl.col(run) == key)
-        pts = individuals if key is None else individuals.filter(pl.col(run) == key)
+        sub = out if key is None or run is None else out.filter(pl.col(run) == key)
+        pts = individuals if key is None or run is None else individuals.filter(pl.col(run) == key)
         label = "" if key is None else f"{key}: "
         jitter = np.random.default_rng(k).uniform(-0.12, 0.12, pts.height)  # only spreads the dots
         ax.scatter(
@@ -575,7 +576,7 @@ def fitness_per_generation(
         )
     ax.set_xlabel("generation")
     ax.set_ylabel("fitness (mean score rate, goals)")
-    ax.xaxis.get_major_locator().set_params(integer=True)
+    ax.xaxis.get_major_locator().set_params(integer=True)  # type: ignore[call-arg]  # the default locator is a MaxNLocator
     ax.grid(alpha=0.3)
     if len(keys) > 1:
         ax.legend(fontsize=8, loc="upper left", bbox_to_anchor=(1.01, 1.0), borderaxespad=0)

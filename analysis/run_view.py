@@ -101,7 +101,7 @@ def run_blueprint(data: RunData) -> rrb.Blueprint:
     if data.best_game is None:
         return rrb.Blueprint(left, rrb.TimePanel(timeline=TIMELINE_GENERATION))
     game = view.game_blueprint(data.best_game)
-    field = game.root_container.contents[0]  # the game layout's left column: field and events
+    field = list(game.root_container.contents)[0]  # the game layout's left column: field and events
     return rrb.Blueprint(
         rrb.Horizontal(left, field, column_shares=[2, 3]), rrb.TimePanel(timeline=TIMELINE_GENERATION, state="expanded")
     )

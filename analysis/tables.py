@@ -4,17 +4,19 @@ from __future__ import annotations
 
 import polars as pl
 
-CROSS_SCHEMA = {
-    "team": pl.String,
-    "opponent": pl.String,
-    "games": pl.Int64,
-    "goal_diff": pl.Int64,
-    "goal_diff_mean": pl.Float64,
-    "wins": pl.Int64,
-    "draws": pl.Int64,
-    "losses": pl.Int64,
-    "points": pl.Int64,
-}
+CROSS_SCHEMA = pl.Schema(
+    {
+        "team": pl.String,
+        "opponent": pl.String,
+        "games": pl.Int64,
+        "goal_diff": pl.Int64,
+        "goal_diff_mean": pl.Float64,
+        "wins": pl.Int64,
+        "draws": pl.Int64,
+        "losses": pl.Int64,
+        "points": pl.Int64,
+    }
+)
 
 
 def cross_table(games: pl.DataFrame) -> pl.DataFrame:

@@ -36,7 +36,7 @@ import uuid
 from collections.abc import Iterable, Mapping, Sequence
 from dataclasses import dataclass
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 import pyarrow as pa
@@ -639,7 +639,11 @@ def _take_rows(labels: pa.Array, n: int, width: int, sl: slice) -> pa.Array:
 
 
 def game_blueprint(
-    data: GameData | None = None, *, window_s: float = 30.0, play_state: str | None = None, metrics_tab: int = 0
+    data: GameData | None = None,
+    *,
+    window_s: float = 30.0,
+    play_state: Literal["paused", "playing", "following"] | None = None,
+    metrics_tab: int = 0,
 ) -> rrb.Blueprint:
     """The layout: the field view large on the left (events below it); on the right the rewards, the score
     and the twelve metrics, one plot per metric with both teams, in tabs by group (:data:`METRIC_GROUPS`).

@@ -12,6 +12,7 @@ from collections.abc import Callable
 from typing import Any
 
 import numpy as np
+from google.protobuf.message import Message
 
 from recorder import schema
 from recorder._wire import RecordLayout
@@ -24,6 +25,7 @@ from recorder.arrays import (
     MetricArrays,
     RewardArrays,
     StateArrays,
+    _Batch,
 )
 
 _REPEAT = {"robots": schema.N_ROBOTS, "commands": schema.N_ROBOTS}
@@ -31,7 +33,7 @@ TEAM_OF_ROBOT = np.repeat(np.arange(2, dtype=np.uint8), schema.N_PLAYERS)
 PLAYER_OF_ROBOT = np.tile(np.arange(schema.N_PLAYERS, dtype=np.uint32), 2)
 
 BatchT = StateArrays | ActionArrays | MetricArrays | RewardArrays | DecisionArrays | IndividualArrays | GenerationArrays
-BATCH_TYPES: dict[str, type] = {
+BATCH_TYPES: dict[str, type[_Batch]] = {
     "state": StateArrays,
     "actions": ActionArrays,
     "metrics": MetricArrays,
@@ -73,7 +75,7 @@ class ChannelCodec:
             L.view(template, 1, f"{prefix}.team")[0] = TEAM_OF_ROBOT
             L.view(template, 1, f"{prefix}.player")[0] = PLAYER_OF_ROBOT
         elif kind in ("metrics", "reward"):
-            L.view(template, 1, "team")[0] = schema.TEAM_CODES[self.spec.side]  # type: ignore[index]
+            L.view(template, 1, "team")[0] = schema.TEAM_CODES[self.spec.side]  # type: ignore[index]  # metrics/reward channels have a side
 
     # -- encoding ------------------------------------------------------------------------------------
 
@@ -229,10 +231,10 @@ def _robot_index(team: int, player: int) -> int:
     return team * schema.N_PLAYERS + player
 
 
-def decode_generic(kind: str, cls: type, payloads: list[bytes]) -> Any:
+def decode_generic(kind: str, cls: type[Message], payloads: list[bytes]) -> Any:
     """Decode payloads with a Protobuf message class (built from the file's schema) into a batch."""
     n = len(payloads)
-    msgs = [cls.FromString(p) for p in payloads]
+    msgs: list[Any] = [cls.FromString(p) for p in payloads]  # classes built at run time: fields unknown here
     tick = np.array([m.tick for m in msgs], dtype=np.int64)
     if kind == "state":
         ball = np.array([[m.ball.x, m.ball.y, m.ball.vx, m.ball.vy] for m in msgs], dtype=np.float64).reshape(n, 4)
@@ -311,8 +313,8 @@ def encode_event(event: Event, tick_ns: int) -> bytes:
     return msg.SerializeToString(deterministic=True)
 
 
-def decode_event(cls: type, payload: bytes) -> Event:
-    msg = cls.FromString(payload)
+def decode_event(cls: type[Message], payload: bytes) -> Event:
+    msg: Any = cls.FromString(payload)  # a class built at run time from the file's schema
     detail: dict[str, str | int | float] = {}
     for d in msg.detail:
         which = d.WhichOneof("value")

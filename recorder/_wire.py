@@ -16,7 +16,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import numpy as np
-from google.protobuf.descriptor import FieldDescriptor
+from google.protobuf.descriptor import Descriptor, FieldDescriptor
 
 _FD = FieldDescriptor
 # type -> (numpy dtype, wire type)
@@ -76,13 +76,13 @@ class _Builder:
         self.const += bytes(dt.itemsize)
 
 
-def _message_size(desc, prefix: str, repeat: dict[str, int]) -> int:
+def _message_size(desc: Descriptor, prefix: str, repeat: dict[str, int]) -> int:
     b = _Builder()
     _emit(b, desc, prefix, repeat)
     return len(b.buf)
 
 
-def _emit(b: _Builder, desc, prefix: str, repeat: dict[str, int]) -> None:
+def _emit(b: _Builder, desc: Descriptor, prefix: str, repeat: dict[str, int]) -> None:
     for field in sorted(desc.fields, key=lambda f: f.number):
         path = prefix + field.name
         if field.type == _FD.TYPE_MESSAGE:
@@ -92,10 +92,12 @@ def _emit(b: _Builder, desc, prefix: str, repeat: dict[str, int]) -> None:
                 count = repeat[path]
             else:
                 count = 1
-            sub = _message_size(field.message_type, path + ".", repeat)
+            message_type = field.message_type
+            assert message_type is not None  # a TYPE_MESSAGE field has one
+            sub = _message_size(message_type, path + ".", repeat)
             for _ in range(count):
                 b.constant(varint((field.number << 3) | 2) + varint(sub))
-                _emit(b, field.message_type, path + ".", repeat)
+                _emit(b, message_type, path + ".", repeat)
         elif field.type in _FIXED and not field.is_repeated:
             dtype, wire = _FIXED[field.type]
             b.constant(varint((field.number << 3) | wire))
@@ -107,7 +109,7 @@ def _emit(b: _Builder, desc, prefix: str, repeat: dict[str, int]) -> None:
 class RecordLayout:
     """The byte layout of one MCAP Message record (or, with ``header=False``, of its payload alone)."""
 
-    def __init__(self, desc, repeat: dict[str, int], *, channel_id: int | None = None) -> None:
+    def __init__(self, desc: Descriptor, repeat: dict[str, int], *, channel_id: int | None = None) -> None:
         payload = _Builder()
         _emit(payload, desc, "", repeat)
         self.payload_size = len(payload.buf)

@@ -9,7 +9,7 @@ fails here, with the field named, rather than as a corrupt log.
 from __future__ import annotations
 
 from dataclasses import dataclass, fields
-from typing import Any, Self
+from typing import TYPE_CHECKING, Any, ClassVar, Self
 
 import numpy as np
 
@@ -51,6 +51,11 @@ class _Batch:
     _spec: dict[str, tuple[Any, tuple[int, ...]]] = {}
     tick: np.ndarray
 
+    if TYPE_CHECKING:  # what the dataclass decorator gives every subclass, declared for the type checker
+        __dataclass_fields__: ClassVar[dict[str, Any]]
+
+        def __init__(self, **arrays: Any) -> None: ...
+
     def __post_init__(self) -> None:
         n = None
         for name, (dtype, tail) in self._spec.items():
@@ -61,13 +66,13 @@ class _Batch:
 
     def select(self, index: Any) -> Self:
         """The ticks at ``index`` (a slice, boolean mask or integer array) as a new batch."""
-        return type(self)(**{f.name: getattr(self, f.name)[index] for f in fields(self)})  # type: ignore[arg-type]
+        return type(self)(**{f.name: getattr(self, f.name)[index] for f in fields(self)})
 
     @classmethod
     def concat(cls, batches: list[Self]) -> Self:
         if not batches:
             return cls.empty()
-        return cls(**{f.name: np.concatenate([getattr(b, f.name) for b in batches]) for f in fields(cls)})  # type: ignore[arg-type]
+        return cls(**{f.name: np.concatenate([getattr(b, f.name) for b in batches]) for f in fields(cls)})
 
     @classmethod
     def empty(cls) -> Self:

@@ -598,12 +598,12 @@ class Log:
                         fast.append(rows)
                         continue
                 try:
-                    times, payloads = self._messages(data, cid)
+                    chunk_times, payloads = self._messages(data, cid)
                     batch = self._decode_payloads(codec, cid, payloads)
                 except _Damage as exc:
                     self._chunk_damaged(chunk, str(exc))
                     continue
-                pieces.append((batch, np.array(times, dtype=np.int64)))
+                pieces.append((batch, np.array(chunk_times, dtype=np.int64)))
         if fast:
             rows = fast[0] if len(fast) == 1 else np.concatenate(fast)
             decoded = codec.decode_records(rows, checked=True)

@@ -63,11 +63,14 @@ File-level records:
 
 from __future__ import annotations
 
+from collections.abc import Sequence
 from dataclasses import dataclass
 from functools import cache
 from typing import Any
 
 from google.protobuf import descriptor_pb2, descriptor_pool, message_factory
+from google.protobuf.descriptor import Descriptor
+from google.protobuf.message import Message
 
 FORMAT_NAME = "soccerlog"
 FORMAT_VERSION = 1
@@ -255,7 +258,9 @@ _SCALARS = {
 }
 
 
-def _message(file: descriptor_pb2.FileDescriptorProto, name: str, fields):
+def _message(
+    file: descriptor_pb2.FileDescriptorProto, name: str, fields: Sequence[tuple[str, ...]]
+) -> descriptor_pb2.DescriptorProto:
     msg = file.message_type.add()  # every message is top level (enums may nest: _enum)
     msg.name = name
     for number, (fname, ftype, *rest) in enumerate(fields, start=1):
@@ -283,7 +288,9 @@ def _message(file: descriptor_pb2.FileDescriptorProto, name: str, fields):
     return msg
 
 
-def _enum(parent, name: str, values) -> None:
+def _enum(
+    parent: descriptor_pb2.FileDescriptorProto | descriptor_pb2.DescriptorProto, name: str, values: Sequence[str]
+) -> None:
     enum = parent.enum_type.add()
     enum.name = name
     for number, value in enumerate(values):
@@ -469,13 +476,13 @@ def _pool() -> descriptor_pool.DescriptorPool:
     return pool
 
 
-def descriptor(message_type: str):
+def descriptor(message_type: str) -> Descriptor:
     """The ``Descriptor`` of a message type (``"GameState"`` or ``"soccerlog.v1.GameState"``)."""
     name = message_type if message_type.startswith(PACKAGE + ".") else f"{PACKAGE}.{message_type}"
     return _pool().FindMessageTypeByName(name)
 
 
-def message_class(message_type: str) -> type:
+def message_class(message_type: str) -> type[Message]:
     """A Protobuf message class for a soccerlog message type, built from :func:`file_descriptor_proto`."""
     return message_factory.GetMessageClass(descriptor(message_type))
 

@@ -59,6 +59,7 @@ from recorder.arrays import (
     MetricArrays,
     RewardArrays,
     StateArrays,
+    _Batch,
 )
 
 __all__ = ["LogWriter", "LIBRARY"]
@@ -299,7 +300,7 @@ class LogWriter:
         self._metadata_indexes.append(MetadataIndex(offset=self._pos, length=len(record), name=name))
         self._emit(record)
 
-    def _write_ticks(self, topic: str, batch: Any, batch_type: type) -> None:
+    def _write_ticks(self, topic: str, batch: Any, batch_type: type[_Batch]) -> None:
         self._check_open()
         if not isinstance(batch, batch_type):
             raise TypeError(f"{topic}: expected {batch_type.__name__}, got {type(batch).__name__}")

@@ -108,7 +108,7 @@ def describe_damage(log: recorder.Log, state_ticks: np.ndarray | None = None) ->
     end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
     played = end.detail.get("ticks") if end is not None else None
     ended = isinstance(played, int) and not isinstance(played, bool)
-    expected = played if ended else _planned_ticks(log.config)
+    expected = played if isinstance(played, int) and ended else _planned_ticks(log.config)
     return Damage(
         log=log.path.name,
         ticks_read=len(tick),

@@ -7,7 +7,7 @@ from __future__ import annotations
 import math
 from collections.abc import Callable, Sequence
 from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol
+from typing import NamedTuple, Protocol, cast
 
 import numpy as np
 
@@ -112,7 +112,7 @@ def play_game(
     config: GameConfig,
     sinks: Sequence[Sink] = (),
     teams: tuple[Team, Team] | None = None,
-    on_tick: Callable[[int], None] | None = None,
+    on_tick: Callable[[int], object] | None = None,
     stop: Callable[[], bool] | None = None,
 ) -> GameResult:
     """Play one headless game. `teams` overrides the registry lookup (for learners); a team that is also a
@@ -158,7 +158,8 @@ class Game:
         east.reset("east", east_rng)
         self.config = config
         self.west, self.east = west, east
-        self.sinks: list[Sink] = [t for t in (west, east) if hasattr(t, "tick")] + list(sinks)  # type: ignore[misc]
+        # a team with a tick method (the learning team) is a sink too: it logs and learns as the game is played
+        self.sinks: list[Sink] = [cast(Sink, t) for t in (west, east) if hasattr(t, "tick")] + list(sinks)
         self.world = World(config.sim, world_rng)
         for sink in self.sinks:
             sink.start(config, self.world)

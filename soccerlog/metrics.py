@@ -162,14 +162,18 @@ def vicinity_occupancy(own: np.ndarray, opp: np.ndarray, point: np.ndarray, radi
     return _occupancy(within(own, point, radius_m).sum(axis=-1), within(opp, point, radius_m).sum(axis=-1))
 
 
-def _orient(ax, ay, bx, by, cx, cy) -> tuple[np.ndarray, np.ndarray]:
+def _orient(
+    ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, cx: np.ndarray, cy: np.ndarray
+) -> tuple[np.ndarray, np.ndarray]:
     """orient(a, b, c) as the masks (> 0, < 0) of (b.x - a.x)*(c.y - a.y) - (b.y - a.y)*(c.x - a.x),
     computed exactly as the spec writes it; neither mask set means 0."""
     c = (bx - ax) * (cy - ay) - (by - ay) * (cx - ax)
     return c > 0, c < 0
 
 
-def _in_box(qx, qy, ax, ay, bx, by) -> np.ndarray:
+def _in_box(
+    qx: np.ndarray, qy: np.ndarray, ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray
+) -> np.ndarray:
     """Point q lies in the closed bounding box of segment a-b."""
     return (
         (np.minimum(ax, bx) <= qx)
@@ -179,7 +183,9 @@ def _in_box(qx, qy, ax, ay, bx, by) -> np.ndarray:
     )
 
 
-def _separation_hits_players_first(ax, ay, bx, by, ox, oy) -> np.ndarray:
+def _separation_hits_players_first(
+    ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, ox: np.ndarray, oy: np.ndarray
+) -> np.ndarray:
     """``separation_hits`` in the internal layout: ``ax, ay, bx, by`` ``(5, *batch)``, ``ox, oy`` ``batch``
     (broadcastable); returns ``(10, 5, *batch)``. The batch (ticks) is last so numpy's inner loops are long;
     each term is computed at the smallest shape it depends on, then broadcast or gathered per pair."""
@@ -200,7 +206,9 @@ def _separation_hits_players_first(ax, ay, bx, by, ox, oy) -> np.ndarray:
     return proper | touch_ik[_PAIR_I] | touch_ik[_PAIR_J] | touch3 | touch4
 
 
-def _separation_blocks(ax, ay, bx, by, ox, oy, count: bool) -> np.ndarray:
+def _separation_blocks(
+    ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray, ox: np.ndarray, oy: np.ndarray, count: bool
+) -> np.ndarray:
     """``_separation_hits_players_first`` over blocks of ``_BLOCK`` along the last (tick) axis, so the
     temporaries stay in cache; ``count`` sums the hits per batch element instead of returning them."""
     n = np.broadcast_shapes(ax.shape[1:], bx.shape[1:], np.shape(ox), np.shape(oy))[-1]
@@ -233,12 +241,16 @@ def pairwise_separation(team_a: np.ndarray, team_b: np.ndarray, obj: np.ndarray)
     return separation_hits(team_a, team_b, obj).sum(axis=(-2, -1)) / _SEP_MAX
 
 
-def _cross(ox, oy, ax, ay, bx, by) -> np.ndarray:
+def _cross(
+    ox: np.ndarray, oy: np.ndarray, ax: np.ndarray, ay: np.ndarray, bx: np.ndarray, by: np.ndarray
+) -> np.ndarray:
     """Monotone-chain turn test: (a - o) x (b - o)."""
     return (ax - ox) * (by - oy) - (ay - oy) * (bx - ox)
 
 
-def _half_hull(x: np.ndarray, y: np.ndarray, keep: np.ndarray, order: range):
+def _half_hull(
+    x: np.ndarray, y: np.ndarray, keep: np.ndarray, order: range
+) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
     """One monotone-chain pass over sorted points ``x, y (N, M)`` (M point sets of N, batch last) in
     ``order``, skipping points where ``keep`` is false, popping while cross <= 0. Returns the stack
     coordinates ``sx, sy (N, M)`` and the stack lengths ``(M,)``. Loops only over the N points and their
@@ -309,7 +321,7 @@ def convex_hull_area_m2(team: np.ndarray) -> np.ndarray:
 
 def has_ball(team: np.ndarray, ball: np.ndarray, radius_m: float) -> np.ndarray:
     """``(T,)`` bool: some robot of ``team (T, 5, 2)`` within ``radius_m`` of ``ball (T, 2)``."""
-    return within(team, ball, radius_m).any(axis=-1)
+    return np.asarray(within(team, ball, radius_m).any(axis=-1))
 
 
 def possession_states(has_own: np.ndarray, has_opp: np.ndarray, prev_own: bool = False) -> np.ndarray:

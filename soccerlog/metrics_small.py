@@ -20,6 +20,8 @@ True
 
 from __future__ import annotations
 
+from typing import cast
+
 import numpy as np
 
 from soccerlog.metrics import (
@@ -47,7 +49,7 @@ def _separation_tables() -> tuple[np.ndarray, np.ndarray]:
     Combination order: A = west then east, object = ball, west goal, east goal (``compute_metrics``' sep
     layout); within one, pair p = (i, j) (``np.triu_indices(5, 1)`` order) then opponent k. The
     orientation of B_k against a pair of A does not depend on the object: it is computed once per side."""
-    pairs = list(zip(*np.triu_indices(5, k=1), strict=True))
+    pairs = [(int(i), int(j)) for i, j in zip(*np.triu_indices(5, k=1), strict=True)]
     triples: list[tuple[int, int, int]] = []
     hits: list[tuple[int, int, int, int]] = []
     for a_side in (0, 1):
@@ -95,9 +97,9 @@ def hull_area_m2(points: list[list[float]]) -> float:
     if h < 3:
         return 0.0
     twice = 0.0
-    for q in range(h):
-        x1, y1 = hull[q]
-        x2, y2 = hull[q + 1 if q + 1 < h else 0]
+    for v in range(h):
+        x1, y1 = hull[v]
+        x2, y2 = hull[v + 1 if v + 1 < h else 0]
         twice += x1 * y2 - x2 * y1
     return abs(twice) / 2
 
@@ -187,7 +189,8 @@ def compute_metrics_small(
     np.divide(diff, n, out=table[:, 0:3])
     np.divide(-diff, n, out=table[:, 3:6])
     rp = params.possession_radius_m
-    has = (d2[:, 0] <= rp * rp).reshape(t, 2, 5).any(axis=-1).tolist()  # (T, west/east) within possession radius
+    # (T, west/east) within possession radius
+    has: list[list[bool]] = cast(list[list[bool]], (d2[:, 0] <= rp * rp).reshape(t, 2, 5).any(axis=-1).tolist())
     has_w, has_e = [h[0] for h in has], [h[1] for h in has]
     codes = np.array([_possession(has_w, has_e, bool(prev_has[0])), _possession(has_e, has_w, bool(prev_has[1]))])
     codes = codes.astype(np.int8)

@@ -373,7 +373,7 @@ class RecordingSink:
                 return
             self._flush(writer)
             if result is not None:
-                detail = {
+                detail: dict[str, str | int | float] = {
                     "reason": "complete" if result.ticks == self._config.ticks else "interrupted",
                     "ticks": result.ticks,
                     "west": result.score_west,

@@ -85,7 +85,7 @@ def f_sf(f: float, d1: float, d2: float) -> float:
     return betainc(d2 / 2.0, d1 / 2.0, d2 / (d2 + d1 * f))
 
 
-def mean_ci(values: Sequence[float], level: float = 0.95) -> tuple[float, float]:
+def mean_ci(values: Sequence[float] | np.ndarray, level: float = 0.95) -> tuple[float, float]:
     """The t confidence interval of the mean (n - 1 degrees of freedom); (mean, mean) for n < 2."""
     v = np.asarray(values, dtype=np.float64)
     m = float(v.mean()) if v.size else math.nan

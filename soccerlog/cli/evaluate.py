@@ -95,8 +95,12 @@ def run(args: argparse.Namespace) -> int:
         disable=True if args.quiet else None,
         leave=False,
     )
+
+    def advance(_result: object) -> None:
+        bar.update(1)
+
     with bar, locked_dir(out):
-        results = evaluate(spec, games, workers=args.workers, replay=args.replay, on_result=lambda r: bar.update(1))
+        results = evaluate(spec, games, workers=args.workers, replay=args.replay, on_result=advance)
     summary = summarise(results)
     if args.json:
         doc = {

@@ -5,6 +5,7 @@ from __future__ import annotations
 import argparse
 import signal
 import sys
+from collections.abc import Callable
 
 from tqdm import tqdm
 
@@ -63,7 +64,7 @@ def fitness_from(args: argparse.Namespace) -> FitnessSettings:
         eval_games=args.eval_games,
         eval_seconds=args.eval_seconds,
         eval_opponents=tuple(o.strip() for o in args.eval_opponents.split(",") if o.strip()),
-        eval_sides=tuple(s.strip() for s in args.eval_sides.split(",") if s.strip()),  # type: ignore[arg-type]
+        eval_sides=tuple(s.strip() for s in args.eval_sides.split(",") if s.strip()),
         credit=args.credit,
     )
 
@@ -117,7 +118,9 @@ def sigterm_as_interrupt() -> None:
     signal.signal(signal.SIGTERM, handler)
 
 
-def progress(quiet: bool, settings: EvolveSettings):
+def progress(
+    quiet: bool, settings: EvolveSettings
+) -> tuple[Callable[[int, int], None], Callable[[object], None], Callable[[], None]]:
     """Callbacks drawing one progress bar per generation."""
     bars: list[tqdm] = []
 
@@ -135,7 +138,7 @@ def progress(quiet: bool, settings: EvolveSettings):
             )
         )
 
-    def result(r) -> None:
+    def result(r: object) -> None:
         bars[-1].update(1)
 
     def close() -> None:

@@ -25,7 +25,7 @@ import importlib
 import sys
 import warnings
 from collections.abc import Callable, Sequence
-from typing import TextIO
+from typing import NoReturn, TextIO
 
 from soccerlog import __version__
 from soccerlog.errors import UserError
@@ -73,7 +73,7 @@ HELP: dict[str, str] = {
 class _Parser(argparse.ArgumentParser):
     """argparse with usage errors on one line and exit code 2 (argparse's own convention)."""
 
-    def error(self, message: str) -> None:  # type: ignore[override]
+    def error(self, message: str) -> NoReturn:
         self.print_usage(sys.stderr)
         self.exit(2, f"{self.prog}: error: {message}\n")
 

@@ -93,8 +93,12 @@ def run(args: argparse.Namespace) -> int:
             )
         )
 
+    def advance(_result: object) -> None:
+        if bars:
+            bars[-1].update(1)
+
     try:
-        out = reproduce(args.output, settings, backend, stage, lambda r: bars[-1].update(1) if bars else None)
+        out = reproduce(args.output, settings, backend, stage, advance)
     finally:
         if bars:
             bars[-1].close()

@@ -71,10 +71,12 @@ def run(args: argparse.Namespace) -> int:
     fixtures = schedule(teams, seeds)
     todo, done = pending(fixtures, out, args.seconds, args.logs)
     bar = tqdm(total=len(fixtures), initial=done, unit="game", desc="tournament", file=sys.stderr, smoothing=0.1)
+
+    def advance(_record: object) -> None:
+        bar.update(1)
+
     try:
-        report = run_tournament(
-            teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1), logs=args.logs
-        )
+        report = run_tournament(teams, seeds, args.seconds, out, args.workers, on_result=advance, logs=args.logs)
     except KeyboardInterrupt:
         bar.close()
         stored = len(list((out / "games").glob("*.json")))

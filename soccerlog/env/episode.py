@@ -188,9 +188,9 @@ class Episode:
         team, game, world = self.team, self.game, self.world
         discrete = self.settings.action_kind == "discrete"
         if discrete:
-            team.actions, team.motors = list(actions), None  # type: ignore[arg-type]
+            team.actions, team.motors = list(actions), None  # type: ignore[arg-type]  # discrete: ints
         else:
-            team.motors = list(actions)  # type: ignore[arg-type]
+            team.motors = list(actions)  # type: ignore[arg-type]  # box: Commands
         team.states = self.states
         decided = game.ticks_done
         decision_obs = self.observations
@@ -237,7 +237,7 @@ class Episode:
         )
         if self.sink is not None:
             for j, p in enumerate(self.players):
-                action = int(actions[j]) if discrete else -1  # type: ignore[arg-type]
+                action = int(actions[j]) if discrete else -1  # type: ignore[arg-type]  # discrete: ints
                 x, y = decision_obs[j].position
                 self._pending.append((decided, self._base + p, self.states[j], action, reward, x, y))
             batch = game.ticks_done // self.sink.batch_ticks

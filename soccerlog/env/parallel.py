@@ -129,15 +129,15 @@ class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
         kind = self.settings.action_kind
         checked = [check_action(a, actions[a], kind) for a in self.agents]
         if kind == "discrete":
-            result = episode.step(checked)  # type: ignore[arg-type]
+            result = episode.step(checked)  # type: ignore[arg-type]  # discrete: check_action gave ints
         else:
-            motors: list[Command] = [motor_command(m, episode.side) for m in checked]  # type: ignore[arg-type]
+            motors: list[Command] = [motor_command(m, episode.side) for m in checked]  # type: ignore[arg-type]  # box: arrays
             result = episode.step(motors)
         agents = self.agents
         observations = dict(zip(agents, episode.observe(), strict=True))
         rewards = dict.fromkeys(agents, result.reward)
         done = episode.over
-        terminations = dict.fromkeys(agents, done)
+        terminations: dict[str, bool] = dict.fromkeys(agents, done)
         truncations = dict.fromkeys(agents, False)
         infos = {a: self._info(result, episode) for a in agents}
         if done:

@@ -38,7 +38,9 @@ class LocalBackend:
     def __init__(self, workers: int) -> None:
         self.workers = workers
 
-    def map(self, individuals, on_result):
+    def map(
+        self, individuals: Sequence[Individual], on_result: Callable[[IndividualResult], None]
+    ) -> list[IndividualResult]:
         return run_tasks(evaluate_individual, list(individuals), self.workers, on_result)
 
     def close(self) -> None:
@@ -95,7 +97,9 @@ class RayBackend:
                 raise UserError(f"--ray {address}: cannot connect ({type(exc).__name__}: {exc})") from None
         self._remote = ray.remote(num_cpus=1)(_ray_task)
 
-    def map(self, individuals, on_result):
+    def map(
+        self, individuals: Sequence[Individual], on_result: Callable[[IndividualResult], None]
+    ) -> list[IndividualResult]:
         ray = self.ray
         by_ref = {self._remote.remote(ind): ind for ind in individuals}
         out = []

@@ -31,7 +31,7 @@ from soccerlog.errors import UserError
 from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, train
 from soccerlog.learn.policy import Policy, policy_from_log
-from soccerlog.learn.qlearning import CREDITS, LearnerSettings
+from soccerlog.learn.qlearning import CREDITS, Credit, LearnerSettings
 from soccerlog.outputs import partial_path
 from soccerlog.reward import Weights
 from soccerlog.sim.types import SIDES, Side
@@ -50,7 +50,7 @@ class FitnessSettings:
     eval_opponents: tuple[str, ...] = ("schemademo",)
     eval_sides: tuple[Side, ...] = ("west",)
     side: Side = "west"  # the learners' side in training
-    credit: str = "team"
+    credit: Credit = "team"
 
     def __post_init__(self) -> None:
         for name in ("train_seconds", "eval_seconds"):

@@ -149,7 +149,13 @@ def reproduce(
         return _reproduce(out, settings, backend, on_stage, on_result)
 
 
-def _reproduce(out: Path, settings: ReproduceSettings, backend: Backend, on_stage, on_result) -> Reproduction:
+def _reproduce(
+    out: Path,
+    settings: ReproduceSettings,
+    backend: Backend,
+    on_stage: Callable[[str, int], None] | None,
+    on_result: Callable[[IndividualResult], None] | None,
+) -> Reproduction:
     runs = []
     for r in range(settings.ga_runs):
         s = replace(settings.evolve, seed=r)
@@ -256,8 +262,8 @@ def table1(results: pl.DataFrame, settings: ReproduceSettings) -> str:
         paper = PAPER_TABLE1.get(opp, (math.nan, math.nan))
         lines.append(
             f"| {opp} | {_cell(e)} | {_cell(lv)} | {w.diff:+.2f} [{w.ci95[0]:.2f}, {w.ci95[1]:.2f}] | {w.p:.3f} | "
-            f"{ge['goals_for'].mean():.1f}-{ge['goals_against'].mean():.1f} | "
-            f"{gl['goals_for'].mean():.1f}-{gl['goals_against'].mean():.1f} | {paper[0]:g} | {paper[1]:g} |"
+            f"{ge['goals_for'].mean():.1f}-{ge['goals_against'].mean():.1f} | "  # type: ignore[str-bytes-safe]  # mean of an int column: a float
+            f"{gl['goals_for'].mean():.1f}-{gl['goals_against'].mean():.1f} | {paper[0]:g} | {paper[1]:g} |"  # type: ignore[str-bytes-safe]  # mean of an int column: a float
         )
     e, lv = vals("equal", None), vals("learned", None)
     w = welch(lv, e)

@@ -208,7 +208,13 @@ def evolve(
         return _evolve(run_dir, settings, backend, on_generation_start, on_result)
 
 
-def _evolve(run_dir, settings, backend, on_generation_start, on_result) -> RunResult:
+def _evolve(
+    run_dir: Path,
+    settings: EvolveSettings,
+    backend: Backend,
+    on_generation_start: Callable[[int, int], None] | None,
+    on_result: Callable[[IndividualResult], None] | None,
+) -> RunResult:
     opt = make_optimizer(settings)
     result = RunResult(settings, [], 0)
     for g in range(settings.generations):

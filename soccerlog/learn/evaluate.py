@@ -71,7 +71,9 @@ def schedule(
     ]
 
 
-def read_result(path: str | os.PathLike[str], game: EvalGame | None = None, fingerprint: str | None = None):
+def read_result(
+    path: str | os.PathLike[str], game: EvalGame | None = None, fingerprint: str | None = None
+) -> EvalResult | None:
     """The result recorded in a finished evaluation log, or None when the log is missing, unfinished,
     damaged, or not of this game and policy (then it is to be played again)."""
     if not Path(path).exists():

@@ -157,7 +157,7 @@ class LearnerTeam:
         actions = []
         for j, s in enumerate(states):
             if self.mode == "fixed":
-                a = int(self.fixed_action)  # type: ignore[arg-type]
+                a = int(self.fixed_action)  # type: ignore[arg-type]  # mode fixed has one (checked in __init__)
             elif self.mode == "random":
                 a = int(self.rng.integers(N_ACTIONS))
             else:
@@ -244,8 +244,10 @@ class LearnerTeam:
             window = self._rewards[r.tick - self._rewards_tick0 : stop - self._rewards_tick0]
             for j in range(N_LEARNERS):
                 ret = decision_return(window[:, j], weights)
-                rows.append((r.tick, j, r.states[j], r.actions[j], ret, stop - r.tick, nxt.states[j] if nxt else -1))
-                rows[-1] += (r.epsilon, r.xy[j, 0], r.xy[j, 1])
+                rows.append(
+                    (r.tick, j, r.states[j], r.actions[j], ret, stop - r.tick, nxt.states[j] if nxt else -1)
+                    + (r.epsilon, r.xy[j, 0], r.xy[j, 1])
+                )
         self._rounds = rounds[n_done:]
         keep_from = self._rounds[0].tick if self._rounds else last_tick + 1
         self._rewards = self._rewards[keep_from - self._rewards_tick0 :]

@@ -35,14 +35,17 @@ from __future__ import annotations
 import math
 from collections.abc import Iterable, Sequence
 from dataclasses import dataclass
+from enum import Enum
 from typing import Final, Protocol
 
 
 class Centred(Protocol):
-    """Anything with a centre (a robot, a corner disc)."""
+    """Anything with a centre (a robot, a corner disc); read-only here, so frozen centres qualify."""
 
-    x: float
-    y: float
+    @property
+    def x(self) -> float: ...
+    @property
+    def y(self) -> float: ...
 
 
 @dataclass(frozen=True, slots=True)
@@ -53,12 +56,14 @@ class Centre:
     y: float
 
 
-class _Tie:
+class _Tie(Enum):  # an enum member, so that `disc is TIE` narrows the type of `disc`
+    TIE = "TIE"
+
     def __repr__(self) -> str:
         return "TIE"
 
 
-TIE: Final = _Tie()  # two discs are equally deep: only pymunk's hit order can say which one it reports
+TIE: Final = _Tie.TIE  # two discs are equally deep: only pymunk's hit order can say which one it reports
 
 _MARGIN: Final = 1e-9  # relative widening of a threshold for the squared pre-test
 

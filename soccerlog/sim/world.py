@@ -155,8 +155,11 @@ class _Robot:
         self.just_placed = True
         self.move_filter = move_filter
         self._shape = shape
-        self._body = shape.body
-        self._space = shape.space
+        body, space = shape.body, shape.space
+        if body is None or space is None:
+            raise ValueError("a robot's disc must be on a body in a space")
+        self._body: pymunk.Body = body
+        self._space: pymunk.Space = space
 
     def __repr__(self) -> str:
         return f"_Robot({self.index}, {self.side}, x={self.x!r}, y={self.y!r}, heading_rad={self.heading_rad!r})"
@@ -508,7 +511,8 @@ class World:
         for hit in self.space.point_query((x, y), 0.0, _FILTER_OBSTACLES):
             if hit.distance < best_depth:
                 shape = hit.shape
-                best, best_depth = shape.body.position + shape.offset, hit.distance  # type: ignore[attr-defined]
+                # every obstacle shape is on a body (pymunk types Shape.body as optional)
+                best, best_depth = shape.body.position + shape.offset, hit.distance  # type: ignore[union-attr]
         return best
 
     def _wall_bounce(self, x: float, vx: float, y: float, vy: float) -> tuple[float, float]:
