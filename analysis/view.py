@@ -48,6 +48,7 @@ import recorder
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
 from soccerlog.errors import UserError
 from soccerlog.metrics import DEFAULT_PARAMS, EAST_GOAL_XY, METRIC_NAMES, WEST_GOAL_XY, MetricParams
+from soccerlog.sim.config import SimConfig
 
 __all__ = [
     "APPLICATION_ID",
@@ -123,21 +124,24 @@ def metric_path(name: str, side: str) -> str:
 # ---------------------------------------------------------------------------------------------------
 
 
+_SIM = SimConfig()  # the simulator's defaults: the SoccerBots values
+
+
 @dataclass(frozen=True)
 class FieldGeometry:
-    """What the field view draws, in metres. Defaults are the SoccerBots values (shared spec)."""
+    """What the field view draws, in metres. Defaults are the simulator's (``SimConfig``, the shared spec)."""
 
-    half_length_m: float = 1.37
-    half_width_m: float = 0.7625
-    goal_half_width_m: float = 0.25
-    goal_depth_m: float = 0.06  # drawn only: the goal box behind the goal line
-    corner_disc_centre_m: tuple[float, float] = (2.047, 1.4396)
-    corner_disc_radius_m: float = 1.0
-    defence_zone_depth_m: float = 0.225
-    defence_zone_width_m: float = 1.0
-    centre_circle_radius_m: float = 0.15
-    robot_radius_m: float = 0.06
-    ball_radius_m: float = 0.02
+    half_length_m: float = _SIM.half_length_m
+    half_width_m: float = _SIM.half_width_m
+    goal_half_width_m: float = _SIM.goal_half_width_m
+    goal_depth_m: float = 0.06  # drawn only: the goal box behind the goal line (not in the simulator)
+    corner_disc_centre_m: tuple[float, float] = _SIM.corner_disc_centre_m
+    corner_disc_radius_m: float = _SIM.corner_disc_radius_m
+    defence_zone_depth_m: float = _SIM.defence_zone_depth_m
+    defence_zone_width_m: float = _SIM.defence_zone_width_m
+    centre_circle_radius_m: float = _SIM.centre_circle_radius_m
+    robot_radius_m: float = _SIM.robot_radius_m
+    ball_radius_m: float = _SIM.ball_radius_m
 
     @classmethod
     def from_config(cls, sim: Mapping[str, Any] | None) -> FieldGeometry:
@@ -166,7 +170,7 @@ class GameData:
 
     def __post_init__(self) -> None:
         if not self.tick_ns:
-            object.__setattr__(self, "tick_ns", round(float(self.game.get("tick_s", 0.05)) * 1e9))
+            object.__setattr__(self, "tick_ns", round(float(self.game.get("tick_s", _SIM.tick_s)) * 1e9))
 
     @classmethod
     def from_log(cls, log: Any) -> GameData:

@@ -18,7 +18,9 @@ import numpy as np
 
 from soccerlog.errors import UserError
 
-#: The twelve metric names, in the spec's canonical order (columns of every values array).
+#: The twelve metric names, in the spec's canonical order (columns of every values array). The log format's
+#: ``recorder.schema.METRIC_NAMES`` is the same list, written there too so that a game does not load the log
+#: layer (tests/test_metrics.py checks they agree).
 METRIC_NAMES: tuple[str, ...] = (
     "ballVicinityOccupancy",
     "ownGoalVicinityOccupancy",

@@ -680,3 +680,18 @@ def test_vicinity_occupancy_takes_any_leading_axes():
         for j in range(3):
             assert got[i, j] == vicinity_occupancy(own[i, j], opp[i, j], point[i, j], 0.5)
     assert len(set(got.ravel().tolist())) > 1
+
+
+def test_the_log_format_names_the_metrics_and_possession_states_as_the_metrics_do() -> None:
+    """recorder knows nothing of the simulator and soccerlog.metrics does not load the log layer (a game
+    process needs neither mcap nor protobuf), so the names are written in both; this keeps them one list."""
+    from recorder import schema
+    from soccerlog import reward
+    from soccerlog.sim import types
+    from soccerlog.sim.config import SimConfig
+
+    assert METRIC_NAMES == schema.METRIC_NAMES
+    assert tuple(p.name for p in Possession) == schema.POSSESSION_STATES
+    assert [p.value for p in Possession] == [schema.POSSESSION_CODES[p.name] for p in Possession]
+    assert reward.SIDES == types.SIDES == schema.SIDES
+    assert SimConfig().players_per_team == schema.N_PLAYERS

@@ -28,3 +28,27 @@ def test_make_demo_replaces_game_mcap_openly_and_shows_the_game() -> None:
     assert "rm -f game.mcap" not in plan
     assert "soccerlog record --force" in plan and "replaces the game.mcap of an earlier demo" in plan
     assert "soccerlog view game.mcap --save game.rrd --force" in plan
+
+
+# the import name of each runtime dependency whose distribution name is not its module's
+_IMPORT_NAMES = {"protobuf": "google.protobuf", "rerun-sdk": "rerun"}
+
+
+def test_every_runtime_dependency_is_imported_by_the_packages() -> None:
+    deps = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["dependencies"]
+    source = "\n".join(
+        p.read_text() for package in ("soccerlog", "recorder", "analysis") for p in (ROOT / package).rglob("*.py")
+    )
+    for dep in deps:
+        dist = re.split(r"[=<>!~\[; ]", dep, maxsplit=1)[0]
+        module = _IMPORT_NAMES.get(dist, dist.replace("-", "_"))
+        assert re.search(rf"^\s*(import|from) {re.escape(module)}\b", source, re.M), f"nothing imports {dist}"
+
+
+def test_make_test_checks_the_types_after_the_format() -> None:
+    dev = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]["dev"]
+    assert any(re.fullmatch(r"mypy==[\d.]+", d) for d in dev)
+    plan = subprocess.run(["make", "-n", "test"], cwd=ROOT, capture_output=True, text=True, check=True).stdout
+    lines = [line.split("/")[-1] for line in plan.splitlines()]
+    assert lines.index("mypy") == lines.index("ruff format --check .") + 1
+    assert lines.index("mypy") < next(i for i, line in enumerate(lines) if line.startswith("pytest"))

@@ -16,6 +16,7 @@ from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import check_output
 from soccerlog.reward import Weights, load_weights
+from soccerlog.sim.config import SimConfig
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -74,7 +75,7 @@ def run(args: argparse.Namespace) -> int:
     if start is not None and (start.settings.credit, start.settings.shared_table) != (args.credit, args.shared_table):
         settings = start.settings
         print(f"soccerlog train: note: continuing {args.start} with its own learner settings", file=sys.stderr)
-    n_ticks = round(args.seconds / 0.05)
+    n_ticks = SimConfig().ticks_for(args.seconds)  # the training game's ticks (it plays the default SimConfig)
     bar = tqdm(
         total=n_ticks,
         unit="tick",

@@ -340,3 +340,14 @@ def test_field_geometry_from_config_keeps_defaults_for_missing_keys() -> None:
     g = view.FieldGeometry.from_config({"half_length_m": 2.0, "corner_disc_centre_m": [3, 2], "other": 1})
     assert g.half_length_m == 2.0 and g.corner_disc_centre_m == (3.0, 2.0) and g.half_width_m == 0.7625
     assert view.FieldGeometry.from_config(None) == view.FieldGeometry()
+
+
+def test_the_default_field_is_the_simulators() -> None:
+    import dataclasses
+
+    from soccerlog.sim.config import SimConfig
+
+    sim, g = SimConfig(), view.FieldGeometry()
+    shared = [f.name for f in dataclasses.fields(g) if hasattr(sim, f.name)]
+    assert len(shared) == len(dataclasses.fields(g)) - 1  # all but goal_depth_m, which only the view draws
+    assert {name: getattr(g, name) for name in shared} == {name: getattr(sim, name) for name in shared}
