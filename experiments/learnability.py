@@ -11,8 +11,8 @@
   intervals are over independent policies. Each policy is evaluated greedy in 8 games of 200 s, one per
   side and seed against null and brian (evaluation seeds ``5000 + 2 k``, ``5000 + 2 k + 1`` for policy
   k; the reference teams random and fixed:attack play the same games).
-- online: the variants of ``ONLINE`` trained online by ``train`` for ``TRAIN_GAMES`` 600-s games in
-  sequence (against the same three opponents in turn), one policy per training seed.
+- online: the variants named by ``--online`` trained online by ``soccerlog train`` itself, ``TRAIN_GAMES``
+  600-s games in sequence (against the three opponents in turn), one policy per training seed k.
 
 Everything lands under OUT (data/, policies/, train/, eval/), `results.parquet` (one row per evaluation
 game) and `summary.md`. Rerun it to continue: finished logs are read back, not played again.
@@ -21,7 +21,9 @@ game) and `summary.md`. Rerun it to continue: finished logs are read back, not p
 from __future__ import annotations
 
 import argparse
+import json
 import math
+import subprocess
 import sys
 import time
 from collections.abc import Sequence
@@ -36,9 +38,9 @@ sys.path.insert(0, str(ROOT))
 
 from soccerlog.learn.actions import Action  # noqa: E402
 from soccerlog.learn.evaluate import EvalGame, evaluate  # noqa: E402
-from soccerlog.learn.games import PolicySpec, parse_policy, play_policy, train  # noqa: E402
+from soccerlog.learn.games import PolicySpec, parse_policy, play_policy  # noqa: E402
 from soccerlog.learn.offline import learn_offline, write_policy_log  # noqa: E402
-from soccerlog.learn.policy import Policy, load_policy  # noqa: E402
+from soccerlog.learn.policy import load_policy  # noqa: E402
 from soccerlog.learn.qlearning import LearnerSettings  # noqa: E402
 from soccerlog.learn.state import N_BITS, project_states  # noqa: E402
 from soccerlog.pool import run_tasks  # noqa: E402
@@ -173,36 +175,24 @@ def _offline(args: tuple[Variant, int, str]) -> str:
 
 
 def _online(args: tuple[Variant, int, str]) -> str:
-    """Train variant v online, TRAIN_GAMES games of 600 s in sequence from training seed k."""
+    """Train variant v online as a user would: ``soccerlog train --games TRAIN_GAMES --opponent
+    null,brian,schemademo --set ...`` from training seed 20000 + 100 k; returns the last log (the policy).
+    An unfinished sequence is trained again from its start."""
     v, k, out_s = args
     out = Path(out_s)
-    folder = out / "train" / v.name / f"k{k:02d}"
-    folder.mkdir(parents=True, exist_ok=True)
-    start: Policy | None = None
-    last = ""
-    for g in range(TRAIN_GAMES):
-        opp = OPPONENTS[g % len(OPPONENTS)]
-        side = ("west", "east")[(g // len(OPPONENTS)) % 2]
-        path = folder / f"g{g:02d}-{opp}-{side}.mcap"
-        last = str(path)
-        if path.exists():
-            start = load_policy(path)
-            continue
-        start, _ = train(
-            WEIGHTS[v.weights],
-            path=path,
-            opponent=opp,
-            side=side,  # type: ignore[arg-type]  # "west" or "east" by construction
-            seconds=DATA_SECONDS,
-            seed=20000 + 100 * k + g,
-            settings=v.learner(),
-            start=start,
-            start_source="untrained" if g == 0 else f"g{g - 1:02d}",
-            weights_source=v.weights,
-            background=False,
-            force=True,
-        )
-    return last
+    path = out / "train" / v.name / f"k{k:02d}" / "train.mcap"
+    if path.exists():
+        return str(path)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    weights = out / "weights" / f"{v.weights}.json"
+    argv = ["train", "--weights", str(weights), "--games", str(TRAIN_GAMES), "--opponent", ",".join(OPPONENTS)]
+    argv += ["--seconds", f"{DATA_SECONDS:g}", "--seed", str(20000 + 100 * k), "--quiet", "--force", "-o", str(path)]
+    for a in v.settings:
+        argv += ["--set", a]
+    done = subprocess.run([str(Path(sys.executable).parent / "soccerlog"), *argv], capture_output=True, text=True)
+    if done.returncode != 0:
+        raise RuntimeError(f"train {v.name} k={k} exited {done.returncode}: {done.stderr.strip()[-300:]}")
+    return str(path)
 
 
 def _eval(args: tuple[str, str, int, str]) -> list[dict]:
@@ -237,7 +227,9 @@ def policy_values(path: str) -> dict[str, float]:
     return out
 
 
-def run(out: Path, parts: Sequence[str], datasets: int, workers: int, only: Sequence[str]) -> None:
+def run(
+    out: Path, parts: Sequence[str], datasets: int, workers: int, only: Sequence[str], online: Sequence[str] = ()
+) -> None:
     t0 = time.perf_counter()
     variants = [v for v in VARIANTS if not only or v.name in only]
     if "data" in parts or "offline" in parts:
@@ -270,9 +262,10 @@ def run(out: Path, parts: Sequence[str], datasets: int, workers: int, only: Sequ
             save(out, rows, values)
             print(f"offline {v.name}: done ({time.perf_counter() - t0:.0f} s)", flush=True)
     if "online" in parts:
-        for v in variants:
-            if v.name not in ONLINE:
-                continue
+        (out / "weights").mkdir(exist_ok=True)
+        for name, w in WEIGHTS.items():
+            (out / "weights" / f"{name}.json").write_text(json.dumps(w.to_dict(), indent=2) + "\n")
+        for v in [v for name in online for v in VARIANTS if v.name == name]:
             paths = run_tasks(_online, [(v, k, str(out)) for k in range(datasets)], workers)
             label = f"online:{v.name}"
             tasks = [(label, p, int(Path(p).parent.name[1:]), str(out)) for p in paths]
@@ -284,8 +277,8 @@ def run(out: Path, parts: Sequence[str], datasets: int, workers: int, only: Sequ
             print(f"online {v.name}: done ({time.perf_counter() - t0:.0f} s)", flush=True)
 
 
-#: The variants confirmed by online training (set from the offline results).
-ONLINE: tuple[str, ...] = ("paper-team", "paper-diff-scorer-g100", "goals-scorer")
+#: The variants confirmed by online training by default (``--online`` names others).
+ONLINE: tuple[str, ...] = ("paper-team", "paper-diff-pot", "paper-diff-scorer-g100")
 
 
 def save(out: Path, rows: list[dict], values: dict[tuple[str, int], dict[str, float]]) -> None:
@@ -327,7 +320,7 @@ def summary(frame: pl.DataFrame, values: pl.DataFrame | None) -> str:
         "greedy attack (ball) | Q attack - pass (ball) |",
         "|---|---|---|---|---|---|---|",
     ]
-    order = [*REFERENCES, *[v.name for v in VARIANTS], *[f"online:{n}" for n in ONLINE]]
+    order = [*REFERENCES, *[v.name for v in VARIANTS], *[f"online:{v.name}" for v in VARIANTS]]
     for lab in order:
         xs = by.get(lab)
         if not xs:
@@ -367,11 +360,12 @@ def main() -> int:
     ap.add_argument("--part", choices=("data", "offline", "online", "all"), default="all")
     ap.add_argument("--datasets", type=int, default=10)
     ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--only", nargs="*", default=[], help="variant names to run (default all)")
+    ap.add_argument("--only", nargs="*", default=[], help="variant names to run offline (default all)")
+    ap.add_argument("--online", nargs="*", default=list(ONLINE), help="variant names to train online")
     a = ap.parse_args()
     parts = ("data", "offline", "online") if a.part == "all" else (a.part,)
     a.output.mkdir(parents=True, exist_ok=True)
-    run(a.output, parts, a.datasets, a.workers, a.only)
+    run(a.output, parts, a.datasets, a.workers, a.only, a.online)
     return 0
 
 

@@ -27,11 +27,11 @@ import struct
 import weakref
 import zlib
 from collections.abc import Mapping
-from importlib.metadata import PackageNotFoundError, version
 from pathlib import Path
 from types import TracebackType
 from typing import Any
 
+import mcap
 import numpy as np
 from mcap.records import (
     Attachment,
@@ -59,19 +59,14 @@ from recorder.arrays import (
     MetricArrays,
     RewardArrays,
     StateArrays,
+    _Batch,
 )
 
 __all__ = ["LogWriter", "LIBRARY"]
 
 
-def _package_version(name: str) -> str:
-    try:
-        return version(name)
-    except PackageNotFoundError:  # pragma: no cover
-        return "unknown"
-
-
-LIBRARY = f"soccerlog-recorder/{schema.FORMAT_VERSION} (mcap-python {_package_version('mcap')})"
+# mcap's own __version__, not importlib.metadata's (which costs every command that only reads a log ~30 ms)
+LIBRARY = f"soccerlog-recorder/{schema.FORMAT_VERSION} (mcap-python {mcap.__version__})"
 MAX_CHUNK_BYTES = 4 * 1024 * 1024  # uncompressed; larger buffers are split
 
 # Writers not closed yet: finished at interpreter exit (normal exit, sys.exit, an uncaught exception or
@@ -305,7 +300,7 @@ class LogWriter:
         self._metadata_indexes.append(MetadataIndex(offset=self._pos, length=len(record), name=name))
         self._emit(record)
 
-    def _write_ticks(self, topic: str, batch: Any, batch_type: type) -> None:
+    def _write_ticks(self, topic: str, batch: Any, batch_type: type[_Batch]) -> None:
         self._check_open()
         if not isinstance(batch, batch_type):
             raise TypeError(f"{topic}: expected {batch_type.__name__}, got {type(batch).__name__}")

@@ -3,6 +3,7 @@
 from __future__ import annotations
 
 import argparse
+import functools
 import sys
 from dataclasses import replace
 
@@ -19,6 +20,7 @@ from soccerlog.learn.presets import LearnerPreset, learner_preset
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import check_output
 from soccerlog.reward import Weights, load_weights
+from soccerlog.sim.config import SimConfig
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,7 +37,12 @@ def register(sub: argparse._SubParsersAction) -> None:
         ),
     )
     p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
-    p.add_argument("--opponent", metavar="TEAM", help="scripted opponent (default: the preset's, schemademo for paper)")
+    p.add_argument(
+        "--opponent",
+        metavar="TEAM[,TEAM...]",
+        help="scripted opponent (default: the preset's, schemademo for paper); several, comma-separated, take turns "
+        "over the --games",
+    )
     p.add_argument("--side", choices=("west", "east"), default="west", help="the learners' side (default west)")
     p.add_argument("--seconds", type=float, default=600.0, help="simulated training length in s (default 600)")
     p.add_argument("--seed", type=int, default=0, help="game seed (default 0)")
@@ -72,28 +79,34 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
+def _advance(bar: tqdm, offset: int, done: int) -> None:
+    bar.update(offset + done - bar.n)
+
+
 def settings_from(args: argparse.Namespace) -> tuple[LearnerSettings, LearnerPreset]:
     """The learner settings of `train`'s options: the preset's, then --credit, --shared-table,
     --decision-ticks, then each --set."""
     preset = learner_preset(args.learner_preset)
     settings = preset.settings()
-    changes: dict[str, object] = {}
     if args.credit is not None:
-        changes["credit"] = args.credit
+        settings = replace(settings, credit=args.credit)
     if args.shared_table:
-        changes["shared_table"] = True
+        settings = replace(settings, shared_table=True)
     if args.decision_ticks is not None:
-        changes["decision_ticks"] = args.decision_ticks
-    return replace(settings, **changes).changed(args.learner_set), preset
+        settings = replace(settings, decision_ticks=args.decision_ticks)
+    return settings.changed(args.learner_set), preset
 
 
 def run(args: argparse.Namespace) -> int:
     settings, preset = settings_from(args)
-    opponent = args.opponent or preset.opponent
+    opponents = [o.strip() for o in (args.opponent or preset.opponent).split(",") if o.strip()]
     games = preset.train_games if args.games is None else args.games
     if games < 1:
         raise UserError(f"--games must be >= 1, got {games}")
-    check_team(opponent)
+    if not opponents:
+        raise UserError("--opponent: name at least one team")
+    for name in opponents:
+        check_team(name)
     check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
     check_game_values(args.seconds, args.seed + games - 1, names=("--seconds", "--seed"))
     inputs = [args.start] if args.start else []
@@ -107,11 +120,11 @@ def run(args: argparse.Namespace) -> int:
     if start is not None and start.settings != settings:
         settings = start.settings
         print(f"soccerlog train: note: continuing {args.start} with its own learner settings", file=sys.stderr)
-    n_ticks = round(args.seconds / 0.05)
+    n_ticks = SimConfig().ticks_for(args.seconds)  # the training game's ticks (it plays the default SimConfig)
     bar = tqdm(
         total=n_ticks * games,
         unit="tick",
-        desc=f"training v {args.opponent}",
+        desc=f"training v {','.join(opponents)}",
         file=sys.stderr,
         disable=True if args.quiet else None,
         leave=False,
@@ -120,6 +133,7 @@ def run(args: argparse.Namespace) -> int:
     try:
         with bar:
             for g, path in enumerate(paths):
+                opponent = opponents[g % len(opponents)]
                 start, result = train(
                     weights,
                     path=path,
@@ -131,7 +145,7 @@ def run(args: argparse.Namespace) -> int:
                     start=start,
                     start_source=(args.start or "untrained") if g == 0 else paths[g - 1].name,
                     weights_source=str(source),
-                    on_tick=lambda done, g=g: bar.update(g * n_ticks + done - bar.n),
+                    on_tick=functools.partial(_advance, bar, g * n_ticks),
                     stop=stop,
                     force=args.force,
                 )

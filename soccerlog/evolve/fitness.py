@@ -31,7 +31,7 @@ from soccerlog.errors import UserError
 from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, sequence_paths, train
 from soccerlog.learn.policy import Policy, policy_from_log
-from soccerlog.learn.qlearning import CREDITS, LearnerSettings
+from soccerlog.learn.qlearning import CREDITS, Credit, LearnerSettings
 from soccerlog.outputs import partial_path
 from soccerlog.reward import Weights
 from soccerlog.sim.types import SIDES, Side
@@ -50,7 +50,7 @@ class FitnessSettings:
     eval_opponents: tuple[str, ...] = ("schemademo",)
     eval_sides: tuple[Side, ...] = ("west",)
     side: Side = "west"  # the learners' side in training
-    credit: str = "team"
+    credit: Credit = "team"
     learner: tuple[str, ...] = ()  # LearnerSettings.changed assignments after credit (--learner-preset, --set)
     train_games: int = 1  # training games of train_seconds in sequence per individual
 
@@ -61,7 +61,7 @@ class FitnessSettings:
                 raise UserError(f"--{name.replace('_', '-')} must be a positive number, got {v}")
         if self.eval_games < 1:
             raise UserError(f"--eval-games must be >= 1, got {self.eval_games}")
-        for team in (self.opponent, *self.eval_opponents):
+        for team in (*self.opponents, *self.eval_opponents):
             make_team(team)
         if not self.eval_opponents:
             raise UserError("fitness needs at least one evaluation opponent")
@@ -75,7 +75,7 @@ class FitnessSettings:
 
     def learner_settings(self) -> LearnerSettings:
         """The learners' settings: the defaults with this credit, then the ``learner`` assignments."""
-        return LearnerSettings(credit=self.credit).changed(list(self.learner))  # type: ignore[arg-type]  # checked
+        return LearnerSettings(credit=self.credit).changed(list(self.learner))
 
     def to_dict(self) -> dict[str, Any]:
         """The settings as JSON; ``learner`` and ``train_games`` only when not the paper's (so a run folder's
@@ -94,6 +94,11 @@ class FitnessSettings:
         d["eval_opponents"], d["eval_sides"] = tuple(d["eval_opponents"]), tuple(d["eval_sides"])
         d["learner"] = tuple(d.get("learner", ()))
         return cls(**d)
+
+    @property
+    def opponents(self) -> list[str]:
+        """The training opponents, taking turns over the training games (``opponent``: comma-separated)."""
+        return [o.strip() for o in self.opponent.split(",") if o.strip()] or [self.opponent]
 
     @property
     def games_per_individual(self) -> int:
@@ -236,17 +241,17 @@ def evaluate_individual(ind: Individual) -> IndividualResult:
     f = ind.fitness
     weights = Weights(np.array(ind.weights))
     policy: Policy | None = None
-    for g, path in enumerate(ind.train_paths()):
+    for k, path in enumerate(ind.train_paths()):
         policy, _ = train(
             weights,
             path=path,
-            opponent=f.opponent,
+            opponent=f.opponents[k % len(f.opponents)],
             side=f.side,
             seconds=f.train_seconds,
-            seed=ind.train_seed(g),
+            seed=ind.train_seed(k),
             settings=f.learner_settings(),
             start=policy,
-            start_source="untrained" if g == 0 else ind.train_paths()[g - 1].name,
+            start_source="untrained" if k == 0 else ind.train_paths()[k - 1].name,
             weights_source=f"{ind.folder.name}/{ind.stem}",
             background=False,
             extra_config=ind.log_config("train"),

@@ -22,7 +22,7 @@ class LearnerPreset:
     name: str
     assignments: tuple[str, ...]
     train_games: int
-    opponent: str
+    opponent: str  # the training opponent; several, comma-separated, take turns over the games
     description: str
 
     def settings(self, base: LearnerSettings | None = None) -> LearnerSettings:
