@@ -235,7 +235,13 @@ def _guarded(fn: Callable[[LogFile, recorder.Log], Any]) -> Callable[[LogFile], 
         except recorder.LogError as exc:
             return _Read(file, error=str(exc))
         value = fn(file, log)
-        return _Read(file, value, damage=_damage_text(log), is_run=log.config.get("kind") == "run")
+        damage = _damage_text(log)
+        if damage is not None and isinstance(value, dict) and value.get("damaged") is False:
+            # damage met after the row's damage was described (a corrupt chunk of a channel read later, such
+            # as the metrics a summary reads): the row says so too, as the warning does
+            value["damaged"] = True
+            value["damage"] = value.get("damage") or damage
+        return _Read(file, value, damage=damage, is_run=log.config.get("kind") == "run")
 
     return run
 
@@ -384,6 +390,7 @@ class Dataset:
     _catalog: pl.DataFrame | None = None
     _games: pl.DataFrame | None = None
     _warned: set[str] = field(default_factory=set)
+    _damage_seen: dict[str, str] = field(default_factory=dict)  # game -> the damage a read met
 
     # -- reading --------------------------------------------------------------------------------
 
@@ -397,6 +404,8 @@ class Dataset:
                     self._warned.add(r.file.game)
                     warnings.warn(f"{r.error}; left out of the dataset", DatasetWarning, stacklevel=3)
                 continue
+            if r.damage is not None:
+                self._flag_damaged(r.file.game, r.damage)
             if r.damage is not None and r.file.game not in self._warned:
                 self._warned.add(r.file.game)
                 warnings.warn(
@@ -410,6 +419,27 @@ class Dataset:
                 f"{self._where()}: none of the {len(self.files)} .mcap files is a readable soccerlog log"
             )
         return out
+
+    def _flag_damaged(self, game: str, damage: str) -> None:
+        """Remember that a read of ``game`` met damage and mark it in the frames already built (damage a later
+        read met: the ticks of a corrupt metrics chunk), so that ``games["damaged"]`` agrees with the warning."""
+        self._damage_seen.setdefault(game, damage)
+        self._games, self._catalog = self._flagged(self._games), self._flagged(self._catalog)
+
+    def _flagged(self, frame: pl.DataFrame | None) -> pl.DataFrame | None:
+        """``frame`` with every game a read found damaged marked so (``damaged``; ``damage`` when it had none)."""
+        if frame is None or not self._damage_seen or "damaged" not in frame.columns:
+            return frame
+        for game, damage in self._damage_seen.items():
+            hit = (pl.col("game") == game) & ~pl.col("damaged").fill_null(False)
+            frame = frame.with_columns(
+                pl.when(hit).then(True).otherwise(pl.col("damaged")).alias("damaged"),
+                pl.when(hit & pl.col("damage").is_null())
+                .then(pl.lit(damage))
+                .otherwise(pl.col("damage"))
+                .alias("damage"),
+            )
+        return frame
 
     def _where(self) -> str:
         return str(self.root) if self.root is not None else "the logs given"
@@ -431,7 +461,8 @@ class Dataset:
         fresh, the other logs opened now (in parallel)."""
         if self._catalog is None:
             previous = load_catalog(self.root) if self.use_catalog and self.root is not None else None
-            self._catalog, _ = update_catalog(self, previous)
+            catalog, _ = update_catalog(self, previous)
+            self._catalog = self._flagged(catalog)
         return self._catalog
 
     @property
@@ -443,7 +474,7 @@ class Dataset:
                 self.use_catalog and self.root is not None and load_catalog(self.root) is not None
             )
             cat = self.catalog() if has_catalog else self._read_games()
-            self._games = cat.filter(pl.col("kind") != "ga-run").select(list(GAME_SCHEMA))
+            self._games = self._flagged(cat.filter(pl.col("kind") != "ga-run").select(list(GAME_SCHEMA)))
         return self._games
 
     def _read_games(self) -> pl.DataFrame:

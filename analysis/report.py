@@ -41,7 +41,7 @@ from analysis.tables import cross_table
 from recorder import schema
 from soccerlog.errors import UserError
 from soccerlog.evolve.run import BEST_JSON
-from soccerlog.outputs import atomic_output, check_output_dir, locked_dir
+from soccerlog.outputs import atomic_output, check_output_dir, locked_dir, same_file
 from soccerlog.reward import load_weights
 from soccerlog.tournament import GAMES_DIR, games_frame, load_games
 
@@ -698,8 +698,8 @@ def write_report(report: Report, out: Path, *, force: bool) -> list[Path]:
 
 def report(path: PathLike, out: PathLike, *, force: bool = False) -> tuple[str, list[Path]]:
     """Check OUT, build the report of PATH, write it; (kind, files written)."""
-    out_dir = check_report_dir(out, force=force)
-    if Path(path).exists() and Path(path).resolve() == out_dir.resolve():
+    if Path(path).exists() and Path(out).exists() and same_file(path, out):  # the real problem first, --force or not
         raise UserError(f"{out}: is the input itself; write the report to another folder")
+    out_dir = check_report_dir(out, force=force)
     kind, rep = build_report(path)
     return kind, write_report(rep, out_dir, force=force)

@@ -236,6 +236,9 @@ def open_log(path: str | os.PathLike[str], *, verify: bool = False) -> GameData:
     ``verify`` every chunk is checked first (``Log.verify``)."""
     try:
         with recorder.open(path) as log:
+            from soccerlog.cli.logs import require_game
+
+            require_game(log, "show")  # a GA run's run.mcap or a policy log would show as an empty game
             if verify:
                 log.verify()
             return GameData.from_log(log)
@@ -770,17 +773,35 @@ def spawn_viewer(data: GameData) -> None:
 
 
 def port_in_use(host: str, port: int) -> bool:
-    """Whether a TCP port cannot be listened on at ``host`` (another server holds it)."""
+    """Whether a TCP port cannot be listened on at ``host`` (another server holds it, or ``host`` is no
+    address of this machine: :func:`bind_problem` says which)."""
+    return bind_problem(host, port) is not None
+
+
+def bind_problem(host: str, port: int) -> str | None:
+    """Why a TCP server could not listen on ``host:port``, in words, or None if it can: the address is not an
+    IP address or known host name, is not one of this machine's, the port is in use, or needs privileges."""
+    import errno
     import socket
 
-    family = socket.AF_INET6 if ":" in host else socket.AF_INET
+    try:
+        infos = socket.getaddrinfo(host, port, type=socket.SOCK_STREAM, flags=socket.AI_PASSIVE)
+    except (socket.gaierror, UnicodeError, ValueError):
+        return f"{host} is not an IP address or a known host name"
+    family, _, _, _, address = infos[0]
     with socket.socket(family, socket.SOCK_STREAM) as s:
         s.setsockopt(socket.SOL_SOCKET, socket.SO_REUSEADDR, 1)
         try:
-            s.bind((host, port))
-        except OSError:
-            return True
-    return False
+            s.bind(address)
+        except OSError as exc:
+            if exc.errno == errno.EADDRINUSE:
+                return f"the port is in use on {host} (another server holds it); choose another"
+            if exc.errno == errno.EADDRNOTAVAIL:
+                return f"{host} is not an address of this machine; bind to one of its own (127.0.0.1, 0.0.0.0)"
+            if exc.errno == errno.EACCES:
+                return f"listening on it at {host} needs privileges (ports below 1024); choose another"
+            return f"cannot listen on {host} ({exc.strerror or exc})"
+    return None
 
 
 def _url_host(bind: str) -> str:

@@ -217,6 +217,8 @@ class Log:
             raise LogError(f"{self.path}: no such file")
         if self.path.is_dir():
             raise LogError(f"{self.path}: is a directory, not a log file")
+        if not self.path.is_file():  # a FIFO or a device: opening or reading it could block for ever
+            raise LogError(f"{self.path}: is not a regular file (a pipe, a socket or a device), not a log file")
         try:
             size = self.path.stat().st_size
             with builtins.open(self.path, "rb") as f:

@@ -37,7 +37,7 @@ def check_game_values(
     if not math.isfinite(seconds) or seconds <= 0:
         raise UserError(f"{s_name} must be a positive number, got {seconds}")
     if seconds > MAX_GAME_SECONDS:
-        raise UserError(f"{s_name} must be at most {MAX_GAME_SECONDS:g} (one simulated day), got {seconds:g}")
+        raise UserError(f"{s_name} must be at most {MAX_GAME_SECONDS:g} (one simulated day), got {seconds!r}")
     if round(seconds / tick_s) < 1:
         raise UserError(f"{s_name} {seconds:g} is shorter than one tick ({tick_s:g} s)")
     if not 0 <= seed <= MAX_SEED:

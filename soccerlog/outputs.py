@@ -11,9 +11,11 @@ under its name only once it is whole:
 - ``check_output(path, *, force, inputs=())`` -> ``Path``: raises ``UserError`` (exit code 2) when the output
   folder is missing, is not a folder or cannot be written in; when the output is a folder; when the output
   (or its ``.partial``) is one of the inputs, by whatever path it is named (``./LOG``, a symlink, a hard
-  link: ``os.path.samefile``), with or without ``force``; when the output exists and ``force`` is false; when
-  another process is writing it (its ``.partial`` is locked) or an earlier run left an unfinished
-  ``.partial`` behind (kept unless ``force``: it may hold a recoverable log).
+  link: ``os.path.samefile``), with or without ``force`` (with ``aside``, when only ``OUT.partial`` is an
+  input, the output is written as ``OUT.new.partial``: ``writing_path``; ``recover`` and ``rescore -o``);
+  when the output exists and ``force`` is false; when another process is writing it (its ``.partial`` is
+  locked) or an earlier run left an unfinished ``.partial`` behind (kept unless ``force``: it may hold a
+  recoverable log).
 - ``atomic_output(path, *, force, keep_partial=False)`` -> context manager yielding ``OUT.partial`` (the
   same folder, a name that says the file is unfinished), locked (``flock``) for the whole write so that a
   second writer of the same output gets a ``UserError`` naming the other writer. When the block ends
@@ -21,8 +23,11 @@ under its name only once it is whole:
   one, never half of one). When it raises, the partial file is removed, unless ``keep_partial`` (logs: a
   partial log is read by ``soccerlog info`` and ``soccerlog recover``).
 - ``check_output_dir(path, *, force, marker)`` and ``locked_dir(path)``: the same for a command whose output
-  is a folder of files (``tournament``): a folder holding ``marker`` is the command's own and is resumed;
-  any other non-empty folder is refused unless ``force``; ``locked_dir`` holds ``DIR/.soccerlog.lock``.
+  is a folder of files (``tournament``, ``evolve``, ``reproduce``, ``evaluate``, ``report``): a missing folder
+  is created with its missing parents (the closest existing one must be a writable folder; a *file* output's
+  folder must exist); a folder holding ``marker`` is the command's own and is resumed;
+  any other non-empty folder is refused unless ``force``; ``locked_dir`` holds ``DIR/.soccerlog.lock`` (and
+  removes it when the block ends).
 - ``partial_path(path)``: ``OUT.partial``, the name an unfinished output has.
 
 Logs follow the same convention through ``soccerlog.recording.RecordingSink``: the log is written as
@@ -62,6 +67,20 @@ def partial_path(path: PathLike) -> Path:
     return p.with_name(p.name + PARTIAL_SUFFIX)
 
 
+def writing_path(path: PathLike, inputs: Sequence[PathLike] = ()) -> Path:
+    """The name ``path`` is written under: ``OUT.partial``, or ``OUT.new.partial`` when ``OUT.partial`` is
+    itself one of the inputs (``recover game.mcap.partial -o game.mcap``: the unfinished log is read, and kept).
+
+    >>> writing_path("runs/game.mcap").as_posix()
+    'runs/game.mcap.partial'
+    """
+    partial = partial_path(path)
+    if any(os.path.lexists(partial) and os.path.lexists(s) and same_file(partial, s) for s in inputs):
+        p = Path(path)
+        return p.with_name(p.name + ".new" + PARTIAL_SUFFIX)
+    return partial
+
+
 def same_file(a: PathLike, b: PathLike) -> bool:
     """Whether two existing paths name the same file (symlinks and hard links included)."""
     try:
@@ -83,6 +102,13 @@ def _check_folder(folder: Path, what: str) -> None:
     os.unlink(probe)
 
 
+def _nearest_existing(folder: Path) -> Path:
+    """``folder`` or its closest ancestor that exists (``lexists``: a dangling link is found, and refused)."""
+    while not os.path.lexists(folder) and folder.parent != folder:
+        folder = folder.parent
+    return folder
+
+
 def _is_locked(path: Path) -> bool:
     """Whether another process holds the write lock of ``path`` (a partial file or a lock file)."""
     if fcntl is None:  # pragma: no cover
@@ -100,11 +126,13 @@ def _is_locked(path: Path) -> bool:
     return False
 
 
-def check_output(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = ()) -> Path:
+def check_output(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = (), aside: bool = False) -> Path:
     """``path`` as a Path once it is fit to be written; a ``UserError`` (one line) otherwise. Call it before
-    any work. See the module docstring for the rules."""
+    any work. See the module docstring for the rules. With ``aside`` (the caller writes through
+    ``atomic_output(..., inputs=inputs)``), an input that is ``OUT.partial`` is read, and the output written
+    as ``OUT.new.partial``; without it (a recording, which writes ``OUT.partial`` itself) it is refused."""
     out = Path(path)
-    partial = partial_path(out)
+    partial = writing_path(out, inputs) if aside else partial_path(out)
     for source in inputs:
         for target in (out, partial):
             if os.path.lexists(target) and same_file(target, source):
@@ -161,11 +189,11 @@ class OutputLock:
             self._fd = -1
 
 
-def lock_partial(path: PathLike, *, force: bool) -> OutputLock:
-    """Create and lock ``path``'s partial file, empty; a ``UserError`` if another process writes it, or an
-    earlier run left one with content and ``force`` is false."""
+def lock_partial(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = ()) -> OutputLock:
+    """Create and lock ``path``'s partial file (``writing_path``), empty; a ``UserError`` if another process
+    writes it, or an earlier run left one with content and ``force`` is false."""
     out = Path(path)
-    partial = partial_path(out)
+    partial = writing_path(out, inputs)
     lock = OutputLock.acquire(partial, f"{out}: another process is writing it ({partial.name} is locked)")
     if os.fstat(lock.fd).st_size and not force:
         lock.release()
@@ -180,12 +208,15 @@ def commit(partial: PathLike, path: PathLike) -> None:
 
 
 @contextlib.contextmanager
-def atomic_output(path: PathLike, *, force: bool, keep_partial: bool = False) -> Iterator[Path]:
-    """Yield ``path``'s partial name to write to, locked; rename it onto ``path`` when the block ends
-    normally; on an exception remove it (or, with ``keep_partial``, leave it) and re-raise."""
+def atomic_output(
+    path: PathLike, *, force: bool, keep_partial: bool = False, inputs: Sequence[PathLike] = ()
+) -> Iterator[Path]:
+    """Yield ``path``'s partial name to write to (``writing_path``: never one of ``inputs``), locked; rename it
+    onto ``path`` when the block ends normally; on an exception remove it (or, with ``keep_partial``, leave it)
+    and re-raise."""
     out = Path(path)
-    partial = partial_path(out)
-    lock = lock_partial(out, force=force)
+    partial = writing_path(out, inputs)
+    lock = lock_partial(out, force=force, inputs=inputs)
     try:
         try:
             yield partial
@@ -207,8 +238,8 @@ def check_output_dir(path: PathLike, *, force: bool, marker: str) -> Path:
     out = Path(path)
     if out.exists() and not out.is_dir():
         raise UserError(f"{path} exists and is not a folder")
-    if not out.exists():
-        _check_folder(out.parent, str(path))
+    if not out.exists():  # created with its missing parents (README examples write to runs/NAME on a fresh clone)
+        _check_folder(_nearest_existing(out.parent), str(path))
         return out
     _check_folder(out, str(path))
     if _is_locked(out / LOCK_NAME):
@@ -229,4 +260,8 @@ def locked_dir(path: PathLike) -> Iterator[Path]:
     try:
         yield out
     finally:
+        # removed while still held: the folder keeps no trace of the lock (a writer that opened the old file
+        # meanwhile finds it gone after locking it and takes a new one: OutputLock.acquire's check)
+        with contextlib.suppress(OSError):
+            (out / LOCK_NAME).unlink()
         lock.release()

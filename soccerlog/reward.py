@@ -37,12 +37,26 @@ class Goal(IntEnum):
     EAST = 2
 
 
+#: How much of a bad value an error message echoes (a long array would make a megabyte "line").
+ECHO_CHARS = 40
+
+
+def cut(text: str, limit: int = ECHO_CHARS) -> str:
+    """``text`` cut to ``limit`` characters, ``...`` marking a cut, for error messages.
+
+    >>> cut("[" + "1, " * 30 + "1]")
+    '[1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, ...'
+    """
+    return text if len(text) <= limit else text[:limit] + "..."
+
+
 def _json_repr(value: Any) -> str:
-    """A value as JSON would spell it (true, null, "text"), for error messages."""
+    """A value as JSON would spell it (true, null, "text"), for error messages; cut past ``ECHO_CHARS``."""
     try:
-        return json.dumps(value)
+        text = json.dumps(value)
     except (TypeError, ValueError):
-        return repr(value)
+        text = repr(value)
+    return cut(text)
 
 
 @dataclass(frozen=True, eq=False)
@@ -91,7 +105,7 @@ class Weights:
             if key not in METRIC_NAMES:
                 close = difflib.get_close_matches(str(key), METRIC_NAMES, n=1)
                 hint = f"; did you mean {close[0]!r}?" if close else f"; known: {', '.join(METRIC_NAMES)}"
-                raise UserError(f"{source}: unknown key {key!r}{hint}")
+                raise UserError(f"{source}: unknown key {cut(repr(key))}{hint}")
         missing = [name for name in METRIC_NAMES if name not in d]
         if missing:
             plural = "s" if len(missing) > 1 else ""
@@ -140,6 +154,8 @@ def load_weights(path: str | Path) -> Weights:
     Every problem raises a one-line ``UserError`` naming the file and the key or JSON line."""
     path = Path(path)
     source = f"weights file {path}"
+    if path.exists() and not path.is_dir() and not path.is_file():  # a FIFO or a device would block for ever
+        raise UserError(f"{source} is not a regular file (a pipe, a socket or a device)")
     try:
         text = path.read_text(encoding="utf-8")
     except FileNotFoundError:
@@ -155,7 +171,7 @@ def load_weights(path: str | Path) -> Weights:
         out: dict[str, Any] = {}
         for key, value in pairs:
             if key in out:
-                raise UserError(f"{source}: duplicate key {key!r}")
+                raise UserError(f"{source}: duplicate key {cut(repr(key))}")
             out[key] = value
         return out
 

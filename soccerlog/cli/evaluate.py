@@ -4,13 +4,11 @@ from __future__ import annotations
 
 import argparse
 import json
-import sys
 from pathlib import Path
-
-from tqdm import tqdm
 
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_team
+from soccerlog.cli.progress import Progress
 from soccerlog.errors import UserError
 from soccerlog.game import check_game_values
 from soccerlog.learn.actions import ACTION_NAMES
@@ -27,7 +25,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         description=(
             "Evaluate a policy: learning frozen, greedy actions; each opponent is played --games times on each "
             "side (game g with seed SEED+g), every game recorded under the output folder. Per opponent: the "
-            "mean score rate with a 95%% Student-t confidence interval over the games, wins-draws-losses and "
+            "mean score rate with a 95% Student-t confidence interval over the games, wins-draws-losses and "
             "goals; total = the sum of the per-opponent means (the paper's Table 1). The score rate of a game "
             "is the paper's Equation 3: winning s_own > s_opp gives s_own*(s_own-s_opp)/(s_own+s_opp), losing "
             "gives s_opp*(s_own-s_opp)/(s_own+s_opp), a draw 0 (5-0 -> 5, 3-1 -> 1.5, 1-3 -> -1.5). Games "
@@ -87,14 +85,7 @@ def run(args: argparse.Namespace) -> int:
         out = Path(f"eval-{spec.label}")
     check_output_dir(out, force=True, marker="")  # a folder of evaluation logs: others' files are left alone
     games = schedule(spec.label, opponents, args.games, args.seconds, args.seed, out)
-    bar = tqdm(
-        total=len(games),
-        unit="game",
-        desc=f"evaluating {spec.label}",
-        file=sys.stderr,
-        disable=True if args.quiet else None,
-        leave=False,
-    )
+    bar = Progress("evaluate", f"evaluating {spec.label}", total=len(games), unit="game", quiet=args.quiet)
     with bar, locked_dir(out):
         results = evaluate(spec, games, workers=args.workers, replay=args.replay, on_result=lambda r: bar.update(1))
     summary = summarise(results)

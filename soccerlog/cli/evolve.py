@@ -4,10 +4,8 @@ from __future__ import annotations
 
 import argparse
 import signal
-import sys
 
-from tqdm import tqdm
-
+from soccerlog.cli.progress import Phases
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import FitnessSettings
@@ -118,31 +116,17 @@ def sigterm_as_interrupt() -> None:
 
 
 def progress(quiet: bool, settings: EvolveSettings):
-    """Callbacks drawing one progress bar per generation."""
-    bars: list[tqdm] = []
+    """Callbacks reporting each generation's progress (``Progress``: a bar on a terminal, lines elsewhere);
+    generations are numbered from 0, as their folders (g00/) and the reports number them."""
+    phases = Phases("evolve", "individual", quiet=quiet)
 
     def start(g: int, to_play: int) -> None:
-        if bars:
-            bars[-1].close()
-        bars.append(
-            tqdm(
-                total=settings.population,
-                unit="ind",
-                desc=f"generation {g + 1}/{settings.generations}",
-                file=sys.stderr,
-                disable=True if quiet else None,
-                leave=not quiet,
-            )
-        )
+        phases.start(f"generation {g} (0..{settings.generations - 1})", settings.population)
 
     def result(r) -> None:
-        bars[-1].update(1)
+        phases.update(1)
 
-    def close() -> None:
-        if bars:
-            bars[-1].close()
-
-    return start, result, close
+    return start, result, phases.close
 
 
 def run(args: argparse.Namespace) -> int:
@@ -160,7 +144,8 @@ def run(args: argparse.Namespace) -> int:
     best = out.best()
     print(
         f"{args.output}: {len(out.generations)} generations of {settings.population} ({out.played} played now); "
-        f"best fitness {best.fitness:.3f} (generation {best.generation + 1}, individual {best.index}); "
+        f"best fitness {best.fitness:.3f} (generation {best.generation}, individual {best.index}: "
+        f"{args.output}/g{best.generation:02d}/i{best.index:02d}-*); "
         f"weights in {args.output}/best.json"
     )
     return 0

@@ -7,7 +7,7 @@ import sys
 from pathlib import Path
 
 import recorder
-from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
+from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnings_reported
 from soccerlog.damage import describe_damage
 from soccerlog.errors import UserError
 from soccerlog.outputs import atomic_output, check_output
@@ -51,6 +51,7 @@ def run(args: argparse.Namespace) -> int:
     out = check_output(out, force=args.force, inputs=[args.log])
     with warnings_reported("export", strict=args.strict):
         log = open_log(args.log, strict=args.strict)
+        require_game(log, "export")
         if args.table == "decisions" and not log.has(recorder.schema.TOPIC_DECISIONS):
             raise UserError(f"{args.log} has no learner decisions (/learner/decisions); it is not a learner's game")
         frame = log.steps_frame() if args.table == "steps" else log.decisions_frame()

@@ -8,7 +8,7 @@ from collections import Counter
 from typing import Any
 
 import recorder
-from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
+from soccerlog.cli.logs import NOT_GAMES, add_strict_option, log_kind, open_log, warnings_reported
 from soccerlog.damage import describe_damage
 from soccerlog.errors import UserError
 from soccerlog.learn.policy import attachment_name, policy_sides, snapshot_times_s
@@ -90,6 +90,7 @@ def describe(log: recorder.Log) -> dict[str, Any]:
     tick_s = log.tick_ns / 1e9
     return {
         "path": str(log.path),
+        "kind": log_kind(log),
         "format_version": int(log.format.get("format_version", 0)) or None,
         "library": log.library,
         "teams": _teams(log.config),
@@ -132,12 +133,18 @@ def print_text(info: dict[str, Any]) -> None:
     lines = [
         f"log          {info['path']}",
         f"format       soccerlog log format {info['format_version']} ({info['library']})",
-        f"teams        {teams['west']} (west) vs {teams['east']} (east)",
-        f"seed         {info['seed']}",
-        f"length       {length}",
-        f"score        {info['score']['west']} - {info['score']['east']} (west - east)",
-        f"recovered    {'yes: damaged or unfinished file, see warnings' if info['recovered'] else 'no'}",
     ]
+    if info["kind"] == "game":
+        lines += [
+            f"teams        {teams['west']} (west) vs {teams['east']} (east)",
+            f"seed         {info['seed']}",
+            f"length       {length}",
+            f"score        {info['score']['west']} - {info['score']['east']} (west - east)",
+        ]
+    else:  # no game: no teams, seed, length or score to give
+        what, hint = NOT_GAMES[info["kind"]]
+        lines += [f"kind         {what}, not a game log", f"             ({hint})"]
+    lines.append(f"recovered    {'yes: damaged or unfinished file, see warnings' if info['recovered'] else 'no'}")
     if info["damage"]["note"]:
         lines.append(f"damage       {info['damage']['note']}")
     lines.append("channels")

@@ -6,9 +6,8 @@ import argparse
 import signal
 import sys
 
-from tqdm import tqdm
-
 from soccerlog.cli.options import add_game_options, game_config_from
+from soccerlog.cli.progress import Progress
 from soccerlog.game import play_game
 from soccerlog.outputs import check_output, partial_path
 from soccerlog.recording import RecordingSink
@@ -67,18 +66,11 @@ def run(args: argparse.Namespace) -> int:
     inputs = [args.weights] if args.weights else []
     out = check_output(args.output, force=args.force, inputs=inputs)
     sink = RecordingSink(out, weights=weights, weights_source=str(source), force=args.force)
-    bar = tqdm(
-        total=config.ticks,
-        unit="tick",
-        desc=f"{config.west} v {config.east}",
-        file=sys.stderr,
-        disable=True if args.quiet else None,
-        leave=False,
-    )
+    bar = Progress("record", f"{config.west} v {config.east}", total=config.ticks, unit="tick", quiet=args.quiet)
     stop = StopRequest.install()
     try:
         with bar:
-            result = play_game(config, sinks=[sink], on_tick=lambda done: bar.update(done - bar.n), stop=stop)
+            result = play_game(config, sinks=[sink], on_tick=bar.set, stop=stop)
     except OSError as exc:
         partial = partial_path(out)
         if partial.exists():  # the writer finished what it had: say where it is

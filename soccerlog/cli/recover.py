@@ -27,10 +27,10 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 
 def run(args: argparse.Namespace) -> int:
-    out = check_output(args.output, force=args.force, inputs=[args.log])
+    out = check_output(args.output, force=args.force, inputs=[args.log], aside=True)
     with warnings_reported("recover"):
         log = open_log(args.log)
-        with atomic_output(out, force=args.force) as tmp:
+        with atomic_output(out, force=args.force, inputs=[args.log]) as tmp:
             damage = recover_log(log, tmp)
     lost = f"{damage.ticks_lost} ticks known lost" if damage.damaged else "nothing was damaged"
     print(f"{out}: {damage.ticks_read} ticks recovered from {args.log} ({lost})")

@@ -3,17 +3,16 @@
 from __future__ import annotations
 
 import argparse
-import sys
 from dataclasses import replace
 
-from tqdm import tqdm
-
 from soccerlog.cli.evolve import add_run_options, sigterm_as_interrupt
+from soccerlog.cli.progress import Phases
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import PRESETS
 from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings
+from soccerlog.game import check_game_values
 
 
 def _describe(name: str) -> str:
@@ -33,7 +32,7 @@ def register(sub: argparse._SubParsersAction) -> None:
             "Run the paper's experiment end to end, resumable: --ga-runs independent GA runs (seeds 0..R-1) "
             "over the reward weights; then for equal weights and each run's best weights, --policies policies "
             "trained from distinct training seeds, each evaluated against null, brian, kechze and sibhetero on "
-            "both sides (--eval-games per side). Writes DIR/table1.md (per opponent: mean score rate with 95%% "
+            "both sides (--eval-games per side). Writes DIR/table1.md (per opponent: mean score rate with 95% "
             "t intervals over policies, learned - equal with Welch's test, the total, the paper's numbers "
             "beside), DIR/table2.md (each run's best weights by absolute value, the spread over runs) and "
             "DIR/results.parquet (one row per evaluation game). The score rate of a game is the paper's "
@@ -57,12 +56,38 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--generations", type=int, default=10, help="GA generations (default 10)")
     p.add_argument("--optimizer", choices=OPTIMIZERS, default="ga", help="ga (default) or cma")
     p.add_argument(
+        "--train-seconds",
+        type=float,
+        metavar="S",
+        help="length of every training game, the GA's and Table 1's (default: the preset's, 60 with --quick)",
+    )
+    p.add_argument(
+        "--eval-seconds",
+        type=float,
+        metavar="S",
+        help="length of every evaluation game, the GA's fitness games and Table 1's (default: the preset's)",
+    )
+    p.add_argument(
         "--quick",
         action="store_true",
         help="a small budget (2 GA runs of 6 x 2 generations, 60-s training, 3 policies) to try it out",
     )
     add_run_options(p)
     p.set_defaults(func=run)
+
+
+def with_lengths(settings: ReproduceSettings, train_s: float | None, eval_s: float | None) -> ReproduceSettings:
+    """``settings`` with the training and evaluation games' lengths given on the command line (checked)."""
+    for name, value in (("--train-seconds", train_s), ("--eval-seconds", eval_s)):
+        if value is not None:
+            check_game_values(value, 0, names=(name, "--seed"))
+    fitness = settings.evolve.fitness
+    if train_s is not None:
+        fitness = replace(fitness, train_seconds=train_s)
+    if eval_s is not None:
+        fitness = replace(fitness, eval_seconds=eval_s)
+        settings = replace(settings, eval_seconds=eval_s)
+    return replace(settings, evolve=replace(settings.evolve, fitness=fitness))
 
 
 def run(args: argparse.Namespace) -> int:
@@ -75,29 +100,14 @@ def run(args: argparse.Namespace) -> int:
     else:
         evolve = EvolveSettings(args.optimizer, args.population, args.generations, 0, fitness)
         settings = ReproduceSettings(evolve, args.ga_runs, args.policies, args.eval_games, preset=args.preset)
+    settings = with_lengths(settings, args.train_seconds, args.eval_seconds)
     backend = make_backend(args.workers, args.ray)
     sigterm_as_interrupt()
-    bars: list[tqdm] = []
-
-    def stage(name: str, n: int) -> None:
-        if bars:
-            bars[-1].close()
-        bars.append(
-            tqdm(
-                total=n,
-                desc=name,
-                unit="ind",
-                file=sys.stderr,
-                disable=True if args.quiet else None,
-                leave=not args.quiet,
-            )
-        )
-
+    phases = Phases("reproduce", "item", quiet=args.quiet)
     try:
-        out = reproduce(args.output, settings, backend, stage, lambda r: bars[-1].update(1) if bars else None)
+        out = reproduce(args.output, settings, backend, phases.start, lambda r: phases.update(1))
     finally:
-        if bars:
-            bars[-1].close()
+        phases.close()
         backend.close()
     print(out.table1)
     print(f"{args.output}: table1.md, table2.md, results.parquet ({out.results.height} evaluation games)")

@@ -4,11 +4,12 @@ from __future__ import annotations
 
 import argparse
 import json
+import sys
 from pathlib import Path
 
 import polars as pl
 
-from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
+from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnings_reported
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams
 from soccerlog.outputs import atomic_output, check_output
@@ -69,27 +70,33 @@ def run(args: argparse.Namespace) -> int:
         if suffix == ".mcap" and (len(args.logs) != 1 or len(weights) != 1):
             raise UserError("-o out.mcap rewrites one log under one weights file")
         inputs = [*args.logs, *(w.name for w in weights)]
-        out = check_output(args.output, force=args.force, inputs=inputs)
+        out = check_output(args.output, force=args.force, inputs=inputs, aside=True)
     params = MetricParams() if args.default_params else None
     with warnings_reported("rescore", strict=args.strict):
         logs = [open_log(path, strict=args.strict) for path in args.logs]  # every log checked before the work
+    for log in logs:
+        require_game(log, "rescore")
     results: list[Rescored] = []
     for log in logs:
         with warnings_reported("rescore", strict=args.strict):
             results.append(rescore_log(log, weights, params))
     if out is not None:
-        with atomic_output(out, force=args.force) as tmp:
+        with atomic_output(out, force=args.force, inputs=inputs) as tmp:
             if out.suffix == ".mcap":
                 with warnings_reported("rescore"):
                     write_rescored_log(logs[0], results[0], tmp)
+                wrote = f"wrote {args.logs[0]} rescored under {weights[0].name} to {out}"
             else:
                 frame = rewards_frame(results, several_logs=len(results) > 1)
                 frame.write_parquet(tmp) if out.suffix == ".parquet" else frame.write_csv(tmp)
+                wrote = f"wrote {frame.height} rows x {frame.width} columns to {out}"
     rows = [row for r in results for row in r.summary()]
     if args.json:
         print(json.dumps(rows, indent=2, allow_nan=False))
     else:
         print_table(rows)
+    if out is not None:  # on stderr under --json, which keeps stdout one JSON document
+        print(wrote, file=sys.stderr if args.json else sys.stdout)
     return 0
 
 

@@ -6,8 +6,7 @@ import argparse
 import sys
 from pathlib import Path
 
-from tqdm import tqdm
-
+from soccerlog.cli.progress import Progress
 from soccerlog.errors import UserError
 from soccerlog.game import MAX_GAME_SECONDS, check_game_values
 from soccerlog.outputs import check_output_dir
@@ -55,6 +54,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     p.add_argument("-o", "--out", required=True, type=Path, metavar="DIR", help="output directory")
     p.add_argument("--force", action="store_true", help="write into DIR even if it holds other files")
+    p.add_argument("--quiet", action="store_true", help="no progress report")
     p.add_argument(
         "--no-logs", dest="logs", action="store_false", help=f"do not record the games (default: DIR/{LOGS_DIR}/*.mcap)"
     )
@@ -70,7 +70,7 @@ def run(args: argparse.Namespace) -> int:
     out = check_output_dir(args.out, force=args.force, marker=GAMES_DIR)
     fixtures = schedule(teams, seeds)
     todo, done = pending(fixtures, out, args.seconds, args.logs)
-    bar = tqdm(total=len(fixtures), initial=done, unit="game", desc="tournament", file=sys.stderr, smoothing=0.1)
+    bar = Progress("tournament", "tournament", total=len(fixtures), initial=done, unit="game", quiet=args.quiet)
     try:
         report = run_tournament(
             teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1), logs=args.logs

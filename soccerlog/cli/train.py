@@ -5,16 +5,15 @@ from __future__ import annotations
 import argparse
 import sys
 
-from tqdm import tqdm
-
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_team
+from soccerlog.cli.progress import Progress
 from soccerlog.cli.record import StopRequest
 from soccerlog.game import check_game_values
 from soccerlog.learn.games import train
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
-from soccerlog.outputs import check_output
+from soccerlog.outputs import check_output, partial_path
 from soccerlog.reward import Weights, load_weights
 
 
@@ -75,14 +74,7 @@ def run(args: argparse.Namespace) -> int:
         settings = start.settings
         print(f"soccerlog train: note: continuing {args.start} with its own learner settings", file=sys.stderr)
     n_ticks = round(args.seconds / 0.05)
-    bar = tqdm(
-        total=n_ticks,
-        unit="tick",
-        desc=f"training v {args.opponent}",
-        file=sys.stderr,
-        disable=True if args.quiet else None,
-        leave=False,
-    )
+    bar = Progress("train", f"training v {args.opponent}", total=n_ticks, unit="tick", quiet=args.quiet)
     stop = StopRequest.install()
     try:
         with bar:
@@ -97,10 +89,15 @@ def run(args: argparse.Namespace) -> int:
                 start=start,
                 start_source=args.start or "untrained",
                 weights_source=str(source),
-                on_tick=lambda done: bar.update(done - bar.n),
+                on_tick=bar.set,
                 stop=stop,
                 force=args.force,
             )
+    except OSError as exc:
+        partial = partial_path(out)
+        if partial.exists():  # the writer finished what it had: say where it is (as record does)
+            raise OSError(exc.errno, f"{exc.strerror or exc}; the ticks written so far are in {partial}") from None
+        raise
     finally:
         stop.restore()
     own, opp = (result.score_west, result.score_east) if args.side == "west" else (result.score_east, result.score_west)

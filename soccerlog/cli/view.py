@@ -66,8 +66,9 @@ def _port(name: str, value: int, bind: str) -> int:
 
     if not 0 < value < 65536:
         raise UserError(f"{name} must be a port number 1..65535, got {value}")
-    if view.port_in_use(bind, value):
-        raise UserError(f"{name} {value}: the port is in use on {bind} (another server holds it); choose another")
+    problem = view.bind_problem(bind, value)
+    if problem is not None:
+        raise UserError(f"{name} {value}: {problem}")
     return value
 
 

@@ -42,7 +42,7 @@ from .spaces import features
 
 EXTERNAL = "external"  # the learner mode of an environment's team in a log's config
 _WEST, _EAST = int(Goal.WEST), int(Goal.EAST)
-_EPISODE_NAME = re.compile(r"^episode-(\d+)-seed-\d+\.mcap$")
+_EPISODE_NAME = re.compile(r"^episode-(\d+)-seed-\d+\.mcap(\.partial)?$")
 
 
 class ExternalTeam:
@@ -101,10 +101,18 @@ def learner_entry(settings: EnvSettings) -> dict[str, Any]:
 
 
 def next_episode_index(record_dir: Path) -> int:
-    """The index after the highest ``episode-<n>-seed-<s>.mcap`` in `record_dir` (0 when none): an
-    environment never overwrites an episode log."""
-    found = [int(m.group(1)) for p in record_dir.glob("episode-*.mcap") if (m := _EPISODE_NAME.match(p.name))]
+    """The index after the highest ``episode-<n>-seed-<s>.mcap`` in `record_dir` (0 when none), counting
+    the ``.mcap.partial`` an environment that was never closed leaves: an environment never overwrites an
+    episode log, finished or not."""
+    found = [int(m.group(1)) for p in record_dir.glob("episode-*") if (m := _EPISODE_NAME.match(p.name))]
     return max(found, default=-1) + 1
+
+
+def free_episode_index(record_dir: Path, index: int) -> int:
+    """``index``, or the next one no log in `record_dir` uses yet (another environment may write there too)."""
+    while any(_EPISODE_NAME.match(p.name) for p in record_dir.glob(f"episode-{index:06d}-seed-*")):
+        index += 1
+    return index
 
 
 def episode_path(record_dir: Path, index: int, seed: int) -> Path:

@@ -18,7 +18,7 @@ from pettingzoo import ParallelEnv
 
 from soccerlog.sim.types import Command
 
-from .episode import Episode, StepResult, episode_path, next_episode_index
+from .episode import Episode, StepResult, episode_path, free_episode_index, next_episode_index
 from .settings import EnvSettings
 from .spaces import action_space, check_action, motor_command, observation_space
 
@@ -99,6 +99,7 @@ class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
         self.close()
         path = None
         if self._record_dir is not None:
+            self._next_index = free_episode_index(self._record_dir, self._next_index)
             path = episode_path(self._record_dir, self._next_index, game_seed)
         self._episode = Episode(self.settings, game_seed, path, self._next_index)
         self._next_index += 1

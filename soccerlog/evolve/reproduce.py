@@ -157,7 +157,7 @@ def _reproduce(out: Path, settings: ReproduceSettings, backend: Backend, on_stag
         if on_stage is not None:
 
             def start(g: int, n: int, r: int = r, s: EvolveSettings = s) -> None:
-                on_stage(f"GA run {r + 1}/{settings.ga_runs}, generation {g + 1}", s.population)
+                on_stage(f"GA run {r} (ga-{r}/), generation {g} (g{g:02d}/)", s.population)
 
         runs.append(evolve(out / f"ga-{r}", s, backend, start, on_result))
     weight_sets: dict[str, Weights] = {"equal": Weights.equal()}

@@ -126,6 +126,15 @@ def check_run_dir(run_dir: Path, settings: EvolveSettings) -> None:
     check_settings_dir(run_dir, settings.to_dict(), "GA run directory")
 
 
+def _settings_kind(settings: Any) -> str:
+    """What a settings.json describes, in words: a GA run's (evolve) or a reproduction's."""
+    if isinstance(settings, dict) and "ga_runs" in settings and "evolve" in settings:
+        return "a reproduction (`soccerlog reproduce`)"
+    if isinstance(settings, dict) and "optimizer" in settings and "population" in settings:
+        return "a GA run (`soccerlog evolve`)"
+    return "the settings of something else"
+
+
 def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
     """A resumable output folder identified by its ``settings.json``: new or empty (then the settings are
     written), or holding the same settings; anything else is a UserError naming the difference."""
@@ -137,6 +146,9 @@ def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
             theirs = json.loads(path.read_text(encoding="utf-8"))
         except ValueError:
             raise UserError(f"{path} is damaged; it cannot say which run this is") from None
+        kind, asked = _settings_kind(theirs), _settings_kind(mine)
+        if kind != asked:
+            raise UserError(f"{folder} holds {kind}, not a {what}; use another folder")
         a, b = _flatten(theirs), _flatten(mine)
         keys = sorted(k for k in set(a) | set(b) if a.get(k) != b.get(k))
         diffs = [f"{k}: {a.get(k)!r} there, {b.get(k)!r} asked" for k in keys]
@@ -146,7 +158,7 @@ def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
         raise UserError(f"{folder} is not empty and holds no {SETTINGS_JSON}: it is not a {what}")
     check_output_dir(folder, force=False, marker=SETTINGS_JSON)  # writable (also as root), not being written
     if not path.exists():
-        folder.mkdir(exist_ok=True)
+        folder.mkdir(parents=True, exist_ok=True)
         _write_atomic(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
 
 

@@ -114,6 +114,21 @@ def replay_updates(
     return n
 
 
+def _check_one_setup(logs: Sequence[recorder.Log]) -> None:
+    """A UserError naming the first learner setting (credit aside: the rewards are rescored under one) in which
+    a log differs from the first: replaying them as one would mix them under the first log's settings."""
+    first = logs[0]
+    mine = log_settings(first, learner_side(first)).to_dict()
+    for log in logs[1:]:
+        theirs = log_settings(log, learner_side(log)).to_dict()
+        for key in mine:
+            if key != "credit" and mine.get(key) != theirs.get(key):
+                raise UserError(
+                    f"{log.path.name} was played with learner setting {key} = {theirs.get(key)!r}, "
+                    f"{first.path.name} with {mine.get(key)!r}: learn from logs of one learner setup"
+                )
+
+
 def learn_offline(
     logs: Sequence[str | os.PathLike[str]],
     weights: Weights,
@@ -137,6 +152,7 @@ def learn_offline(
         except recorder.LogError as exc:
             raise UserError(str(exc)) from None
     first = opened[0]
+    _check_one_setup(opened)
     settings = settings or (start.settings if start is not None else log_settings(first, learner_side(first)))
     if credit is not None:
         settings = replace(settings, credit=credit)

@@ -232,3 +232,40 @@ def test_the_tournament_table_is_rebuilt_from_its_logs(tmp_path: Path) -> None:
         for b, s in row.items()
     )
     assert table.drop("goal_diff_mean").rows() == expected
+
+
+def _corrupt_metrics_chunk(tmp_path: Path) -> Path:
+    """brian-null-30s with one byte of a /metrics chunk flipped: its states and summary read back whole, the
+    damage is met only when the metrics are read."""
+    data = (SAMPLES / "brian-null-30s.mcap").read_bytes()
+    for k in range(15, 45):
+        bad = bytearray(data)
+        bad[len(data) * k // 100] ^= 0xFF
+        path = tmp_path / "logs" / "bad.mcap"
+        path.parent.mkdir(exist_ok=True)
+        path.write_bytes(bytes(bad))
+        with warnings.catch_warnings(record=True) as caught:
+            warnings.simplefilter("always")
+            log = recorder.open(path)
+            log.states()
+            clean_states = not caught
+            log.steps_frame()
+        if clean_states and any("/metrics/" in str(w.message) for w in caught):
+            return path
+    raise AssertionError("no byte of a metrics chunk found")  # pragma: no cover
+
+
+@pytest.mark.parametrize("first", ["games", "ticks", "catalog"])
+def test_a_log_the_dataset_warns_of_is_flagged_damaged(tmp_path: Path, first: str) -> None:
+    path = _corrupt_metrics_chunk(tmp_path)
+    ds = open_dataset(path.parent)
+    with pytest.warns(DatasetWarning, match="damaged log"):
+        if first == "games":
+            ds.games  # noqa: B018 - reads the states only: the damage is met below
+            ds.ticks()
+        elif first == "ticks":
+            ds.ticks()
+        else:
+            ds.catalog()
+    assert ds.games["damaged"].to_list() == [True]
+    assert "corrupt chunk" in ds.games["damage"][0]

@@ -199,8 +199,12 @@ def test_output_folder_is_checked_first(tmp_path, game_log, capsys):
     other.mkdir()
     (other / "keep.txt").write_text("x")
     assert run_report(game_log, other) == 2
-    assert run_report(game_log, tmp_path / "no" / "such") == 2
-    assert "does not exist" in capsys.readouterr().err
+    assert "holds other files" in capsys.readouterr().err
+    assert run_report(game_log, tmp_path / "no" / "such") == 0  # a folder output is made with its parents
+    assert (tmp_path / "no" / "such" / "report.md").is_file()
+    (tmp_path / "a-file").write_text("x")
+    assert run_report(game_log, tmp_path / "a-file" / "such") == 2  # but not under a file
+    assert "is not a folder" in capsys.readouterr().err
 
 
 def test_markdown_to_html_tables_and_paragraphs():

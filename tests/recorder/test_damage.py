@@ -376,12 +376,12 @@ def test_errors_are_one_line(tmp_path):
 
 @pytest.mark.skipif(not hasattr(socket, "AF_UNIX"), reason="needs a Unix socket")
 def test_os_error_is_a_log_error_also_as_root(tmp_path):
-    """A path that exists but cannot be opened for reading, by root too (CI runs as root, which reads any
-    file whatever its mode): a Unix socket, whose open() fails with ENXIO."""
+    """A path that exists but is no file to read, by root too (CI runs as root, which reads any file whatever
+    its mode): a Unix socket (whose open() fails with ENXIO) is refused before it is opened, as a FIFO is."""
     path = tmp_path / "unreadable.mcap"
     with socket.socket(socket.AF_UNIX) as sock:
         sock.bind(str(path))
-        with pytest.raises(recorder.LogError, match=r"unreadable\.mcap: cannot read \(No such device or address\)"):
+        with pytest.raises(recorder.LogError, match=r"unreadable\.mcap: is not a regular file \(a pipe, a socket"):
             recorder.open(path)
 
 
