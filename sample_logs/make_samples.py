@@ -40,8 +40,10 @@ SAMPLES = {
 }
 TRAINING = "learning/train-paper-schemademo-60s.mcap"  # a learner's training game, its Q-tables attached
 TABLE1_OPPONENTS = ("null", "brian", "kechze", "sibhetero")  # the policy above against each, 30 s, west
-GA_RUN = "ga-run"  # a 3 x 2 GA run, 5-s training and evaluation games
-REPRODUCTION = "reproduction"  # a tiny `soccerlog reproduce`: 2 GA runs of 2 x 2, 2 policies per weight set, 5-s games
+GA_RUN = "ga-run"  # a 3 x 2 GA run (seed 3): 5-s training and 15-s evaluation games, both v null
+# A tiny `soccerlog reproduce`: 1 GA run of 2 x 1 (5-s games v schemademo), 2 policies per weight set, Table 1's
+# games 25 s v null on both sides (a learner scores against null within 15-30 s, next to never within 5)
+REPRODUCTION = "reproduction"
 TOURNAMENT = "tournament"  # sibhetero, kechze and brian, one seed, 10-s games, every game logged
 TRUNCATED = "damaged/brian-null-30s-truncated.mcap"  # brian-null-30s cut at 60% of its bytes
 CUT_FRACTION = 0.6
@@ -81,19 +83,19 @@ def _build(root: Path) -> None:
         path = root / "learning" / f"policy-v-{opponent}-30s.mcap"
         result = play_policy(spec, opponent=opponent, side="west", seconds=30.0, seed=k, path=path, background=False)
         print(f"{path.relative_to(root)}: learner {result.score_west} - {result.score_east} {opponent}")
-    fitness = FitnessSettings(train_seconds=5.0, eval_seconds=5.0)
-    run = evolve(root / GA_RUN, EvolveSettings(population=3, generations=2, fitness=fitness), LocalBackend(1))
-    print(f"{GA_RUN}/: best fitness {run.best().fitness:.2f}")
+    fitness = FitnessSettings(train_seconds=5.0, opponent="null", eval_seconds=15.0, eval_opponents=("null",))
+    run = evolve(root / GA_RUN, EvolveSettings(population=3, generations=2, seed=3, fitness=fitness), LocalBackend(1))
+    print(f"{GA_RUN}/: fitness {[r.fitness for g in run.generations for r in g.results]}")
     settings = ReproduceSettings(
-        EvolveSettings(population=2, generations=2, fitness=fitness),
-        ga_runs=2,
+        EvolveSettings(population=2, generations=1, fitness=FitnessSettings(train_seconds=5.0, eval_seconds=5.0)),
+        ga_runs=1,
         policies=2,
         eval_games=1,
-        eval_seconds=5.0,
+        eval_seconds=25.0,
         opponents=("null",),
     )
     rep = reproduce(root / REPRODUCTION, settings, LocalBackend(1))
-    print(f"{REPRODUCTION}/: {len(rep.runs)} GA runs, {rep.results.height} evaluation games")
+    print(f"{REPRODUCTION}/: {len(rep.runs)} GA runs, score rates {rep.results['score_rate'].to_list()}")
     run_tournament(["sibhetero", "kechze", "brian"], [0], 10.0, root / TOURNAMENT, workers=1)
     print(f"{TOURNAMENT}/: 6 games")
     truncated = root / TRUNCATED

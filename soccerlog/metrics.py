@@ -16,7 +16,7 @@ from typing import Any
 
 import numpy as np
 
-from soccerlog.errors import UserError
+from soccerlog.errors import UserError, cut
 
 #: The twelve metric names, in the spec's canonical order (columns of every values array).
 METRIC_NAMES: tuple[str, ...] = (
@@ -82,9 +82,9 @@ class MetricParams:
                     raise ValueError
                 value = float(raw)
             except (ValueError, OverflowError):
-                raise UserError(f"metric parameters: {key!r} is not a number: {raw!r}") from None
+                raise UserError(f"metric parameters: {key!r} is not a number: {cut(repr(raw))}") from None
             if not (math.isfinite(value) and value > 0):
-                raise UserError(f"metric parameters: {key!r} must be finite and > 0, got {raw!r}")
+                raise UserError(f"metric parameters: {key!r} must be finite and > 0, got {cut(repr(raw))}")
             kwargs[field] = value
         return cls(**kwargs)
 

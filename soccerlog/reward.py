@@ -18,7 +18,7 @@ from typing import Any
 
 import numpy as np
 
-from soccerlog.errors import UserError
+from soccerlog.errors import UserError, cut
 from soccerlog.metrics import METRIC_NAMES, N_METRICS
 
 SIDES: tuple[str, ...] = ("west", "east")
@@ -35,19 +35,6 @@ class Goal(IntEnum):
     NONE = 0
     WEST = 1
     EAST = 2
-
-
-#: How much of a bad value an error message echoes (a long array would make a megabyte "line").
-ECHO_CHARS = 40
-
-
-def cut(text: str, limit: int = ECHO_CHARS) -> str:
-    """``text`` cut to ``limit`` characters, ``...`` marking a cut, for error messages.
-
-    >>> cut("[" + "1, " * 30 + "1]")
-    '[1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, 1, ...'
-    """
-    return text if len(text) <= limit else text[:limit] + "..."
 
 
 def _json_repr(value: Any) -> str:

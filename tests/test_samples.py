@@ -7,6 +7,8 @@ import sys
 import warnings
 from pathlib import Path
 
+import polars as pl
+
 import analysis
 import recorder
 from soccerlog.learn.games import parse_policy
@@ -34,22 +36,35 @@ def test_the_sample_dataset_holds_each_kind_and_flags_the_damaged_log() -> None:
         warnings.simplefilter("always")
         games = ds.games
     kinds = dict(games.group_by("kind").len().iter_rows())
-    # ga-*: the GA run (3 x 2 individuals: a training and an evaluation game each) and the reproduction (its two
-    # 2 x 2 GA runs, then 6 policies: one training game and two evaluation games, v null on each side)
+    # ga-*: the GA run (3 x 2 individuals: a training and an evaluation game each) and the reproduction (its
+    # 2 x 1 GA run, then 4 policies: one training game and two evaluation games, v null on each side)
     assert kinds == {
         "game": 4,
         "training": 1,
         "evaluation": 4,
         "tournament": 6,
-        "ga-training": 6 + 8 + 6,
-        "ga-evaluation": 6 + 8 + 12,
+        "ga-training": 6 + 2 + 4,
+        "ga-evaluation": 6 + 2 + 8,
     }
     damaged = games.filter(games["damaged"])
     assert damaged["game"].to_list() == ["damaged/brian-null-30s-truncated.mcap"]
     assert 0 < damaged["ticks"][0] < damaged["ticks_planned"][0] == 600
     assert any("brian-null-30s-truncated.mcap" in str(w.message) for w in caught)
     runs = dict(ds.individuals.group_by("run").len().iter_rows())
-    assert runs == {"ga-run": 6, "reproduction/ga-0": 4, "reproduction/ga-1": 4}
+    assert runs == {"ga-run": 6, "reproduction/ga-0": 2}
+
+
+def test_the_ga_samples_show_a_result() -> None:
+    """A newcomer's first look at a GA run and a reproduction shows goals, not a flat 0 (issue 19)."""
+    ds = analysis.open_dataset(SAMPLES, use_catalog=False)
+    fitness = ds.individuals.filter(ds.individuals["run"] == "ga-run")["fitness"].to_list()
+    assert sorted(fitness) == [0.0, 0.0, 1.0, 1.0, 1.0, 1.0]
+    results = pl.read_parquet(SAMPLES / "reproduction" / "results.parquet")
+    assert results.height == 8 and results["score_rate"].sum() == 3.0
+    assert results.group_by("weights").agg(pl.col("score_rate").mean()).sort("weights").rows() == [
+        ("equal", 0.25),
+        ("ga-0", 0.5),
+    ]
 
 
 def test_the_truncated_sample_reads_up_to_the_damage() -> None:

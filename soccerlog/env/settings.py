@@ -22,7 +22,7 @@ from typing import Any, Literal
 
 import numpy as np
 
-from soccerlog.errors import UserError
+from soccerlog.errors import UserError, cut
 from soccerlog.learn.control import LEARNER_PLAYERS
 from soccerlog.reward import Weights, load_weights
 from soccerlog.sim.config import SimConfig
@@ -127,4 +127,6 @@ def _weights(w: object) -> Weights:
         return load_weights(w)
     if isinstance(w, Mapping):
         return Weights.from_mapping(w, source="env weights")
-    raise UserError(f"env weights: a Weights, a mapping of the twelve metric names or a weights file, got {w!r}")
+    raise UserError(
+        f"env weights: a Weights, a mapping of the twelve metric names or a weights file, got {cut(repr(w))}"
+    )

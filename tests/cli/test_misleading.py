@@ -4,6 +4,7 @@ from __future__ import annotations
 
 import json
 import os
+import re
 import shutil
 import socket
 from pathlib import Path
@@ -228,3 +229,17 @@ def test_an_env_left_unclosed_does_not_block_the_next_one(tmp_path: Path) -> Non
     second.close()
     first.close()
     assert sorted(p.name for p in tmp_path.iterdir()) == ["episode-000000-seed-3.mcap", "episode-000001-seed-3.mcap"]
+
+
+def test_evolve_numbers_generations_and_individuals_from_0_as_its_folders(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    run = tmp_path / "ga"
+    argv = ["evolve", "-o", str(run), "--population", "2", "--generations", "1", "--quiet"]
+    assert main([*argv, "--train-seconds", "1", "--eval-seconds", "1", "--workers", "1"]) == 0
+    line = capsys.readouterr().out.strip()
+    m = re.search(r"\(generation (\d+), individual (\d+): (\S+)/g(\d\d)/i(\d\d)-\*\)", line)
+    assert m is not None, line
+    generation, index, folder, g, i = m.groups()
+    assert generation == "0" and int(g) == 0 and int(i) == int(index) and folder == str(run)
+    assert list(run.glob(f"g{g}/i{i}-*.mcap"))
