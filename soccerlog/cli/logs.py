@@ -42,7 +42,7 @@ NOT_GAMES: dict[str, tuple[str, str]] = {
     ),
     "policy": (
         "a policy log (written by `soccerlog learn`: Q-tables, no game)",
-        "`soccerlog evaluate --policy LOG` plays it and `soccerlog info LOG` describes it",
+        "`soccerlog evaluate --policy LOG` plays it and `soccerlog train --continue LOG` trains it further",
     ),
 }
 

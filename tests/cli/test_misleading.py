@@ -65,10 +65,12 @@ def test_a_bad_weights_value_is_cut_in_the_message(tmp_path: Path, capsys: pytes
     bad.write_text(json.dumps(w))
     line = _error(capsys, ["rescore", "--weights", str(bad), str(LOG)])
     assert line.endswith("must be a number, got [0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 1...")
-    assert len(line) < 200
+    assert len(line) < len(str(bad)) + 150  # the path, the key, 40 characters of the value
     w = {name: 1.0 for name in METRIC_NAMES} | {"x" * 10_000: 1.0}
     bad.write_text(json.dumps(w))
-    assert len(_error(capsys, ["rescore", "--weights", str(bad), str(LOG)])) < 600  # the known names are listed
+    assert (
+        len(_error(capsys, ["rescore", "--weights", str(bad), str(LOG)])) < len(str(bad)) + 500
+    )  # the known names are listed
 
 
 def test_a_length_past_a_day_is_echoed_as_given(capsys: pytest.CaptureFixture[str]) -> None:
