@@ -7,10 +7,9 @@ import functools
 import sys
 from dataclasses import replace
 
-from tqdm import tqdm
-
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import add_learner_options, check_team
+from soccerlog.cli.progress import Progress
 from soccerlog.cli.record import StopRequest
 from soccerlog.errors import UserError
 from soccerlog.game import check_game_values
@@ -18,7 +17,7 @@ from soccerlog.learn.games import sequence_paths, train
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.presets import LearnerPreset, learner_preset
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
-from soccerlog.outputs import check_output
+from soccerlog.outputs import check_output, partial_path
 from soccerlog.reward import Weights, load_weights
 from soccerlog.sim.config import SimConfig
 
@@ -79,8 +78,8 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def _advance(bar: tqdm, offset: int, done: int) -> None:
-    bar.update(offset + done - bar.n)
+def _advance(bar: Progress, offset: int, done: int) -> None:
+    bar.set(offset + done)
 
 
 def settings_from(args: argparse.Namespace) -> tuple[LearnerSettings, LearnerPreset]:
@@ -121,19 +120,13 @@ def run(args: argparse.Namespace) -> int:
         settings = start.settings
         print(f"soccerlog train: note: continuing {args.start} with its own learner settings", file=sys.stderr)
     n_ticks = SimConfig().ticks_for(args.seconds)  # the training game's ticks (it plays the default SimConfig)
-    bar = tqdm(
-        total=n_ticks * games,
-        unit="tick",
-        desc=f"training v {','.join(opponents)}",
-        file=sys.stderr,
-        disable=True if args.quiet else None,
-        leave=False,
-    )
+    bar = Progress("train", f"training v {','.join(opponents)}", total=n_ticks * games, unit="tick", quiet=args.quiet)
     stop = StopRequest.install()
     try:
         with bar:
             for g, path in enumerate(paths):
                 opponent = opponents[g % len(opponents)]
+                out = path
                 start, result = train(
                     weights,
                     path=path,
@@ -150,8 +143,12 @@ def run(args: argparse.Namespace) -> int:
                     force=args.force,
                 )
                 if stop.requested:
-                    out = path
                     break
+    except OSError as exc:
+        partial = partial_path(out)
+        if partial.exists():  # the writer finished what it had: say where it is (as record does)
+            raise OSError(exc.errno, f"{exc.strerror or exc}; the ticks written so far are in {partial}") from None
+        raise
     finally:
         stop.restore()
     policy = start
