@@ -36,7 +36,7 @@ from soccerlog import __version__
 from soccerlog.game import GameConfig, GameResult, TickRecord
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.outputs import OutputLock, check_output, commit, lock_partial, partial_path
-from soccerlog.reward import SIDES, Weights
+from soccerlog.reward import SIDES, RewardVariant, Weights
 from soccerlog.scoring import goal_codes, score_ticks
 from soccerlog.sim.world import World
 
@@ -94,10 +94,18 @@ class _BatchWriter:
     """Scores each batch (`scoring.score_ticks`, the function `rescore` calls) and writes it to the log."""
 
     def __init__(
-        self, path: str | Path, log_config: dict[str, Any], tick_ns: int, weights: Weights, params: MetricParams
+        self,
+        path: str | Path,
+        log_config: dict[str, Any],
+        tick_ns: int,
+        weights: Weights,
+        params: MetricParams,
+        variant: RewardVariant | None = None,
     ) -> None:
         self._writer = recorder.LogWriter(path, config=log_config, tick_ns=tick_ns)
         self._weights, self._params = weights, params
+        self._variant = variant if variant is not None and not variant.is_paper else None
+        self._phi = dict.fromkeys(SIDES, 0.0)
         self._prev_has = (False, False)
 
     def write(self, b: _Batch) -> None:
@@ -145,10 +153,12 @@ class _BatchWriter:
         for side in SIDES:
             values, possession = scored.metrics.values(side), scored.metrics.possession(side)
             w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
-            immediate, delayed = scored.immediate[side], scored.delayed[side]
-            w.write_rewards(
-                side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=scored.total(side))
-            )
+            immediate, delayed, total = scored.immediate[side], scored.delayed[side], scored.total(side)
+            if self._variant is not None:  # the immediate channel holds the shaped part, delayed the goal part
+                immediate, delayed = self._variant.apply(immediate, delayed, self._phi[side])
+                self._phi[side] = float(scored.immediate[side][-1])
+                total = immediate + delayed
+            w.write_rewards(side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=total))
 
     def close(self, end_event: Event | None) -> None:
         try:
@@ -308,6 +318,7 @@ class RecordingSink:
     extra_config: dict[str, Any] = field(default_factory=dict)
     background: bool = field(default_factory=background_writing_available)
     force: bool = False
+    variant: RewardVariant | None = None  # the rewards written: the paper's unless given
     _lock: OutputLock | None = None
     _failed: bool = False
     _writer: _BatchWriter | _BackgroundWriter | None = None
@@ -329,11 +340,14 @@ class RecordingSink:
 
     def start(self, config: GameConfig, world: World) -> None:
         self._config = config
-        log_config = game_log_config(config, self.weights, self.weights_source, self.params, self.extra_config)
+        extra = dict(self.extra_config)
+        if self.variant is not None and not self.variant.is_paper:
+            extra["reward_variant"] = self.variant.to_dict()
+        log_config = game_log_config(config, self.weights, self.weights_source, self.params, extra)
         check_output(self.path, force=self.force)
         partial = partial_path(self.path)
         self._lock = lock_partial(self.path, force=self.force)
-        args = (partial, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params)
+        args = (partial, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params, self.variant)
         try:
             self._writer = _BackgroundWriter(*args) if self.background else _BatchWriter(*args)
         except BaseException:

@@ -22,7 +22,15 @@ from soccerlog.damage import Damage, damage_config, describe_damage
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams, TeamMetrics, compute_metrics
 from soccerlog.recover import copy_log
-from soccerlog.reward import SIDES, Weights, delayed_reward, immediate_rewards_exact, load_weights, score_rate
+from soccerlog.reward import (
+    SIDES,
+    RewardVariant,
+    Weights,
+    delayed_reward,
+    immediate_rewards_exact,
+    load_weights,
+    score_rate,
+)
 from soccerlog.scoring import goal_codes
 
 
@@ -78,6 +86,7 @@ class Rescored:
     delayed: dict[str, np.ndarray]  # side -> (T,)
     goals: dict[str, int]
     damage: Damage | None = None
+    variant: RewardVariant = RewardVariant()  # the reward's form (the paper's unless a log or the user says)
 
     @property
     def matrix(self) -> np.ndarray:
@@ -85,15 +94,23 @@ class Rescored:
         return np.array([nw.weights.vector for nw in self.weights], dtype=np.float64).reshape(-1, 12)
 
     def immediate(self, side: str) -> np.ndarray:
-        """(T, K) immediate reward of `side` under each vector, bit for bit what the recorder computes."""
-        return immediate_rewards_exact(self.metrics.values(side), self.matrix)
+        """(T, K) immediate (shaped) reward of `side` under each vector, bit for bit what the recorder
+        computes (under the variant: the potential-based shaping of the weighted metrics)."""
+        paper = immediate_rewards_exact(self.metrics.values(side), self.matrix)
+        return paper if self.variant.is_paper else self.variant.apply(paper, self.delayed[side])[0]
+
+    def goal(self, side: str) -> np.ndarray:
+        """(T,) the goal part of `side`'s reward: +-1 (+-goal_weight under the variant) at goal ticks."""
+        return self.variant.goal(self.delayed[side])
 
     def reward(self, side: str) -> np.ndarray:
         """(T, K) total reward of `side` under each weight vector."""
-        return self.immediate(side) + self.delayed[side][:, None]
+        return self.immediate(side) + self.goal(side)[:, None]
 
     def returns(self, side: str) -> np.ndarray:
         """(K,) shaped return (sum over ticks of the total reward) of `side` under each vector."""
+        if not self.variant.is_paper:
+            return self.reward(side).sum(axis=0)
         column_sums = self.metrics.values(side).sum(axis=0)
         return self.matrix @ column_sums + self.delayed[side].sum()
 
@@ -121,8 +138,20 @@ class Rescored:
         return rows
 
 
-def rescore_log(log: recorder.Log, weights: Sequence[NamedWeights], params: MetricParams | None = None) -> Rescored:
-    """Recompute the metrics of `log` from its states, ready to give its rewards under every vector."""
+def log_variant(log: recorder.Log) -> RewardVariant:
+    """The reward variant a log was recorded with (the paper's when its config names none)."""
+    entry = log.config.get("reward_variant")
+    return RewardVariant() if entry is None else RewardVariant.from_dict(entry)
+
+
+def rescore_log(
+    log: recorder.Log,
+    weights: Sequence[NamedWeights],
+    params: MetricParams | None = None,
+    variant: RewardVariant | None = None,
+) -> Rescored:
+    """Recompute the metrics of `log` from its states, ready to give its rewards under every vector (and
+    `variant`, by default the one the log was recorded with)."""
     if not weights:
         raise UserError("no weights to rescore with")
     states = log.states()
@@ -140,7 +169,8 @@ def rescore_log(log: recorder.Log, weights: Sequence[NamedWeights], params: Metr
             recorder.RecoveryWarning,
             stacklevel=2,
         )
-    return Rescored(str(log.path), list(weights), states.tick, metrics, delayed, counted, damage)
+    variant = variant if variant is not None else log_variant(log)
+    return Rescored(str(log.path), list(weights), states.tick, metrics, delayed, counted, damage, variant)
 
 
 def _check_no_overflow(metrics: TeamMetrics, weights: Sequence[NamedWeights], n_ticks: int) -> None:
@@ -169,9 +199,12 @@ def write_rescored_log(log: recorder.Log, rescored: Rescored, out: str | Path) -
     config["weights"] = nw.weights.to_dict()
     config["weights_source"] = nw.name
     config["rescored_from"] = Path(log.path).name
+    config.pop("reward_variant", None)
+    if not rescored.variant.is_paper:
+        config["reward_variant"] = rescored.variant.to_dict()
     rewards = {}
     for side in SIDES:
         immediate = rescored.immediate(side)[:, 0]
-        delayed = rescored.delayed[side]
+        delayed = rescored.goal(side)
         rewards[side] = recorder.RewardArrays(rescored.tick, immediate, delayed, immediate + delayed)
     copy_log(log, out, config, rewards)

@@ -264,7 +264,7 @@ def delayed_reward(goal_by: np.ndarray, side: str) -> np.ndarray:
     return (codes == own).astype(np.float64) - (codes == opp)
 
 
-def potential_shaping(phi: np.ndarray, gamma_per_tick: float, prev_phi: float = 0.0) -> np.ndarray:
+def potential_shaping(phi: np.ndarray, gamma_per_tick: float, prev_phi: float | np.ndarray = 0.0) -> np.ndarray:
     """``(T,)`` potential-based shaping (Ng, Harada and Russell 1999) of a potential per tick:
     ``F(t) = gamma * phi(t) - phi(t - 1)``, ``phi(-1) = prev_phi`` (the previous batch's last potential, 0
     at the start of a game). Over a decision of n ticks from tick k the discounted sum telescopes to
@@ -273,12 +273,74 @@ def potential_shaping(phi: np.ndarray, gamma_per_tick: float, prev_phi: float = 
     >>> potential_shaping(np.array([1.0, 3.0, 3.0]), 0.5).tolist()
     [0.5, 0.5, -1.5]
     """
-    phi = np.asarray(phi, dtype=np.float64)
+    phi = np.asarray(phi, dtype=np.float64)  # (T,) or (T, K): ticks on the first axis
     before = np.empty_like(phi)
     if phi.shape[0]:
         before[0] = prev_phi
         before[1:] = phi[:-1]
     return gamma_per_tick * phi - before
+
+
+@dataclass(frozen=True)
+class RewardVariant:
+    """A team reward other than the paper's (docs/learning.md): a goal worth +-``goal_weight`` and, with
+    ``shaping="potential"``, the weighted metrics as a potential (``potential_shaping`` with
+    ``discount_per_tick``). The defaults are the paper's reward; ``record``, ``rescore`` and the
+    environment take one, and a log stores it in its config (``reward_variant``) only when it is not the
+    paper's.
+
+    >>> v = RewardVariant(goal_weight=10.0)
+    >>> [x.tolist() for x in v.apply(np.array([1.0, 2.0]), np.array([0.0, 1.0]))]
+    [[1.0, 2.0], [0.0, 10.0]]
+    """
+
+    goal_weight: float = 1.0
+    shaping: str = "immediate"
+    discount_per_tick: float = 0.9**0.1  # the learner's default: 0.9 per 10-tick decision
+
+    def __post_init__(self) -> None:
+        g, d = self.goal_weight, self.discount_per_tick
+        if isinstance(g, bool) or not isinstance(g, int | float) or not (math.isfinite(g) and 0.0 <= g <= 1e6):
+            raise UserError(f"reward variant goal_weight: must be a number in [0, 1e6], got {cut(repr(g))}")
+        if self.shaping not in SHAPINGS:
+            raise UserError(
+                f"reward variant shaping: must be one of {', '.join(SHAPINGS)}, got {cut(repr(self.shaping))}"
+            )
+        if isinstance(d, bool) or not isinstance(d, int | float) or not (math.isfinite(d) and 0.0 < d <= 1.0):
+            raise UserError(f"reward variant discount_per_tick: must be a number in (0, 1], got {cut(repr(d))}")
+        object.__setattr__(self, "goal_weight", float(g))
+        object.__setattr__(self, "discount_per_tick", float(d))
+
+    @property
+    def is_paper(self) -> bool:
+        return self.goal_weight == 1.0 and self.shaping == "immediate"
+
+    def to_dict(self) -> dict[str, Any]:
+        return {"goal_weight": self.goal_weight, "shaping": self.shaping, "discount_per_tick": self.discount_per_tick}
+
+    @classmethod
+    def from_dict(cls, d: Any) -> RewardVariant:
+        """A variant from ``to_dict`` output; anything else is a UserError."""
+        if not isinstance(d, Mapping) or set(d) - {"goal_weight", "shaping", "discount_per_tick"}:
+            raise UserError(f"reward variant: expected goal_weight, shaping, discount_per_tick, got {cut(repr(d))}")
+        return cls(**d)
+
+    def apply(
+        self, immediate: np.ndarray, delayed: np.ndarray, prev_phi: float | np.ndarray = 0.0
+    ) -> tuple[np.ndarray, np.ndarray]:
+        """(shaped, goal) parts of T ticks (first axis) from the paper's immediate and delayed rewards;
+        `prev_phi` is the previous tick's immediate reward (the potential) when a game goes on in batches."""
+        shaped = immediate
+        if self.shaping == "potential":
+            shaped = potential_shaping(immediate, self.discount_per_tick, prev_phi)
+        return shaped, self.goal(delayed)
+
+    def goal(self, delayed: np.ndarray) -> np.ndarray:
+        """The goal part: the paper's +-1 per goal tick times ``goal_weight``."""
+        return delayed if self.goal_weight == 1.0 else self.goal_weight * delayed
+
+
+SHAPINGS: tuple[str, ...] = ("immediate", "potential")
 
 
 def total_reward(values: np.ndarray, weights: Weights, goal_by: np.ndarray, side: str) -> np.ndarray:

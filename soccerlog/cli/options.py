@@ -11,6 +11,7 @@ from soccerlog.teams import make_team, team_names
 if TYPE_CHECKING:
     from soccerlog.learn.presets import LearnerPreset
     from soccerlog.learn.qlearning import LearnerSettings
+    from soccerlog.reward import RewardVariant
 
 
 def add_game_options(p: argparse.ArgumentParser, west: str, east: str) -> None:
@@ -79,3 +80,36 @@ def learner_settings_from(args: argparse.Namespace, credit: str | None = None) -
     if getattr(args, "credit", None) is not None:
         settings = replace(settings, credit=args.credit)
     return settings.changed(args.learner_set), preset
+
+
+def add_variant_options(p: argparse.ArgumentParser, *, default_note: str) -> None:
+    """The team reward's variant (docs/learning.md): --goal-weight, --shaping, --shaping-discount."""
+    p.add_argument(
+        "--goal-weight", type=float, metavar="G", help=f"a goal is worth +-G instead of +-1 ({default_note})"
+    )
+    p.add_argument(
+        "--shaping",
+        choices=("immediate", "potential"),
+        help="immediate: the weighted metrics are the reward (the paper's); potential: they are a potential "
+        f"Phi and the shaped reward is g*Phi(t) - Phi(t-1) ({default_note})",
+    )
+    p.add_argument(
+        "--shaping-discount",
+        type=float,
+        metavar="g",
+        help="the potential's discount per tick (default 0.9**0.1, the learner's 0.9 per 0.5-s decision)",
+    )
+
+
+def variant_from(args: argparse.Namespace) -> RewardVariant | None:
+    """The variant the options name, or None when they name none."""
+    from soccerlog.reward import RewardVariant
+
+    if args.goal_weight is None and args.shaping is None and args.shaping_discount is None:
+        return None
+    d = RewardVariant()
+    return RewardVariant(
+        goal_weight=d.goal_weight if args.goal_weight is None else args.goal_weight,
+        shaping=args.shaping or d.shaping,
+        discount_per_tick=d.discount_per_tick if args.shaping_discount is None else args.shaping_discount,
+    )

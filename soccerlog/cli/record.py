@@ -6,7 +6,7 @@ import argparse
 import signal
 import sys
 
-from soccerlog.cli.options import add_game_options, game_config_from
+from soccerlog.cli.options import add_game_options, add_variant_options, game_config_from, variant_from
 from soccerlog.cli.progress import Progress
 from soccerlog.game import play_game
 from soccerlog.outputs import check_output, partial_path
@@ -26,6 +26,7 @@ def register(sub: argparse._SubParsersAction) -> None:
     )
     add_game_options(p, west="sibhetero", east="kechze")
     p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
+    add_variant_options(p, default_note="default: the paper's reward")
     p.add_argument("-o", "--output", default="game.mcap", metavar="LOG.mcap", help="output log (default game.mcap)")
     p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
@@ -65,7 +66,8 @@ def run(args: argparse.Namespace) -> int:
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
     inputs = [args.weights] if args.weights else []
     out = check_output(args.output, force=args.force, inputs=inputs)
-    sink = RecordingSink(out, weights=weights, weights_source=str(source), force=args.force)
+    variant = variant_from(args)
+    sink = RecordingSink(out, weights=weights, weights_source=str(source), force=args.force, variant=variant)
     bar = Progress("record", f"{config.west} v {config.east}", total=config.ticks, unit="tick", quiet=args.quiet)
     stop = StopRequest.install()
     try:

@@ -10,6 +10,7 @@ from pathlib import Path
 import polars as pl
 
 from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnings_reported
+from soccerlog.cli.options import add_variant_options, variant_from
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams
 from soccerlog.outputs import atomic_output, check_output
@@ -56,6 +57,7 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="use the default metric parameters instead of the ones each log was recorded with",
     )
     p.add_argument("--force", action="store_true", help="overwrite OUT if it exists (never one of the LOGs)")
+    add_variant_options(p, default_note="default: the reward each log was recorded with")
     add_strict_option(p)
     p.set_defaults(func=run)
 
@@ -72,6 +74,7 @@ def run(args: argparse.Namespace) -> int:
         inputs = [*args.logs, *(w.name for w in weights)]
         out = check_output(args.output, force=args.force, inputs=inputs, aside=True)
     params = MetricParams() if args.default_params else None
+    variant = variant_from(args)
     with warnings_reported("rescore", strict=args.strict):
         logs = [open_log(path, strict=args.strict) for path in args.logs]  # every log checked before the work
     for log in logs:
@@ -79,7 +82,7 @@ def run(args: argparse.Namespace) -> int:
     results: list[Rescored] = []
     for log in logs:
         with warnings_reported("rescore", strict=args.strict):
-            results.append(rescore_log(log, weights, params))
+            results.append(rescore_log(log, weights, params, variant))
     if out is not None:
         with atomic_output(out, force=args.force, inputs=inputs) as tmp:
             if out.suffix == ".mcap":
@@ -143,8 +146,8 @@ def rewards_frame(results: list[Rescored], several_logs: bool) -> pl.DataFrame:
             for side in SIDES:
                 immediate = immediate_by_side[side][:, k]
                 cols[f"{side}.immediate"] = immediate
-                cols[f"{side}.delayed"] = r.delayed[side]
-                cols[f"{side}.reward"] = immediate + r.delayed[side]
+                cols[f"{side}.delayed"] = r.goal(side)
+                cols[f"{side}.reward"] = immediate + r.goal(side)
             frame = pl.DataFrame(cols)
             if n_w > 1:
                 frame = frame.with_columns(pl.lit(nw.name).alias("weights"))

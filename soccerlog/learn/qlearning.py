@@ -30,11 +30,11 @@ import numpy as np
 from soccerlog.errors import UserError
 from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.state import N_STATES, STATE_ENCODINGS, StateEncoding, project_states
+from soccerlog.reward import SHAPINGS
 
 Credit = Literal["team", "difference"]
 CREDITS: tuple[str, ...] = ("team", "difference")
-Shaping = Literal["immediate", "potential"]
-SHAPINGS: tuple[str, ...] = ("immediate", "potential")
+Shaping = Literal["immediate", "potential"]  # reward.SHAPINGS
 GoalCredit = Literal["team", "scorer"]
 GOAL_CREDITS: tuple[str, ...] = ("team", "scorer")
 N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
