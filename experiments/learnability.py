@@ -101,6 +101,14 @@ VARIANTS: tuple[Variant, ...] = (
     _v("state", "goals-scorer-regionball", "zero", "goal_credit=scorer", "state_encoding=region_ball"),
     _v(
         "state",
+        "paper-diff-pot-regionball",
+        "paper",
+        "credit=difference",
+        "shaping=potential",
+        "state_encoding=region_ball",
+    ),
+    _v(
+        "state",
         "paper-diff-scorer-g100-regionball",
         "paper",
         "credit=difference",
@@ -336,9 +344,9 @@ def summary(frame: pl.DataFrame, values: pl.DataFrame | None) -> str:
         g = gap = ""
         if values is not None and "ball_greedy_attack" in values.columns:
             vv = values.filter(pl.col("label") == lab)
-            if len(vv):
-                g = f"{vv['ball_greedy_attack'].mean():.2f}"
-                gap = f"{vv['ball_gap_attack_pass'].mean():+.3g}"
+            ga, gp = (vv[c].mean() if len(vv) else None for c in ("ball_greedy_attack", "ball_gap_attack_pass"))
+            if isinstance(ga, float) and isinstance(gp, float):  # (region only: no "closest to the ball" state)
+                g, gap = f"{ga:.2f}", f"{gp:+.3g}"
         lines.append(f"| {lab} | {len(xs)} | {_fmt_ci(xs)} | {cmp_r} | {cmp_a} | {g} | {gap} |")
     side = (
         frame.filter(pl.col("label").is_in(list(REFERENCES)))
