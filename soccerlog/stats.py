@@ -60,9 +60,20 @@ def betainc(a: float, b: float, x: float) -> float:
 
 
 def t_cdf(t: float, df: float) -> float:
-    """P(T <= t) for Student's t with `df` degrees of freedom."""
-    x = df / (df + t * t)
-    tail = 0.5 * betainc(df / 2.0, 0.5, x)
+    """P(T <= t) for Student's t with `df` degrees of freedom.
+
+    The tail is I_x(df/2, 1/2) with x = df / (df + t^2); near t = 0, where x rounds to 1, it is taken from
+    the complement I_{1-x}(1/2, df/2) with 1 - x = t^2 / (df + t^2) computed as such (so that the
+    quantiles near the median are exact, not off by 1e-8).
+
+    >>> t_cdf(0.0, 5), t_cdf(1e-12, 5) > 0.5
+    (0.5, True)
+    """
+    t2 = t * t
+    if t2 < df:
+        tail = 0.5 - 0.5 * betainc(0.5, df / 2.0, t2 / (df + t2))
+    else:
+        tail = 0.5 * betainc(df / 2.0, 0.5, df / (df + t2))
     return 1.0 - tail if t > 0 else tail
 
 
