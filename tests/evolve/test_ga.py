@@ -54,39 +54,118 @@ def test_random_selection_rate_mixes_in_uniform_draws():
     assert _within(np.bincount(always, minlength=4) / n, np.full(4, 0.25), n)
 
 
-def test_blend_crossover_stays_in_the_extended_box():
+def _count_within(count: int, n: int, p: float, z: float = 4.5) -> bool:
+    """`count` successes of `n` trials agree with rate `p` within z binomial standard deviations."""
+    return abs(count - n * p) <= z * math.sqrt(n * p * (1 - p))
+
+
+def _var_within(values: np.ndarray, sigma: float, z: float = 4.5) -> bool:
+    """The sample variance agrees with sigma^2 within z of its standard deviation sigma^2 sqrt(2 / (n - 1))."""
+    return abs(values.var(ddof=1) - sigma**2) <= z * sigma**2 * math.sqrt(2 / (values.size - 1))
+
+
+def test_blend_crossover_is_uniform_over_the_parents_range_widened_by_half_of_it_each_side():
+    # BLX-0.5 on genes with parents 0 and d (either order): uniform on [-0.5 d, 1.5 d], so a child gene leaves
+    # the parents' range with probability 1/2 (1/4 below, 1/4 above), and never by more than 0.5 d
     rng = np.random.default_rng(2)
-    a, b = np.zeros(12), np.arange(12.0)
-    for _ in range(200):
-        c1, c2 = blend_crossover(a, b, 0.5, rng)
-        for c in (c1, c2):
-            assert (c >= -0.5 * b - 1e-12).all() and (c <= 1.5 * b + 1e-12).all()
+    d = np.linspace(0.5, 6.0, 12)
+    a, b = np.zeros(12), d.copy()
+    a[::2], b[::2] = d[::2], 0.0  # the larger parent first on half the genes
+    pairs = 3000
+    kids = np.array([blend_crossover(a, b, 0.5, rng) for _ in range(pairs)])  # (pairs, 2, 12)
+    u = kids / d  # in units of the interval, parents at 0 and 1
+    n = u.size
+    assert u.min() >= -0.5 and u.max() <= 1.5
+    assert u.min() < -0.499 and u.max() > 1.499  # the stated bounds are reached, not narrower
+    assert _count_within(int((u < 0).sum()), n, 0.25) and _count_within(int((u > 1).sum()), n, 0.25)
+    assert _count_within(int(((u > 0.25) & (u < 0.75)).sum()), n, 0.25)  # uniform inside too
+    assert abs(u.mean() - 0.5) <= 4.5 * math.sqrt((2.0**2 / 12) / n)  # centred on the parents' midpoint
+    assert _var_within(u.ravel(), 2.0 / math.sqrt(12))  # the s.d. of a uniform of width 2 d
+    assert not np.array_equal(kids[:, 0], kids[:, 1])  # two independent children
+    assert blend_crossover(np.full(12, 0.3), np.full(12, 0.3), 0.5, rng)[1].tolist() == [0.3] * 12
 
 
-def test_mutation_rate_is_per_gene():
+def test_blend_alpha_sets_the_widening():
+    rng = np.random.default_rng(12)
+    kids = np.array([blend_crossover(np.zeros(12), np.ones(12), 0.25, rng) for _ in range(2000)])
+    assert kids.min() >= -0.25 and kids.max() <= 1.25 and kids.min() < -0.249 and kids.max() > 1.249
+    narrow = np.array([blend_crossover(np.zeros(12), np.ones(12), 0.0, rng) for _ in range(200)])
+    assert narrow.min() >= 0.0 and narrow.max() <= 1.0
+
+
+def test_mutation_moves_each_gene_at_rate_0_2_by_gaussian_noise_of_sd_0_4():
     rng = np.random.default_rng(3)
-    x = np.zeros((5000, 12))
+    x = np.full((5000, 12), 1.5)
     y = mutate(x, 0.2, 0.4, rng)
-    changed = (y != x).mean()
-    assert abs(changed - 0.2) < 0.01
-    assert abs(y[y != 0].std() - 0.4) < 0.02
+    moved = y != x
+    assert _count_within(int(moved.sum()), x.size, 0.2)
+    # per gene too: every gene has its own draw
+    assert all(_count_within(int(c), 5000, 0.2) for c in moved.sum(axis=0))
+    noise = (y - x)[moved]
+    assert abs(noise.mean()) <= 4.5 * 0.4 / math.sqrt(noise.size) and _var_within(noise, 0.4)
+    assert np.array_equal(mutate(x, 0.0, 0.4, rng), x) and (mutate(x, 1.0, 0.4, rng) != x).all()
 
 
-def test_crossover_rate_decides_copies():
+def _identical_population(n: int) -> np.ndarray:
+    return np.full((n, 12), 0.7)
+
+
+def test_every_child_but_the_elite_is_mutated_at_the_stated_rate_and_sd():
+    # from identical parents crossover changes nothing, so a child's genes differ from theirs by mutation only
+    s = GASettings(population=31)  # the defaults: mutation 0.2 per gene, s.d. 0.4, one elite; odd: a lone last child
+    assert (s.mutation_rate, s.mutation_sigma, s.elite, s.crossover_rate) == (0.2, 0.4, 1, 0.9)
+    rng = np.random.default_rng(6)
+    pop = _identical_population(31)
+    gens = np.array([next_generation(pop, rng.normal(size=31), s, rng) for _ in range(150)])  # (150, 31, 12)
+    assert (gens[:, 0] == 0.7).all()  # the elite is copied, not mutated
+    moved = gens[:, 1:] != 0.7
+    first, second = moved[:, 0::2], moved[:, 1::2]  # the first and second child of each pair (and the lone last)
+    assert _count_within(int(first.sum()), first.size, 0.2) and _count_within(int(second.sum()), second.size, 0.2)
+    assert _count_within(int(moved[:, -1].sum()), moved[:, -1].size, 0.2)
+    assert _var_within((gens[:, 1:] - 0.7)[moved], 0.4)
+
+
+def test_crossover_happens_at_rate_0_9():
+    # distinct parents, no mutation: a pair of children is a pair of copies exactly when there was no crossover
+    # (or both parents were the same individual, BLX of a == b); with equal fitness every parent has share 1/n
+    n = 40
+    s = GASettings(population=n, mutation_rate=0.0, elite=0)
+    assert s.crossover_rate == 0.9
     rng = np.random.default_rng(4)
-    pop = rng.uniform(-2, 2, (30, 12))
-    fit = rng.normal(size=30)
-    no_cross = next_generation(pop, fit, GASettings(crossover_rate=0.0, mutation_rate=0.0, elite=0), rng)
-    assert all(any(np.array_equal(c, p) for p in pop) for c in no_cross)  # only copies of parents
-    cross = next_generation(pop, fit, GASettings(crossover_rate=1.0, mutation_rate=0.0, elite=0), rng)
-    assert not any(any(np.array_equal(c, p) for p in pop) for c in cross)
-    s = GASettings(crossover_rate=0.9, mutation_rate=0.0, elite=0)
-    copies = np.mean(
-        [sum(any(np.array_equal(c, p) for p in pop) for c in next_generation(pop, fit, s, rng)) / 30 for _ in range(40)]
+    pop = rng.uniform(-2, 2, (n, 12))
+    copied = pairs = 0
+    for _ in range(100):
+        nxt = next_generation(pop, np.zeros(n), s, rng)
+        for c1, c2 in zip(nxt[0::2], nxt[1::2], strict=True):
+            pairs += 1
+            is_copy = [any(np.array_equal(c, p) for p in pop) for c in (c1, c2)]
+            assert is_copy[0] == is_copy[1]  # both children come from the same decision
+            copied += is_copy[0]
+    assert _count_within(copied, pairs, 0.1 + 0.9 / n)
+    never = next_generation(
+        pop, np.zeros(n), GASettings(population=n, crossover_rate=0.0, mutation_rate=0, elite=0), rng
     )
-    mix = 0.1 / 30 + 0.9 * selection_weights(fit)
-    expected = 0.1 + 0.9 * np.square(mix).sum()  # copied pairs (1 - 0.9), or one parent drawn twice (BLX of a == b)
-    assert abs(copies - expected) < 0.03
+    assert all(any(np.array_equal(c, p) for p in pop) for c in never)
+    always = next_generation(
+        pop, np.zeros(n), GASettings(population=n, crossover_rate=1.0, mutation_rate=0, elite=0), rng
+    )
+    assert sum(any(np.array_equal(c, p) for p in pop) for c in always) <= 4  # only from a parent drawn twice
+
+
+def test_parents_are_drawn_by_roulette_with_random_selection_at_rate_0_1():
+    # no crossover, no mutation: each child is a copy of its parent, so the children count the draws
+    fitness = np.array([-4.0, 0.0, 1.0, 3.0, 6.0, 10.0])
+    n = fitness.size
+    s = GASettings(population=n, crossover_rate=0.0, mutation_rate=0.0, elite=0)
+    assert s.random_selection_rate == 0.1
+    rng = np.random.default_rng(8)
+    pop = np.arange(n, dtype=np.float64)[:, None] * np.ones(12)
+    draws = np.concatenate([next_generation(pop, fitness, s, rng)[:, 0] for _ in range(4000)]).astype(int)
+    share = 0.1 / n + 0.9 * selection_weights(fitness)
+    counts = np.bincount(draws, minlength=n)
+    assert all(_count_within(int(c), draws.size, float(p)) for c, p in zip(counts, share, strict=True))
+    # the worst keeps 1/N of the range in the roulette: (0 + 14/6) / sum
+    assert selection_weights(fitness)[0] == (14 / 6) / (fitness + 4 + 14 / 6).sum()
 
 
 def test_elitism_keeps_the_best_unchanged():
@@ -95,6 +174,29 @@ def test_elitism_keeps_the_best_unchanged():
     fit = np.arange(10.0)
     nxt = next_generation(pop, fit, GASettings(population=10, elite=2), rng)
     assert np.array_equal(nxt[0], pop[9]) and np.array_equal(nxt[1], pop[8]) and nxt.shape == (10, 12)
+    ties = next_generation(pop, np.array([0, 5, 1, 5, 5, 0, 0, 0, 0, 0.0]), GASettings(population=10, elite=3), rng)
+    assert [np.array_equal(ties[i], pop[j]) for i, j in ((0, 1), (1, 3), (2, 4))] == [True] * 3  # the first on a tie
+    # without elitism the best is not kept as such (mutation and crossover touch every child)
+    none = next_generation(pop, fit, GASettings(population=10, elite=0, mutation_rate=1.0), rng)
+    assert not any(np.array_equal(c, pop[9]) for c in none)
+
+
+def test_tell_needs_one_fitness_per_individual():
+    ga = GeneticAlgorithm(GASettings(population=4), np.random.default_rng(0))
+    with pytest.raises(ValueError, match="4 fitness values"):
+        ga.tell([1.0, 2.0, 3.0])
+    before = ga.ask()
+    ga.tell([1.0, 2.0, 3.0, 4.0])
+    assert not np.array_equal(ga.ask(), before) and np.array_equal(ga.ask()[0], before[3])  # the elite leads
+
+
+def test_initial_population_is_uniform_over_the_initial_range():
+    s = GASettings(population=2000)
+    assert (s.init_low, s.init_high) == (-2.0, 2.0)
+    pop = GeneticAlgorithm(s, np.random.default_rng(9)).ask()
+    assert pop.shape == (2000, 12) and pop.min() >= -2.0 and pop.max() < 2.0
+    assert pop.min() < -1.99 and pop.max() > 1.99
+    assert _count_within(int((pop < 0).sum()), pop.size, 0.5) and _count_within(int((pop > 1).sum()), pop.size, 0.25)
 
 
 def test_ga_is_deterministic_and_initial_range_documented():
@@ -129,6 +231,19 @@ def test_bad_ga_settings():
         GASettings(population=1)
     with pytest.raises(UserError, match="mutation_rate"):
         GASettings(mutation_rate=2.0)
+    for name in ("crossover_rate", "mutation_rate", "random_selection_rate"):
+        with pytest.raises(UserError, match=rf"{name} must be in \[0, 1\], got -0.1"):
+            GASettings(**{name: -0.1})
+        GASettings(**{name: 0.0}), GASettings(**{name: 1.0})  # the ends are allowed
+    with pytest.raises(UserError, match="elite must be in 0..population-1, got 4"):
+        GASettings(population=4, elite=4)
+    with pytest.raises(UserError, match="elite"):
+        GASettings(elite=-1)
+    GASettings(population=2, elite=1)
+    for low, high in ((1.0, 1.0), (2.0, 1.0), (-math.inf, 1.0), (0.0, math.nan)):
+        with pytest.raises(UserError, match="initial range"):
+            GASettings(init_low=low, init_high=high)
+    assert GASettings().to_dict()["blend_alpha"] == 0.5 and len(GASettings().to_dict()) == 9
 
 
 def test_cma_is_seeded_and_deterministic_and_leaves_numpy_global_state_alone():
