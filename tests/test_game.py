@@ -39,6 +39,7 @@ def record(west: str, east: str, seconds: float, seed: int) -> StateSink:
     return sink
 
 
+@pytest.mark.slow
 def test_same_seed_same_game_tick_for_tick() -> None:
     a = record("brian", "basic", 60.0, seed=7).array()
     b = record("brian", "basic", 60.0, seed=7).array()
@@ -46,12 +47,14 @@ def test_same_seed_same_game_tick_for_tick() -> None:
     assert np.array_equal(a, b)
 
 
+@pytest.mark.slow
 def test_different_seeds_differ() -> None:
     a = record("brian", "basic", 60.0, seed=1).array()
     b = record("brian", "basic", 60.0, seed=2).array()
     assert not np.array_equal(a, b)
 
 
+@pytest.mark.slow
 def test_invariants_every_tick() -> None:
     """Robots never overlap, never leave the field or enter a goal; turn rate and top speed hold."""
     cfg = SimConfig()
@@ -90,6 +93,7 @@ def test_heading_is_reported_in_0_2pi() -> None:
     assert headings.min() >= 0.0 and headings.max() < 2 * math.pi
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("seed", range(10))
 def test_brian_beats_null_every_game(seed: int) -> None:
     # Both side assignments over the ten seeds.
@@ -101,11 +105,17 @@ def test_brian_beats_null_every_game(seed: int) -> None:
         assert r.score_east > r.score_west
 
 
+@pytest.mark.slow
 def test_basic_vs_null_is_close() -> None:
-    diffs = []
+    scores = []
     for seed in range(10):
         r = play_game(GameConfig("basic", "null", seed=seed))
-        diffs.append(r.score_west - r.score_east)
-    # "Close": neither side wins by much on average, and no game is a rout.
+        scores.append((r.score_west, r.score_east))
+    diffs = [w - e for w, e in scores]
+    # "Close": neither side wins by much on average, and no game is a rout ...
     assert abs(np.mean(diffs)) <= 2.0
     assert max(abs(d) for d in diffs) <= 8
+    # ... but a contest, not ten goalless draws: both sides score and win (seeds 0-9: 17-12, 5 wins to 3)
+    assert sum(w for w, _ in scores) >= 5 and sum(e for _, e in scores) >= 5
+    assert sum(w > e for w, e in scores) >= 2 and sum(e > w for w, e in scores) >= 2
+    assert sum(w + e > 0 for w, e in scores) >= 8

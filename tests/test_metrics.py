@@ -283,6 +283,7 @@ def test_possession_codes_and_values():
 # ---------------------------------------------------------------------------------------- against reference
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_matches_reference_on_edge_case_states(state, prev_has):
@@ -399,6 +400,7 @@ def test_separation_edge_cases(a0, a1, b0, obj, hit):
     assert sep_case(a0, a1, b0, obj) is hit
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=3))
 def test_vectorised_separation_equals_brute_force(state):
@@ -476,6 +478,7 @@ def in_field(state):
     return tuple(np.clip(a, -FIELD_HALF, FIELD_HALF) for a in state)
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_ranges(state):
@@ -503,6 +506,7 @@ SAME_STATE_SWAP = {
 }
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_perspectives_swap_own_and_opp(state):
@@ -514,6 +518,7 @@ def test_perspectives_swap_own_and_opp(state):
         np.testing.assert_array_equal(np.isin(w, list(mine)), np.isin(e, list(theirs)))
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
@@ -530,6 +535,7 @@ def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
     assert s.last_has == m.last_has[::-1]
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_y_mirror_leaves_metrics_unchanged(state, prev_has):

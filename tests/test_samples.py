@@ -7,6 +7,8 @@ import sys
 import warnings
 from pathlib import Path
 
+import pytest
+
 import analysis
 import recorder
 from soccerlog.learn.games import parse_policy
@@ -15,6 +17,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = ROOT / "sample_logs"
 
 
+@pytest.mark.slow
 def test_make_samples_rebuilds_every_sample_byte_for_byte() -> None:
     out = subprocess.run(
         [sys.executable, str(SAMPLES / "make_samples.py"), "--check"], capture_output=True, text=True, timeout=600

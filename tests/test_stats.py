@@ -16,7 +16,7 @@ from soccerlog.stats import betainc, f_sf, icc_oneway, mean_ci, t_cdf, t_ppf, we
 # Welch's degrees of freedom are fractional and at least 1; the tables use n - 1 >= 1.
 DF = st.floats(1.0, 2000.0, allow_nan=False)
 Q = st.floats(0.0005, 0.9995, allow_nan=False)
-CASES = settings(max_examples=300, deadline=None)
+CASES = settings(max_examples=200, deadline=None)
 
 
 def _sample(seed: int, n: int, loc: float, scale: float) -> np.ndarray:

@@ -222,12 +222,14 @@ def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
     return one, two
 
 
+@pytest.mark.slow
 def test_games_have_real_results_and_the_pool_gives_the_same(played: tuple[Path, Path]) -> None:
     one, two = played
     assert _results(one) == RESULTS  # wins both ways, a draw, goals by both sides
     assert _results(two) == RESULTS
 
 
+@pytest.mark.slow
 def test_games_table_holds_the_goals_of_every_game(played: tuple[Path, Path]) -> None:
     for out in played:
         frame = pl.read_parquet(out / "games.parquet").sort("west", "east")
@@ -236,6 +238,7 @@ def test_games_table_holds_the_goals_of_every_game(played: tuple[Path, Path]) ->
         assert set(frame["ticks"]) == {400} and set(frame["seconds"]) == {GAME_S}
 
 
+@pytest.mark.slow
 def test_points_and_cross_table_from_real_results(played: tuple[Path, Path]) -> None:
     for out in played:
         table = (out / "table.md").read_text()
@@ -287,6 +290,7 @@ def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch
     assert multiprocessing.active_children() == []  # and they were stopped and joined
 
 
+@pytest.mark.slow
 def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resumable_folder(tmp_path: Path) -> None:
     out = tmp_path / "t"
     cmd = [

@@ -38,6 +38,7 @@ def goal_times(log: recorder.Log) -> list[tuple[float, str]]:
 
 
 # ----------------------------------------------------------------------------------------------- (a)
+@pytest.mark.slow
 def test_timeline_raw_values_and_goals(tmp_path, game, ticks):
     out = figures.game_timeline(ticks, tmp_path / "t.png", smooth_s=0.0)
     assert written(tmp_path / "t.png")
@@ -52,6 +53,7 @@ def test_timeline_raw_values_and_goals(tmp_path, game, ticks):
     assert marked == goal_times(game) and len(marked) >= 2
 
 
+@pytest.mark.slow
 def test_timeline_smoothing_is_a_centred_moving_average(tmp_path, game, ticks):
     out = figures.game_timeline(ticks, tmp_path / "t.svg", side="east", smooth_s=1.0)
     assert written(tmp_path / "t.svg") and (tmp_path / "t.svg").read_text().lstrip().startswith("<?xml")
@@ -62,6 +64,7 @@ def test_timeline_smoothing_is_a_centred_moving_average(tmp_path, game, ticks):
     assert "west.ballVicinityOccupancy" not in out.columns
 
 
+@pytest.mark.slow
 def test_timeline_takes_goal_events(tmp_path, game, ticks):
     goals = pl.DataFrame({"t": [10.0], "side": ["west"]})
     out = figures.game_timeline(ticks, tmp_path / "t.png", goals=goals, smooth_s=0.0)
@@ -74,6 +77,7 @@ def test_figure_path_must_be_png_or_svg(tmp_path, ticks):
 
 
 # ----------------------------------------------------------------------------------------------- (b)
+@pytest.mark.slow
 def test_heatmaps_count_every_position(tmp_path, game, ticks):
     out = figures.position_heatmaps(ticks, tmp_path / "h.png", bins=(10, 6))
     assert written(tmp_path / "h.png")
@@ -101,6 +105,7 @@ def test_heatmaps_count_every_position(tmp_path, game, ticks):
 
 
 # ----------------------------------------------------------------------------------------------- (c)
+@pytest.mark.slow
 def test_metric_goal_correlation_against_a_brute_force_count(tmp_path, game_log, train_log):
     logs = [recorder.open(game_log), recorder.open(train_log)]
     ticks = pl.concat([lg.steps_frame().with_columns(game=pl.lit(g)) for g, lg in enumerate(logs)])
@@ -183,6 +188,7 @@ def test_score_rate_vs_training_by_group(tmp_path):
     assert out.select("g", "mean").rows() == [("a", 2.0), ("b", 1.0)]
 
 
+@pytest.mark.slow
 def test_action_frequencies_by_region(tmp_path, train_log):
     decisions = recorder.open(train_log).decisions_frame()
     out = figures.action_frequencies(decisions, tmp_path / "a.png")
@@ -201,6 +207,7 @@ def test_action_frequencies_by_region(tmp_path, train_log):
 
 
 # ----------------------------------------------------------------------------------------------- (f)
+@pytest.mark.slow
 def test_fitness_per_generation_equals_the_run_log(tmp_path, ga_run):
     log = recorder.open(ga_run / "run.mcap")
     ind, gen = log.individuals(), log.generations()

@@ -46,6 +46,7 @@ def figures_of(report) -> list[str]:
     return [v[0] for k, v in report.blocks if k == "figure"]
 
 
+@pytest.mark.slow
 def test_report_of_a_game_log(tmp_path, game_log, capsys):
     assert run_report(game_log, tmp_path / "out") == 0
     assert "log report with 3 figures" in capsys.readouterr().out
@@ -60,6 +61,7 @@ def test_report_of_a_game_log(tmp_path, game_log, capsys):
     assert "brian" in page and "Goals" in page
 
 
+@pytest.mark.slow
 def test_report_of_a_log_holds_its_metric_means(game_log):
     kind, rep = build_report(game_log)
     assert kind == "log"
@@ -70,6 +72,7 @@ def test_report_of_a_log_holds_its_metric_means(game_log):
     assert np.isclose(means["east mean"][12], log.rewards("east").total.mean())
 
 
+@pytest.mark.slow
 def test_report_of_a_training_log_counts_its_decisions(tmp_path, train_log):
     kind, rep = build_report(train_log)
     assert "actions_by_region.png" in figures_of(rep)
@@ -80,6 +83,7 @@ def test_report_of_a_training_log_counts_its_decisions(tmp_path, train_log):
     check_files(tmp_path / "out")
 
 
+@pytest.mark.slow
 def test_report_of_a_ga_run(tmp_path, ga_run):
     assert detect(ga_run) == "ga_run"
     kind, rep = build_report(ga_run)
@@ -96,6 +100,7 @@ def test_report_of_a_ga_run(tmp_path, ga_run):
     assert "population" in md
 
 
+@pytest.mark.slow
 def test_report_of_a_folder_of_training_and_evaluation_logs(tmp_path, ga_run):
     folder = ga_run / "g00"
     assert detect(folder) == "logs"
@@ -107,6 +112,7 @@ def test_report_of_a_folder_of_training_and_evaluation_logs(tmp_path, ga_run):
     assert "score_rate_vs_training.png" in figures_of(rep) and "actions_by_region.png" in figures_of(rep)
 
 
+@pytest.mark.slow
 def test_report_of_a_reproduction(tmp_path, reproduction):
     assert detect(reproduction) == "reproduction"
     kind, rep = build_report(reproduction)
@@ -130,6 +136,7 @@ def test_report_of_a_reproduction(tmp_path, reproduction):
     assert "<td><strong>total</strong></td>" in page and "## Spread over the 2 runs" in md
 
 
+@pytest.mark.slow
 def test_report_of_a_tournament_with_its_logs(tmp_path, game_log):
     t = tmp_path / "tour"
     for seed, (gw, ge) in enumerate([(2, 0), (1, 1)]):
@@ -149,6 +156,7 @@ def test_report_of_a_tournament_with_its_logs(tmp_path, game_log):
     assert "Tournament cross table" in md
 
 
+@pytest.mark.slow
 def test_a_damaged_log_is_reported_with_what_reads_back(tmp_path, game_log):
     cut = tmp_path / "cut.mcap"
     data = game_log.read_bytes()
@@ -158,6 +166,7 @@ def test_a_damaged_log_is_reported_with_what_reads_back(tmp_path, game_log):
     assert "## Notes" in md and "recovered (damaged or unfinished) | yes" in md
 
 
+@pytest.mark.slow
 def test_a_folder_mixing_logs_and_other_files(tmp_path, game_log):
     d = tmp_path / "mixed"
     d.mkdir()
@@ -189,6 +198,7 @@ def test_bad_input_exits_2_with_one_line(tmp_path, capsys, case):
     assert not out.exists()
 
 
+@pytest.mark.slow
 def test_output_folder_is_checked_first(tmp_path, game_log, capsys):
     out = tmp_path / "out"
     assert run_report(game_log, out) == 0

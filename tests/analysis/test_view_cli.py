@@ -122,6 +122,7 @@ def _wait_closed(*ports: int, timeout_s: float = 15.0) -> bool:
     return True
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(not Path("/proc/net/tcp").exists(), reason="reads /proc/net/tcp")
 @pytest.mark.parametrize("stop", ["ctrl-c-to-the-group", "sigterm", "sigkill"])
 def test_web_serves_the_viewer_on_localhost_only_and_leaves_no_server_behind(game_log: Path, stop: str) -> None:

@@ -5,10 +5,12 @@ from __future__ import annotations
 import json
 from pathlib import Path
 
+import numpy as np
 import pytest
 
 import recorder
 from soccerlog.cli.main import main
+from soccerlog.learn.actions import ACTION_NAMES
 
 ROOT = Path(__file__).parent.parent.parent
 PAPER = str(ROOT / "sample_logs" / "weights" / "paper.json")
@@ -35,6 +37,7 @@ def train_log(tmp_path_factory) -> Path:
     return out
 
 
+@pytest.mark.slow
 def test_train_writes_a_log_that_carries_a_policy(train_log, capsys):
     log = recorder.open(train_log)
     assert log.config["learner"]["west"]["policy_source"] == "untrained"
@@ -69,6 +72,7 @@ def _evaluate(policy: str, tmp_path: Path, capsys, *extra: str) -> dict:
     return json.loads(capsys.readouterr().out)
 
 
+@pytest.mark.slow
 def test_evaluate_json_summary_and_recorded_games(train_log, tmp_path, capsys):
     doc = _evaluate(str(train_log), tmp_path, capsys)
     assert doc["policy"] == str(train_log) and set(doc["opponents"]) == {"null", "brian"}
@@ -97,30 +101,40 @@ def test_evaluate_json_summary_and_recorded_games(train_log, tmp_path, capsys):
     assert {p: p.stat().st_mtime_ns for p in logs} == before
 
 
+def _evaluate_brian(policy: str, out: Path, capsys, *extra: str) -> str:
+    args = ["evaluate", "--policy", policy, "--opponents", "brian", "--games", "2", "--seconds", "100", "--quiet"]
+    assert main([*args, "-o", str(out), *extra]) == 0
+    return capsys.readouterr().out
+
+
+@pytest.mark.slow
 def test_fixed_attack_beats_random_text_table(tmp_path, capsys):
-    assert (
-        main(
-            [
-                "evaluate",
-                "--policy",
-                "fixed:attack",
-                "--opponents",
-                "brian",
-                "--games",
-                "2",
-                "--seconds",
-                "100",
-                "--quiet",
-                "-o",
-                str(tmp_path / "fa"),
-            ]
-        )
-        == 0
-    )
-    out = capsys.readouterr().out
-    assert "brian" in out and "total" in out and "score rate" in out
+    # the same four games (seeds 0-1 on both sides against brian), once always attacking, once at random
+    out = _evaluate_brian("fixed:attack", tmp_path / "fa", capsys)
+    random = json.loads(_evaluate_brian("random", tmp_path / "rnd", capsys, "--json"))
+    fixed = json.loads(_evaluate_brian("fixed:attack", tmp_path / "fa", capsys, "--json"))  # read back
+    for folder, mode, action in (("fa", "fixed", "attack"), ("rnd", "random", None)):
+        logs = sorted((tmp_path / folder).glob("*.mcap"))
+        assert len(logs) == 4
+        for path in logs:
+            (entry,) = recorder.open(path).config["learner"].values()
+            assert (entry["mode"], entry["fixed_action"]) == (mode, action)
+    attack = recorder.open(sorted((tmp_path / "fa").glob("*.mcap"))[0]).decisions()
+    assert (attack.action == 0).all() and len(attack) > 0  # attack is action 0
+    chosen = np.concatenate([recorder.open(p).decisions().action for p in (tmp_path / "rnd").glob("*.mcap")])
+    assert set(np.unique(chosen).tolist()) == set(range(len(ACTION_NAMES)))  # every action drawn
+    f, r = fixed["opponents"]["brian"], random["opponents"]["brian"]
+    assert f["n"] == r["n"] == 4
+    assert f["mean"] > r["mean"] + 1.0 and f["goals_for"] > r["goals_for"]
+    assert (f["mean"], f["wins"], f["draws"], f["losses"], f["goals_for"], f["goals_against"]) == (2.75, 3, 1, 0, 11, 0)
+    assert r["mean"] == pytest.approx(2 / 3) and (r["goals_for"], r["goals_against"]) == (4, 1)
+    # the text table shows the same numbers
+    (row,) = [line for line in out.splitlines() if line.startswith("brian")]
+    assert row.split() == ["brian", "2.75", "[", "-0.26,", "5.76]", "4", "3-1-0", "11-0"]
+    assert "total" in out and "score rate" in out
 
 
+@pytest.mark.slow
 def test_learn_under_the_training_weights_reproduces_the_training_policy(train_log, tmp_path, capsys):
     policy = tmp_path / "policy.mcap"
     assert main(["learn", "--from", str(train_log), "--weights", PAPER, "-o", str(policy)]) == 0
@@ -139,6 +153,7 @@ def test_learn_under_the_training_weights_reproduces_the_training_policy(train_l
     assert not load_policy(other).tables.equals(load_policy(policy).tables)
 
 
+@pytest.mark.slow
 def test_export_decisions_table(train_log, tmp_path):
     import polars as pl
 
@@ -173,6 +188,7 @@ def test_a_log_without_a_policy(capsys):
     assert "carries no learner policy" in err
 
 
+@pytest.mark.slow
 def test_a_damaged_training_log_whose_policy_attachment_is_lost(train_log, tmp_path, capsys):
     cut = tmp_path / "cut.mcap"
     data = train_log.read_bytes()
@@ -192,6 +208,7 @@ def test_bad_weights(capsys, tmp_path):
     assert "ballPosession" in _error(capsys, "learn", "--from", "x.mcap", "--weights", str(bad), "-o", "p.mcap")
 
 
+@pytest.mark.slow
 def test_outputs_follow_the_one_rule(train_log, tmp_path, capsys):
     """An existing output needs --force; an input is never an output, by whatever name."""
     taken = tmp_path / "taken.mcap"

@@ -37,6 +37,7 @@ def test_bad_seconds_exit_2(capsys: pytest.CaptureFixture[str]) -> None:
     assert exc.value.code == 2
 
 
+@pytest.mark.slow
 def test_help_of_entry_point_and_subcommand() -> None:
     top = subprocess.run([sys.executable, "-m", "soccerlog.cli.main", "--help"], capture_output=True, text=True)
     assert top.returncode == 0 and "play" in top.stdout

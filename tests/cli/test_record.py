@@ -150,6 +150,7 @@ def _read_when_settled(path: Path, at_least: int) -> recorder.Log:
         time.sleep(0.1)
 
 
+@pytest.mark.slow
 def test_killed_recording_loses_at_most_10_s(tmp_path: Path) -> None:
     out = tmp_path / "killed.mcap"
     script = _KILL_ITSELF.replace("{kill_at}", str(KILL_AT))
@@ -227,6 +228,7 @@ def test_interrupt_finishes_the_log_cleanly(tmp_path: Path, sig: signal.Signals,
     assert end.detail["ticks"] == log.n_ticks > 0
 
 
+@pytest.mark.slow
 def test_two_recordings_to_the_same_output_second_fails_clearly(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

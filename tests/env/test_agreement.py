@@ -40,6 +40,7 @@ def assert_same_game(env_log: recorder.Log, game_log: recorder.Log) -> None:
         assert np.array_equal(getattr(a, column), getattr(b, column)), column
 
 
+@pytest.mark.slow
 def test_a_fixed_action_episode_is_the_fixed_learning_teams_game(tmp_path):
     """East, against brian: the learners score three goals, so decisions restart at kick-offs too."""
     env = SoccerBotsParallelEnv(opponent="brian", side="east", seconds=60.0, record_dir=str(tmp_path / "env"))
@@ -73,6 +74,7 @@ class SequenceTeam(LearnerTeam):
         self._current.actions[:] = next(self.sequence)
 
 
+@pytest.mark.slow
 def test_an_episode_of_varied_actions_is_the_game_of_a_team_taking_them(tmp_path):
     sequence = np.random.default_rng(1).choice(5, size=(400, 4), p=[0.6, 0.1, 0.1, 0.1, 0.1])  # every action
     env = SoccerBotsParallelEnv(opponent="basic", seconds=60.0, record_dir=str(tmp_path / "env"))

@@ -5,11 +5,14 @@ from __future__ import annotations
 import re
 from pathlib import Path
 
+import pytest
+
 import recorder
 
 DOC = Path(__file__).parent.parent.parent / "docs" / "env.md"
 
 
+@pytest.mark.slow
 def test_the_docs_example_trains_through_the_env_and_evaluates(tmp_path, monkeypatch, capsys):
     blocks = re.findall(r"```python\n(.*?)```", DOC.read_text(), flags=re.S)
     example = next(b for b in blocks if "apply_updates" in b)

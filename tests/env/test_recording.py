@@ -14,28 +14,54 @@ import recorder
 from soccerlog.cli.main import main
 from soccerlog.env import SoccerBotsParallelEnv
 from soccerlog.learn.actions import ACTION_NAMES
+from tests.analysis.conftest import Rrd
 
 ROOT = Path(__file__).parent.parent.parent
 EQUAL = str(ROOT / "sample_logs" / "weights" / "equal.json")
 
 
 @pytest.fixture(scope="module")
-def episode(tmp_path_factory) -> tuple[Path, list[float]]:
-    """A 40-s episode of random actions against brian under equal weights; its log and step rewards."""
+def episode(tmp_path_factory) -> tuple[Path, list[float], list[dict[str, int]]]:
+    """A 40-s episode of random actions against brian under equal weights; its log, step rewards and actions."""
     folder = tmp_path_factory.mktemp("episodes")
     env = SoccerBotsParallelEnv(opponent="brian", seconds=40.0, record_dir=str(folder), weights=EQUAL)
     rng = np.random.default_rng(0)
     env.reset(seed=3)
-    rewards = []
+    rewards, actions = [], []
     while env.agents:
-        _, r, _, _, _ = env.step({a: int(rng.integers(5)) for a in env.agents})
+        taken = {a: int(rng.integers(5)) for a in env.agents}
+        _, r, _, _, _ = env.step(taken)
         rewards.append(r["player_1"])
+        actions.append(taken)
     (path,) = folder.glob("*.mcap")
-    return path, rewards
+    return path, rewards, actions
+
+
+def test_the_episode_log_holds_every_tick_and_every_decision_taken(episode):
+    path, rewards, actions = episode
+    log = recorder.open(path)
+    assert log.verify() == [] and not log.recovered
+    per_tick = ["/game/state", "/game/actions", "/metrics/west", "/metrics/east", "/reward/west", "/reward/east"]
+    assert sorted(log.channels) == sorted([*per_tick, "/game/events", "/learner/decisions"])
+    ticks = 40 * 20  # 40 s at 20 ticks a second
+    assert log.n_ticks == ticks and all(log.message_counts[c] == ticks for c in per_tick)
+    np.testing.assert_array_equal(log.states().tick, np.arange(ticks))
+    np.testing.assert_array_equal(log.rewards("west").tick, np.arange(ticks))
+    # one decision per learner every 10 ticks (a step), each the action the caller gave, in (tick, robot) order
+    assert len(actions) == ticks // 10 == len(rewards)
+    d = log.decisions()
+    assert log.message_counts["/learner/decisions"] == len(d) == 4 * len(actions)
+    np.testing.assert_array_equal(d.tick, np.repeat(np.arange(0, ticks, 10), 4))
+    np.testing.assert_array_equal(d.robot, np.tile([1, 2, 3, 4], len(actions)))
+    given = [step[f"player_{k}"] for step in actions for k in (1, 2, 3, 4)]
+    np.testing.assert_array_equal(d.action, given)
+    assert np.isnan(d.epsilon).all() and np.isfinite(d.reward).all()
+    kinds = [e.kind for e in log.events]
+    assert kinds[-1] == "game_end" and log.events[-1].detail["ticks"] == ticks
 
 
 def test_log_config_names_the_external_learner(episode):
-    path, _ = episode
+    path, _, _ = episode
     log = recorder.open(path)
     entry = log.config["learner"]["west"]
     assert entry["mode"] == "external" and entry["action_names"] == list(ACTION_NAMES)
@@ -46,7 +72,7 @@ def test_log_config_names_the_external_learner(episode):
 
 
 def test_info_rescore_export_on_an_episode(episode, tmp_path, capsys):
-    path, rewards = episode
+    path, rewards, _ = episode
     assert main(["info", str(path), "--json"]) == 0
     info = json.loads(capsys.readouterr().out)
     assert info["learners"]["west"]["mode"] == "external"
@@ -62,14 +88,17 @@ def test_info_rescore_export_on_an_episode(episode, tmp_path, capsys):
 
 
 def test_view_saves_an_rrd_of_an_episode(episode, tmp_path):
-    path, _ = episode
+    path, _, _ = episode
     out = tmp_path / "episode.rrd"
     assert main(["view", str(path), "--save", str(out)]) == 0
-    assert out.stat().st_size > 10_000
+    rrd = Rrd.read(out)  # read back with rerun's reader: every tick of the robots and the ball
+    for entity in ("/field/robots/west", "/field/robots/east", "/field/ball"):
+        ticks, _ = rrd.column(entity, "Points2D:positions")
+        np.testing.assert_array_equal(ticks, np.arange(recorder.open(path).n_ticks), err_msg=entity)
 
 
 def test_offline_learning_from_env_episodes(episode, tmp_path, capsys):
-    path, _ = episode
+    path, _, _ = episode
     policy = tmp_path / "policy.mcap"
     assert main(["learn", "--from", str(path), "--weights", EQUAL, "-o", str(policy)]) == 0
     assert "decisions" in capsys.readouterr().out

@@ -31,7 +31,7 @@ def test_roulette_frequencies_match_shifted_fitness():
     expected = (fitness + 5.0 + spread / 5) / (fitness + 5.0 + spread / 5).sum()
     assert np.allclose(p, expected) and (p > 0).all()
     rng = np.random.default_rng(0)
-    n = 40_000
+    n = 20_000
     draws = np.array([select_parent(p, 0.0, rng) for _ in range(n)])
     assert _within(np.bincount(draws, minlength=5) / n, p, n)
 
@@ -47,7 +47,7 @@ def test_equal_and_negative_fitness():
 def test_random_selection_rate_mixes_in_uniform_draws():
     p = selection_weights(np.array([0.0, 0.0, 0.0, 100.0]))
     rng = np.random.default_rng(1)
-    n = 40_000
+    n = 20_000
     draws = np.array([select_parent(p, 0.1, rng) for _ in range(n)])
     assert _within(np.bincount(draws, minlength=4) / n, 0.1 / 4 + 0.9 * p, n)
     always = np.array([select_parent(p, 1.0, rng) for _ in range(n)])

@@ -2,17 +2,22 @@
 
 from __future__ import annotations
 
+from dataclasses import replace
+
+import numpy as np
 import polars as pl
 import pytest
+from scipy import stats as sp
 
 import recorder
 from soccerlog.cli.main import main
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.fitness import FitnessSettings
-from soccerlog.evolve.reproduce import ReproduceSettings, reproduce
+from soccerlog.evolve.reproduce import ReproduceSettings, reproduce, results_frame, table1
 from soccerlog.evolve.run import EvolveSettings
 from soccerlog.metrics import METRIC_NAMES
+from soccerlog.reward import score_rate
 
 TINY = ReproduceSettings(
     EvolveSettings(population=2, generations=1, fitness=FitnessSettings(train_seconds=20.0, eval_seconds=10.0)),
@@ -29,6 +34,7 @@ def repro(tmp_path_factory):
     return out, reproduce(out, TINY, LocalBackend(2))
 
 
+@pytest.mark.slow
 def test_results_have_one_row_per_evaluation_game(repro):
     out, r = repro
     frame = pl.read_parquet(out / "results.parquet")
@@ -46,28 +52,122 @@ def test_results_have_one_row_per_evaluation_game(repro):
     assert equal["train_seed"].unique().sort().to_list() == learned["train_seed"].unique().sort().to_list()
 
 
+def _expected_table1_rows(frame: pl.DataFrame, opponents: tuple[str, ...]) -> list[list[str]]:
+    """Table 1's cells computed here from the per-game rows, the intervals and Welch's test by scipy."""
+    per = frame.group_by(["weights", "policy", "opponent"], maintain_order=True).agg(
+        pl.col("score_rate").mean(), pl.col("goals_for").mean(), pl.col("goals_against").mean()
+    )
+
+    def cell(v: np.ndarray) -> str:
+        lo, hi = sp.t.interval(0.95, v.size - 1, loc=v.mean(), scale=sp.sem(v)) if v.std() > 0 else (v[0], v[0])
+        return f"{v.mean():.2f} [{lo:.2f}, {hi:.2f}]"
+
+    def test(lv: np.ndarray, e: np.ndarray) -> list[str]:
+        diff = lv.mean() - e.mean()
+        if lv.std() == e.std() == 0:  # no spread: the difference is certain (scipy says nan)
+            return [f"{diff:+.2f} [{diff:.2f}, {diff:.2f}]", "1.000" if diff == 0 else "0.000"]
+        r = sp.ttest_ind(lv, e, equal_var=False)
+        ci = r.confidence_interval(0.95)
+        return [f"{diff:+.2f} [{ci.low:.2f}, {ci.high:.2f}]", f"{r.pvalue:.3f}"]
+
+    rows = []
+    equal, learned = pl.col("weights") == "equal", pl.col("weights") != "equal"
+    for opp in opponents:
+        e_rows, l_rows = (
+            per.filter(equal & (pl.col("opponent") == opp)),
+            per.filter(learned & (pl.col("opponent") == opp)),
+        )
+        e, lv = e_rows["score_rate"].to_numpy(), l_rows["score_rate"].to_numpy()
+        goals = [f"{g['goals_for'].mean():.1f}-{g['goals_against'].mean():.1f}" for g in (e_rows, l_rows)]
+        rows.append([opp, cell(e), cell(lv), *test(lv, e), *goals])
+    tot = per.group_by(["weights", "policy"], maintain_order=True).agg(pl.col("score_rate").sum())
+    e, lv = tot.filter(equal)["score_rate"].to_numpy(), tot.filter(learned)["score_rate"].to_numpy()
+    rows.append(["**total**", cell(e), cell(lv), *test(lv, e), "", ""])
+    return rows
+
+
+def _table1_rows(text: str) -> list[list[str]]:
+    lines = [line for line in text.splitlines() if line.startswith("| ") and not line.startswith("| opponent")]
+    return [[c.strip() for c in line.strip("|").split("|")][:7] for line in lines]
+
+
+@pytest.mark.slow
 def test_tables(repro):
     out, r = repro
     t1 = (out / "table1.md").read_text()
+    assert t1 == r.table1
     for opp in ("null", "brian", "kechze", "sibhetero", "**total**"):
         assert f"| {opp} |" in t1
     assert "19.444" in t1 and "Welch" in t1
+    frame = pl.read_parquet(out / "results.parquet")
+    assert _table1_rows(t1) == _expected_table1_rows(frame, TINY.opponents)
     t2 = (out / "table2.md").read_text()
     assert all(name in t2 for name in METRIC_NAMES) and "## ga-0" in t2
+    best = r.runs[0].best_weights.to_dict()
+    for name, value in best.items():
+        assert f"| {name} | {value:.3f} |" in t2
 
 
+def _game_rows(weights: str, run: int | None, policy: int, opponent: str, goals: list[tuple[int, int]]) -> list[dict]:
+    return [
+        {
+            "weights": weights,
+            "run": run,
+            "policy": policy,
+            "train_seed": 100 + policy,
+            "opponent": opponent,
+            "side": side,
+            "seed": 7,
+            "goals_for": gf,
+            "goals_against": ga,
+            "score_rate": score_rate(gf, ga),
+            "log": "x.mcap",
+        }
+        for side, (gf, ga) in zip(("west", "east"), goals, strict=True)
+    ]
+
+
+def test_table1_means_intervals_and_welch_tests_of_known_games():
+    # three equal-weights policies and two GA runs of two policies, two games (a side each) per opponent
+    games = {
+        ("equal", None, 0): {"null": [(3, 0), (1, 0)], "brian": [(0, 2), (1, 1)]},
+        ("equal", None, 1): {"null": [(2, 0), (0, 0)], "brian": [(0, 3), (0, 1)]},
+        ("equal", None, 2): {"null": [(4, 1), (2, 0)], "brian": [(1, 2), (0, 0)]},
+        ("ga-0", 0, 0): {"null": [(5, 0), (4, 0)], "brian": [(2, 1), (1, 1)]},
+        ("ga-0", 0, 1): {"null": [(6, 1), (3, 0)], "brian": [(0, 0), (2, 0)]},
+        ("ga-1", 1, 0): {"null": [(4, 0), (5, 1)], "brian": [(1, 2), (3, 1)]},
+        ("ga-1", 1, 1): {"null": [(7, 0), (2, 0)], "brian": [(1, 0), (0, 1)]},
+    }
+    rows = [row for key, per in games.items() for opp, g in per.items() for row in _game_rows(*key, opp, g)]
+    frame = results_frame(rows)
+    settings = replace(TINY, opponents=("null", "brian"), ga_runs=2)
+    text = table1(frame, settings)
+    got = _table1_rows(text)
+    assert got == _expected_table1_rows(frame, ("null", "brian"))
+    # by hand for null: the equal policies' means 2, 1, 2.2 (score rates 3, 1 | 2, 0 | 4-1: 4 * 3 / 5, 2), the
+    # learned ones' 4.5, (30/7 + 3) / 2, (4 + 10/3) / 2, 4.5
+    assert got[0][1].startswith("1.73 ") and got[0][2].startswith("4.08 ") and got[0][3].startswith("+2.34 ")
+    assert got == [
+        ["null", "1.73 [0.14, 3.33]", "4.08 [3.30, 4.85]", "+2.34 [1.06, 3.63]", "0.008", "2.0-0.2", "4.5-0.2"],
+        ["brian", "-1.11 [-3.19, 0.97]", "0.44 [-0.22, 1.10]", "+1.55 [-0.22, 3.32]", "0.068", "0.3-1.5", "1.2-0.8"],
+        ["**total**", "0.62 [-3.03, 4.27]", "4.51 [4.01, 5.02]", "+3.89 [0.40, 7.38]", "0.040", "", ""],
+    ]
+    assert got[0][5:] == ["2.0-0.2", "4.5-0.2"]
+    assert "3 policies under equal weights, 4 under learned weights (2 GA runs" in text
+
+
+@pytest.mark.slow
 def test_resume_reads_back_and_other_settings_are_refused(repro, tmp_path):
     out, r = repro
     stamps = {p: p.stat().st_mtime_ns for p in out.rglob("*.mcap") if p.name != "run.mcap"}
     again = reproduce(out, TINY, LocalBackend(1))
     assert again.results.equals(r.results)
     assert {p: p.stat().st_mtime_ns for p in stamps} == stamps
-    from dataclasses import replace
-
     with pytest.raises(UserError, match="other settings"):
         reproduce(out, replace(TINY, policies=3), LocalBackend(1))
 
 
+@pytest.mark.slow
 def test_view_of_a_run_directory(repro, tmp_path, capsys):
     out, _ = repro
     rrd = tmp_path / "run.rrd"

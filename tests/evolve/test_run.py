@@ -46,6 +46,7 @@ def reference(tmp_path_factory):
     return run_dir, result
 
 
+@pytest.mark.slow
 def test_run_directory_holds_every_log_the_run_log_and_best(reference):
     run_dir, result = reference
     assert result.played == 8 and len(result.generations) == 2
@@ -68,6 +69,7 @@ def test_run_directory_holds_every_log_the_run_log_and_best(reference):
     assert np.array_equal(generations.best_weights[-1], np.array(result.best().weights))
 
 
+@pytest.mark.slow
 def test_rerun_reads_everything_back(reference):
     run_dir, result = reference
     again = evolve(run_dir, SMALL, LocalBackend(1))
@@ -75,6 +77,7 @@ def test_rerun_reads_everything_back(reference):
     assert [g.fitness.tolist() for g in again.generations] == [g.fitness.tolist() for g in result.generations]
 
 
+@pytest.mark.slow
 def test_other_settings_on_an_existing_directory_name_the_difference(reference):
     run_dir, _ = reference
     other = EvolveSettings(population=4, generations=2, seed=4, fitness=FIT)
@@ -92,6 +95,7 @@ def test_a_file_that_is_no_run_directory(tmp_path):
         evolve(tmp_path / "full", SMALL, LocalBackend(1))
 
 
+@pytest.mark.slow
 def test_an_unfinished_individual_is_played_again(reference, tmp_path):
     run_dir, result = reference
     r = result.generations[0].results[1]
@@ -103,12 +107,11 @@ def test_an_unfinished_individual_is_played_again(reference, tmp_path):
     assert read_individual(ind) is None
     again = evolve(run_dir, SMALL, LocalBackend(1))
     assert again.played == 1
-    assert again.generations[0].results[1].fitness == r.fitness  # the same game, played again
-    assert seed_is_stable()
-
-
-def seed_is_stable() -> bool:
-    return individual_seed(3, 0, 1) == individual_seed(3, 0, 1) != individual_seed(3, 1, 0)
+    replayed = again.generations[0].results[1]
+    assert replayed.fitness == r.fitness and replayed.games == r.games  # the same games, played again
+    # with the same seed, the run's (pinned in tests/evolve/test_fitness.py), and the same training log
+    assert replayed.seed == r.seed == individual_seed(3, 0, 1) == 1789466991
+    assert recorder.open(ind.train_path).config["game"]["seed"] == r.seed
 
 
 def _interrupted_then_resumed(tmp_path: Path, sig: int) -> Path:
@@ -128,6 +131,7 @@ def _interrupted_then_resumed(tmp_path: Path, sig: int) -> Path:
     return run_dir
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["SIGTERM", "SIGKILL"])
 def test_stopped_mid_generation_then_resumed_equals_an_uninterrupted_run(reference, tmp_path, sig):
     ref_dir, _ = reference
@@ -138,6 +142,7 @@ def test_stopped_mid_generation_then_resumed_equals_an_uninterrupted_run(referen
     assert (run_dir / "best.json").read_text() == (ref_dir / "best.json").read_text()
 
 
+@pytest.mark.slow
 def test_ray_local_gives_the_same_run_as_processes(reference, tmp_path):
     pytest.importorskip("ray")
     ref_dir, _ = reference

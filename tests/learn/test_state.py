@@ -5,6 +5,7 @@ from __future__ import annotations
 import itertools
 import math
 
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -84,6 +85,7 @@ point = st.tuples(coord, ycoord)
 
 
 # Most draws put two robots closer than 0.12 and are rejected: on a loaded machine generation is slow.
+@pytest.mark.slow
 @settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(
     me=point, ball=point, mates=st.lists(point, min_size=4, max_size=4), opps=st.lists(point, min_size=5, max_size=5)

@@ -25,6 +25,7 @@ def trained(tmp_path_factory):
     return path, policy, result
 
 
+@pytest.mark.slow
 def test_training_log_carries_decisions_tables_and_settings(trained):
     path, policy, result = trained
     log = recorder.open(path)
@@ -41,6 +42,7 @@ def test_training_log_carries_decisions_tables_and_settings(trained):
     assert first.tolist() == d.state[:4].tolist()
 
 
+@pytest.mark.slow
 def test_round_trip_tables_equal_and_evaluations_identical(trained, tmp_path):
     path, policy, _ = trained
     loaded = load_policy(path)
@@ -57,6 +59,7 @@ def test_round_trip_tables_equal_and_evaluations_identical(trained, tmp_path):
     assert la.decisions().epsilon.max() == 0.0  # greedy
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("credit", ["team", "difference"])
 def test_offline_equals_online_under_the_training_weights_and_differs_under_others(tmp_path, credit):
     path = tmp_path / "t.mcap"
@@ -70,6 +73,7 @@ def test_offline_equals_online_under_the_training_weights_and_differs_under_othe
     assert np.array_equal(other.tables.visits, online.tables.visits)  # the same decisions, other rewards
 
 
+@pytest.mark.slow
 def test_offline_over_two_games_equals_training_them_in_sequence(tmp_path):
     first, second = tmp_path / "1.mcap", tmp_path / "2.mcap"
     p1, _ = train(PAPER_WEIGHTS, path=first, opponent="brian", seconds=40.0, seed=1)
@@ -79,6 +83,7 @@ def test_offline_over_two_games_equals_training_them_in_sequence(tmp_path):
     assert offline.tables.equals(p2.tables)
 
 
+@pytest.mark.slow
 def test_same_seed_same_training_log_byte_for_byte(tmp_path):
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
@@ -102,6 +107,7 @@ class _PaysFor:
         return (actions == self.action).astype(np.float64)
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("action", [Action.DEFEND, Action.PASS_FORWARD])
 def test_mechanism_a_reward_for_one_action_makes_it_greedy_in_most_visited_states(action):
     team = LearnerTeam(mode="learn", rewards=_PaysFor(action))

@@ -190,6 +190,7 @@ _KILLED_WRITER = textwrap.dedent(
 )
 
 
+@pytest.mark.slow
 @pytest.mark.skipif(sys.platform == "win32", reason="SIGKILL")
 def test_killed_writer_process_leaves_a_recoverable_file(tmp_path):
     path = tmp_path / "killed.mcap"
@@ -399,6 +400,7 @@ _UNCLOSED_WRITER = textwrap.dedent(
 )
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize("ending", ["pass", "raise KeyboardInterrupt", "sys.exit(3)"])
 def test_writer_never_closed_is_finished_at_exit(tmp_path, ending):
     path = tmp_path / "unclosed.mcap"

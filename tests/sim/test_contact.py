@@ -50,6 +50,7 @@ def threshold_points(rng: np.random.Generator, cx: float, cy: float, at_m: float
     return out
 
 
+@pytest.mark.slow
 def test_circle_distance_is_pymunks_bit_for_bit() -> None:
     rng = np.random.default_rng(1)
     centres = [(float(x), float(y)) for x, y in rng.uniform(-1.3, 1.3, (40, 2))]
@@ -134,6 +135,7 @@ def random_world(seed: int) -> World:
     return w
 
 
+@pytest.mark.slow
 def test_world_move_and_ball_queries_agree_with_its_pymunk_space() -> None:
     """What the world decides by arithmetic, asked of the world's own pymunk space (corners included)."""
     rng = np.random.default_rng(4)

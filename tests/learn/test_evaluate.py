@@ -1,0 +1,50 @@
+"""The evaluation summary: per opponent the mean score rate, its 95% t interval (its width from t(n - 1)),
+wins, draws, losses and goals; the total; the schedule of games and seeds."""
+
+from __future__ import annotations
+
+import math
+
+import pytest
+
+from soccerlog.learn.evaluate import EvalResult, schedule, summarise, total
+
+
+def _r(opponent: str, own: int, opp: int, side: str = "west") -> EvalResult:
+    return EvalResult(opponent, side, 0, own, opp, 1000, "x.mcap")
+
+
+def test_summary_mean_interval_and_record_per_opponent():
+    results = [_r("brian", 3, 1), _r("brian", 0, 2, "east"), _r("null", 5, 0), _r("brian", 1, 1), _r("null", 2, 0)]
+    s = summarise(results)
+    assert list(s) == ["brian", "null"]  # first-seen order
+    b = s["brian"]
+    rates = [1.5, -2.0, 0.0]
+    mean = sum(rates) / 3
+    sd = math.sqrt(sum((x - mean) ** 2 for x in rates) / 2)
+    half = 4.302652729749462 * sd / math.sqrt(3)  # t(0.975, 2), scipy's value
+    assert b.mean == pytest.approx(mean, abs=1e-15)
+    assert b.ci95[0] == pytest.approx(mean - half, rel=1e-9) and b.ci95[1] == pytest.approx(mean + half, rel=1e-9)
+    assert (b.n, b.wins, b.draws, b.losses, b.goals_for, b.goals_against) == (3, 1, 1, 1, 4, 4)
+    n = s["null"]
+    assert n.mean == 3.5 and (n.wins, n.draws, n.losses, n.goals_for, n.goals_against) == (2, 0, 0, 7, 0)
+    half = 12.706204736174694 * math.sqrt(4.5) / math.sqrt(2)  # t(0.975, 1) * s / sqrt(2): rates 5 and 2
+    assert n.ci95 == pytest.approx((3.5 - half, 3.5 + half), rel=1e-9)
+    assert total(s) == pytest.approx(mean + 3.5)
+    assert n.to_dict()["ci95"] == list(n.ci95)
+
+
+def test_one_game_has_no_interval_and_equal_games_a_zero_width_one():
+    s = summarise([_r("kechze", 0, 3), _r("aik", 1, 0), _r("aik", 1, 0)])
+    assert s["kechze"].ci95 == (-3.0, -3.0) and s["kechze"].n == 1 and s["kechze"].losses == 1
+    assert s["aik"].ci95 == (1.0, 1.0) and s["aik"].wins == 2
+    assert summarise([]) == {} and total({}) == 0
+
+
+def test_schedule_every_opponent_on_both_sides_with_consecutive_seeds(tmp_path):
+    games = schedule("pol", ["null", "brian"], 2, 30.0, 10, tmp_path)
+    assert [(g.opponent, g.side, g.seed) for g in games] == [
+        (o, s, 10 + k) for o in ("null", "brian") for s in ("west", "east") for k in range(2)
+    ]
+    assert all(g.seconds == 30.0 for g in games)
+    assert games[3].path == str(tmp_path / "pol-vs-null-east-s11.mcap")
