@@ -159,6 +159,8 @@ def icc_oneway(groups: Sequence[Sequence[float]]) -> ICC:
 
     >>> round(icc_oneway([[1.0, 1.1], [2.0, 2.1], [3.0, 3.1]]).icc, 3)
     0.995
+    >>> icc_oneway([[2.0, 2.0], [2.0, 2.0]]).p  # no spread at all: no test
+    nan
     """
     data = np.asarray(groups, dtype=np.float64)
     if data.ndim != 2 or data.shape[0] < 2 or data.shape[1] < 2:
@@ -168,6 +170,9 @@ def icc_oneway(groups: Sequence[Sequence[float]]) -> ICC:
     msb = k * float(((data.mean(axis=1) - grand) ** 2).sum()) / (g - 1)
     msw = float(((data - data.mean(axis=1, keepdims=True)) ** 2).sum()) / (g * (k - 1))
     icc = (msb - msw) / (msb + (k - 1) * msw) if msb + (k - 1) * msw > 0 else 0.0
-    f = msb / msw if msw > 0 else math.inf
-    p = f_sf(f, g - 1, g * (k - 1)) if math.isfinite(f) else 0.0
+    if msw > 0:
+        f = msb / msw
+        p = f_sf(f, g - 1, g * (k - 1))
+    else:  # no spread within groups: F is infinite (p 0) if the groups differ, undefined (nan) if all are equal
+        f, p = (math.inf, 0.0) if msb > 0 else (math.nan, math.nan)
     return ICC(icc, f, p, max(0.0, (msb - msw) / k), msw, g, k)

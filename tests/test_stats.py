@@ -156,8 +156,8 @@ def test_icc_edge_cases() -> None:
     exact = icc_oneway([[1.0, 1.0], [2.0, 2.0]])  # no spread within: perfect agreement
     assert (exact.icc, exact.f, exact.p, exact.within_var) == (1.0, math.inf, 0.0, 0.0)
     assert exact.between_var == pytest.approx(0.5)
-    flat = icc_oneway([[3.0, 3.0], [3.0, 3.0]])  # no spread at all
-    assert flat.icc == 0.0
+    flat = icc_oneway([[3.0, 3.0], [3.0, 3.0]])  # no spread at all: F = 0 / 0, no evidence either way (scipy: nan)
+    assert flat.icc == 0.0 and math.isnan(flat.f) and math.isnan(flat.p)
     none = icc_oneway([[1.0, 2.0], [1.0, 2.0], [1.0, 2.0]])  # no spread between: ICC -1/(k-1)
     assert none.icc == pytest.approx(-1.0) and none.between_var == 0.0 and none.p == 1.0
     for bad in ([[1.0, 2.0]], [[1.0], [2.0]], [1.0, 2.0, 3.0]):
