@@ -93,6 +93,8 @@ def test_a_file_that_is_no_run_directory(tmp_path):
     (tmp_path / "full" / "notes.txt").write_text("mine")
     with pytest.raises(UserError, match="not a GA run directory"):
         evolve(tmp_path / "full", SMALL, LocalBackend(1))
+    with pytest.raises(UserError, match=r"full is not a GA run directory \(no settings.json\)"):
+        load_run(tmp_path / "full")
 
 
 @pytest.mark.slow

@@ -8,6 +8,7 @@ import pytest
 from soccerlog.learn.actions import Action
 from soccerlog.learn.control import LearnerControl, ball_player_of
 from soccerlog.sim import SimConfig, World
+from soccerlog.sim.types import Command
 from soccerlog.teams import sibhetero
 
 
@@ -33,3 +34,14 @@ def test_goalie_and_learners():
 def test_bad_players(players):
     with pytest.raises(ValueError, match="learning players"):
         LearnerControl(players)
+
+
+def test_motor_commands_play_the_learners_motors_as_given_and_the_goalie_as_sibhetero():
+    world = World(SimConfig(), np.random.default_rng(0))
+    obs = world.observations("east")
+    control = LearnerControl((1, 3))
+    motors = [Command(0.5, 0.25, True), Command(-1.0, 1.0, False)]
+    out = control.motor_commands(obs, motors, [11, 33])
+    assert out[1] == Command(0.5, 0.25, True, -1, 11) and out[3] == Command(-1.0, 1.0, False, -1, 33)
+    for p in (0, 2, 4):  # the players that do not learn play SibHeteroG's goalie
+        assert out[p] == sibhetero.decide(obs[p])

@@ -99,3 +99,14 @@ def test_decision_return_discounts_within_the_decision():
     w = s.discounts(2)
     assert w.tolist() == pytest.approx([1.0, 0.9**0.5, 0.9])
     assert decision_return(np.array([1.0, 2.0]), w) == pytest.approx(1.0 + 2.0 * 0.9**0.5)
+
+
+def test_greedy_actions_per_state_first_on_a_tie_and_minus_one_where_never_visited():
+    t = QTables.zeros(LearnerSettings())
+    t.q[0, 5] = [0.0, 2.0, 1.0, 2.0, 0.0]
+    t.visits[0, 5, 3] = 1
+    t.q[0, 6] = [-1.0, -3.0, -0.5, -2.0, -1.0]
+    t.visits[0, 6, 0] = 2
+    g = t.greedy()
+    assert g.shape == t.q.shape[:2] and g[0, 5] == 1 and g[0, 6] == 2
+    assert (np.delete(g[0], [5, 6]) == -1).all()

@@ -98,3 +98,12 @@ def test_a_mirrored_situation_gives_the_same_state_for_either_side(me, ball, mat
         _mirror(me), _mirror(ball), mates=[_mirror(m) for m in mates], opponents=[_mirror(p) for p in opps], side="east"
     )
     assert S.state_of(west) == S.state_of(east)
+
+
+def test_describe_names_every_part():
+    assert S.describe(S.encode(2, 0, 1, 2, 4)) == "midfield-left ball:own own-goal:even opp-goal:opp closest:ball"
+    assert S.describe(S.encode(5, 2, 0, 1, 3)) == (
+        "forward-right ball:opp own-goal:own opp-goal:even closest:own-goal,opp-goal"
+    )
+    assert S.describe(S.encode(0, 1, 1, 1, 0)).endswith("closest:-")
+    assert S.describe(S.encode(1, 1, 2, 0, 7)).split()[0::4] == ["defence-right", "closest:ball,own-goal,opp-goal"]
