@@ -22,7 +22,7 @@ from soccerlog.evolve.fitness import (
     read_individual,
     with_run,
 )
-from soccerlog.learn.evaluate import EvalResult
+from soccerlog.learn.evaluate import EvalResult, read_result
 from soccerlog.learn.policy import policy_from_log
 from soccerlog.reward import Weights
 
@@ -169,3 +169,21 @@ def test_fitness_settings_check_and_round_trip():
     ]:
         with pytest.raises(UserError, match=message):
             FitnessSettings(**kwargs)
+
+
+def test_an_evaluation_log_is_read_back_only_for_its_own_game_and_policy(played):
+    result, a, _, _ = played
+    fingerprint = recorder.open(a.eval_games()[0].path).config["learner"]["west"]["policy_sha256"]
+    for k, g in enumerate(a.eval_games()):
+        assert read_result(g.path, g, fingerprint) == result.games[k]  # one policy on both sides
+    g = a.eval_games()[0]  # null, west, k = 0
+    assert read_result(g.path, g, fingerprint) == result.games[0] and read_result(g.path) == result.games[0]
+    for other in (
+        replace(g, seconds=6.0),
+        replace(g, seed=g.seed + 1),
+        replace(g, opponent="brian"),
+        replace(g, side="east"),
+    ):
+        assert read_result(g.path, other, fingerprint) is None, other
+    assert read_result(g.path, g, "0" * 64) is None
+    assert read_result(str(Path(g.path).with_name("missing.mcap")), g) is None

@@ -263,3 +263,29 @@ def test_cma_is_seeded_and_deterministic_and_leaves_numpy_global_state_alone():
     np.random.seed(99)
     assert np.array_equal(a, run(3)) and not np.array_equal(a, run(4))
     assert a.shape == (3, 6, 12)
+
+
+def test_the_first_generations_are_pinned():
+    # a run directory is resumed by replaying ask/tell from the run seed (evolve/run.py): the draws, and the order
+    # they are made in, are part of the format (a change makes every existing run replay its individuals)
+    ga = GeneticAlgorithm(GASettings(population=6), np.random.default_rng(0))
+    first = ga.ask()
+    ga.tell(np.arange(6.0))
+    second = ga.ask()
+    assert first[:, :3].round(6).tolist() == [
+        [0.547847, -0.920853, -1.836106],
+        [1.429617, -1.865658, 0.918622],
+        [0.46154, -0.46529, 1.98884],
+        [-0.056659, 1.557951, 1.736174],
+        [-1.663939, 1.330577, 1.148393],
+        [-0.381793, -1.205948, -1.636988],
+    ]
+    assert second[:, :3].round(6).tolist() == [
+        [-0.381793, -1.205948, -1.636988],
+        [0.10272, 2.657672, -0.219955],
+        [-0.070304, 2.538715, 3.206375],
+        [0.589906, -1.010322, 1.986362],
+        [0.58283, -0.652808, 1.642053],
+        [0.161353, 0.576557, 2.006534],
+    ]
+    assert float(second.sum()) == pytest.approx(28.65316270260124, abs=1e-9)
