@@ -4,10 +4,13 @@ wins, draws, losses and goals; the total; the schedule of games and seeds."""
 from __future__ import annotations
 
 import math
+from pathlib import Path
 
 import pytest
 
-from soccerlog.learn.evaluate import EvalResult, schedule, summarise, total
+import recorder
+from soccerlog.learn.evaluate import EvalResult, evaluate, schedule, summarise, total
+from soccerlog.learn.games import parse_policy
 
 
 def _r(opponent: str, own: int, opp: int, side: str = "west") -> EvalResult:
@@ -48,3 +51,30 @@ def test_schedule_every_opponent_on_both_sides_with_consecutive_seeds(tmp_path):
     ]
     assert all(g.seconds == 30.0 for g in games)
     assert games[3].path == str(tmp_path / "pol-vs-null-east-s11.mcap")
+
+
+def test_evaluate_plays_each_game_in_this_process_then_reads_it_back(tmp_path):
+    spec = parse_policy("fixed:attack")
+    games = schedule("fa", ["null"], 1, 5.0, 4, tmp_path)
+    seen: list[EvalResult] = []
+    first = evaluate(spec, games, workers=1, on_result=seen.append)
+    assert [(r.opponent, r.side, r.seed, r.ticks) for r in first] == [
+        ("null", "west", 4, 100),
+        ("null", "east", 4, 100),
+    ]
+    assert [r.path for r in first] == [g.path for g in games] and seen == first
+    for r in first:
+        log = recorder.open(r.path)
+        (entry,) = log.config["learner"].values()
+        assert entry["mode"] == "fixed" and entry["policy_sha256"] == spec.fingerprint()
+        end = log.events[-1].detail
+        assert (r.goals_for, r.goals_against) == (
+            (end["west"], end["east"]) if r.side == "west" else (end["east"], end["west"])
+        )
+    stamps = [Path(g.path).stat().st_mtime_ns for g in games]
+    assert evaluate(spec, games) == first and [Path(g.path).stat().st_mtime_ns for g in games] == stamps
+    assert evaluate(spec, games, replay=True) == first  # played again: the same games
+    assert [Path(g.path).stat().st_mtime_ns for g in games] != stamps
+    other = parse_policy("fixed:defend")
+    assert evaluate(other, games[:1])[0].path == games[0].path  # another policy's log is not read back
+    assert recorder.open(games[0].path).config["learner"]["west"]["fixed_action"] == "defend"
