@@ -90,9 +90,17 @@ def t_ppf(q: float, df: float) -> float:
 
 
 def f_sf(f: float, d1: float, d2: float) -> float:
-    """P(F > f) for the F distribution with (d1, d2) degrees of freedom."""
+    """P(F > f) for the F distribution with (d1, d2) degrees of freedom: I_x(d2/2, d1/2) with
+    x = d2 / (d2 + d1 f); for small f, where x rounds to 1, 1 - I_{1-x}(d1/2, d2/2) with 1 - x computed as
+    d1 f / (d2 + d1 f) (not 1 for f = 2e-16).
+
+    >>> f_sf(0.0, 1, 2), f_sf(2.2e-16, 1, 2) < 1.0
+    (1.0, True)
+    """
     if f <= 0.0:
         return 1.0
+    if d1 * f < d2:
+        return 1.0 - betainc(d1 / 2.0, d2 / 2.0, d1 * f / (d2 + d1 * f))
     return betainc(d2 / 2.0, d1 / 2.0, d2 / (d2 + d1 * f))
 
 

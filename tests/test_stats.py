@@ -16,7 +16,8 @@ from soccerlog.stats import betainc, f_sf, icc_oneway, mean_ci, t_cdf, t_ppf, we
 # Welch's degrees of freedom are fractional and at least 1; the tables use n - 1 >= 1.
 DF = st.floats(1.0, 2000.0, allow_nan=False)
 Q = st.floats(0.0005, 0.9995, allow_nan=False)
-CASES = settings(max_examples=200, deadline=None)
+# derandomize: the same 200 cases on every run (CI must not turn red on a new draw); add a found case below
+CASES = settings(max_examples=200, deadline=None, derandomize=True)
 
 
 def _sample(seed: int, n: int, loc: float, scale: float) -> np.ndarray:
@@ -60,6 +61,12 @@ def test_f_survival_is_scipys(f: float, d1: float, d2: float) -> None:
 
 def test_f_survival_of_no_statistic_is_one() -> None:
     assert f_sf(0.0, 3, 10) == 1.0 and f_sf(-1.0, 3, 10) == 1.0
+
+
+@pytest.mark.parametrize("f, d1, d2", [(2.220446049250313e-16, 1.0, 2.0), (1e-9, 1.0, 40.0), (1e-6, 1.0, 1.0)])
+def test_f_survival_of_a_tiny_statistic(f: float, d1: float, d2: float) -> None:
+    # found by Hypothesis: d2 / (d2 + d1 f) rounded to 1 and the survival to 1.0 (scipy: 1 - 1.05e-8)
+    assert f_sf(f, d1, d2) == pytest.approx(float(sp.f.sf(f, d1, d2)), rel=1e-12) and f_sf(f, d1, d2) < 1.0
 
 
 @CASES
