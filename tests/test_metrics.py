@@ -454,6 +454,7 @@ def test_hull_zero_for_collinear_team(ks, slope, offset, vertical):
     assert compute_metrics(*state).west[0, COL["ownAreaOfConvexHull"]] == 0.0
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=4))
 def test_hull_matches_monotone_chain_reference(state):

@@ -4,6 +4,7 @@ distributions, t intervals of a mean, Welch's t test and the one-way ICC with it
 from __future__ import annotations
 
 import math
+import os
 
 import numpy as np
 import pytest
@@ -16,8 +17,9 @@ from soccerlog.stats import betainc, f_sf, icc_oneway, mean_ci, t_cdf, t_ppf, we
 # Welch's degrees of freedom are fractional and at least 1; the tables use n - 1 >= 1.
 DF = st.floats(1.0, 2000.0, allow_nan=False)
 Q = st.floats(0.0005, 0.9995, allow_nan=False)
-# derandomize: the same 200 cases on every run (CI must not turn red on a new draw); add a found case below
-CASES = settings(max_examples=200, deadline=None, derandomize=True)
+# derandomize: the same cases on every run (CI must not turn red on a new draw; add a found case below); 200 per
+# property, a fifth of them under mutation testing (mutmut sets MUTANT_UNDER_TEST)
+CASES = settings(max_examples=40 if os.environ.get("MUTANT_UNDER_TEST") else 200, deadline=None, derandomize=True)
 
 
 def _sample(seed: int, n: int, loc: float, scale: float) -> np.ndarray:
@@ -35,7 +37,15 @@ def test_betainc_is_scipys(a: float, b: float, x: float) -> None:
 @CASES
 @given(st.floats(-60.0, 60.0, allow_nan=False), DF)
 def test_t_cdf_is_scipys(t: float, df: float) -> None:
-    assert t_cdf(t, df) == pytest.approx(float(sp.t.cdf(t, df)), rel=1e-9, abs=1e-14)
+    if abs(t) < 1e-4:  # scipy's cdf is off by up to 1e-9 here (t = 1.2e-8, df = 1: 0.5 + 4.7e-9, not 0.5 + t/pi)
+        assert t_cdf(t, df) == pytest.approx(0.5 + t * float(sp.t.pdf(0.0, df)), rel=1e-15, abs=1e-12)
+    else:
+        assert t_cdf(t, df) == pytest.approx(float(sp.t.cdf(t, df)), rel=1e-9, abs=1e-14)
+
+
+def test_t_cdf_near_zero_is_the_cauchy_cdf_for_one_degree_of_freedom() -> None:
+    for t in (1.2275866423886366e-08, -3e-12, 1e-5):
+        assert t_cdf(t, 1.0) == pytest.approx(0.5 + math.atan(t) / math.pi, rel=1e-15, abs=1e-17)
 
 
 @CASES

@@ -39,6 +39,7 @@ def test_library_warnings_reach_the_user_as_one_line_each(
     ]
 
 
+@pytest.mark.slow
 def test_warnings_are_one_line_in_a_real_process(tmp_path: Path) -> None:
     code = (
         "import warnings, sys\n"

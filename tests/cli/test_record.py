@@ -173,6 +173,7 @@ def test_killed_recording_loses_at_most_10_s(tmp_path: Path) -> None:
     assert recorder.open(full).states().equals(states)
 
 
+@pytest.mark.slow
 def test_killed_recording_leaves_no_writer_and_a_partial_log_info_reads(
     tmp_path: Path, capsys: pytest.CaptureFixture[str]
 ) -> None:

@@ -6,6 +6,7 @@ from __future__ import annotations
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import recorder
 from soccerlog.env import SoccerBotsEnv, SoccerBotsParallelEnv
@@ -36,6 +37,7 @@ def same(a, b) -> bool:
     return type(a) is type(b) and a == b
 
 
+@pytest.mark.slow
 def test_same_seed_same_actions_same_episode_and_byte_identical_logs(tmp_path):
     traces, logs = [], []
     for name in ("a", "b", "c"):

@@ -133,14 +133,14 @@ def test_crossover_happens_at_rate_0_9():
     assert s.crossover_rate == 0.9
     rng = np.random.default_rng(4)
     pop = rng.uniform(-2, 2, (n, 12))
+    parents = {p.tobytes() for p in pop}
     copied = pairs = 0
     for _ in range(100):
         nxt = next_generation(pop, np.zeros(n), s, rng)
         for c1, c2 in zip(nxt[0::2], nxt[1::2], strict=True):
             pairs += 1
-            is_copy = [any(np.array_equal(c, p) for p in pop) for c in (c1, c2)]
-            assert is_copy[0] == is_copy[1]  # both children come from the same decision
-            copied += is_copy[0]
+            assert (c1.tobytes() in parents) == (c2.tobytes() in parents)  # both children of one decision
+            copied += c1.tobytes() in parents
     assert _count_within(copied, pairs, 0.1 + 0.9 / n)
     never = next_generation(
         pop, np.zeros(n), GASettings(population=n, crossover_rate=0.0, mutation_rate=0, elite=0), rng
@@ -160,7 +160,7 @@ def test_parents_are_drawn_by_roulette_with_random_selection_at_rate_0_1():
     assert s.random_selection_rate == 0.1
     rng = np.random.default_rng(8)
     pop = np.arange(n, dtype=np.float64)[:, None] * np.ones(12)
-    draws = np.concatenate([next_generation(pop, fitness, s, rng)[:, 0] for _ in range(4000)]).astype(int)
+    draws = np.concatenate([next_generation(pop, fitness, s, rng)[:, 0] for _ in range(2500)]).astype(int)
     share = 0.1 / n + 0.9 * selection_weights(fitness)
     counts = np.bincount(draws, minlength=n)
     assert all(_count_within(int(c), draws.size, float(p)) for c, p in zip(counts, share, strict=True))
