@@ -132,9 +132,10 @@ def test_welch_without_spread_and_too_small_samples() -> None:
     apart = welch([2.0, 2.0], [1.0, 1.0])
     assert (apart.diff, apart.ci95, apart.t, apart.p) == (1.0, (1.0, 1.0), math.inf, 0.0)
     assert welch([1.0, 1.0], [2.0, 2.0]).t == -math.inf
-    with pytest.raises(ValueError, match="at least two"):
+    message = "^Welch's test needs at least two values in each sample$"
+    with pytest.raises(ValueError, match=message):
         welch([1.0], [1.0, 2.0])
-    with pytest.raises(ValueError, match="at least two"):
+    with pytest.raises(ValueError, match=message):
         welch([1.0, 2.0], [1.0])
 
 
@@ -178,5 +179,5 @@ def test_icc_edge_cases() -> None:
     none = icc_oneway([[1.0, 2.0], [1.0, 2.0], [1.0, 2.0]])  # no spread between: ICC -1/(k-1)
     assert none.icc == pytest.approx(-1.0) and none.between_var == 0.0 and none.p == 1.0
     for bad in ([[1.0, 2.0]], [[1.0], [2.0]], [1.0, 2.0, 3.0]):
-        with pytest.raises(ValueError, match="two groups"):
+        with pytest.raises(ValueError, match="^the ICC needs at least two groups of at least two repeats each$"):
             icc_oneway(bad)

@@ -104,3 +104,16 @@ def test_bad_evolve_settings():
             EvolveSettings(**kwargs)
     EvolveSettings(seed=2**63 - 1, population=2, generations=1)
     assert EvolveSettings(optimizer="cma").to_dict()["optimizer_settings"]["population"] == 30
+
+
+def test_load_run_of_no_run_or_a_damaged_run_log(tmp_path):
+    with pytest.raises(UserError, match=r"^\S+/none is not a GA run directory \(no settings.json\)$"):
+        load_run(tmp_path / "none")
+    (tmp_path / "settings.json").write_text(json.dumps(SETTINGS.to_dict()))
+    (tmp_path / "run.mcap").write_bytes(b"not an mcap file at all")
+    with pytest.raises(UserError) as e:
+        load_run(tmp_path)
+    try:
+        recorder.open(tmp_path / "run.mcap")
+    except recorder.LogError as exc:
+        assert str(e.value) == str(exc) and "run.mcap" in str(e.value)  # the reader's own one-line reason
