@@ -14,7 +14,7 @@ from soccerlog.cli.main import main
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.fitness import FitnessSettings
-from soccerlog.evolve.reproduce import ReproduceSettings, reproduce, results_frame, table1
+from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce, results_frame, table1
 from soccerlog.evolve.run import EvolveSettings
 from soccerlog.metrics import METRIC_NAMES
 from soccerlog.reward import score_rate
@@ -201,3 +201,13 @@ def test_results_frame_takes_more_equal_weight_rows_than_polars_infers_from() ->
     frame = results_frame(rows)
     assert frame.height == 161
     assert frame["run"].null_count() == 160 and frame["run"][-1] == 0
+
+
+def test_the_quick_budget():
+    base = FitnessSettings(eval_seconds=200.0, eval_games=3, credit="difference")
+    q = quick(base, "signal")
+    f = q.evolve.fitness
+    assert (f.train_seconds, f.eval_seconds, f.eval_games, f.credit) == (60.0, 30.0, 1, "difference")
+    assert (q.evolve.population, q.evolve.generations, q.ga_runs, q.policies) == (6, 2, 2, 3)
+    assert (q.eval_games, q.eval_seconds, q.preset) == (1, 60.0, "signal")
+    assert quick(FitnessSettings(eval_seconds=10.0), "paper").evolve.fitness.eval_seconds == 10.0  # the shorter
