@@ -26,7 +26,7 @@ def test_an_address_where_nothing_listens_is_refused_at_once():
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]  # free again when the block ends: nothing listens there
     for address in (f"127.0.0.1:{port}", f"ray://127.0.0.1:{port}"):
-        with pytest.raises(UserError, match=rf"^--ray {address}: no Ray cluster answers there \(.*[Rr]efused.*\)$"):
+        with pytest.raises(UserError, match=rf"^--ray {address}: no Ray cluster answers there \(Connection refused\)$"):
             _check_address(address)
 
 
@@ -38,14 +38,16 @@ def test_an_address_where_something_listens_passes():
         _check_address(f"ray://127.0.0.1:{s.getsockname()[1]}")
 
 
-def test_local_backend_without_an_address():
+def test_local_backend_without_an_address_and_ray_with_one():
     backend = make_backend(3, None)
     assert isinstance(backend, LocalBackend) and backend.workers == 3
     backend.close()
+    with pytest.raises(UserError, match="^--ray 'nowhere': give host:port"):
+        make_backend(3, "nowhere")  # a Ray backend, whose address is checked first
 
 
 def test_write_atomic_creates_the_folder_and_leaves_no_temporary(tmp_path):
-    path = tmp_path / "g00" / "i01-train.mcap"
+    path = tmp_path / "run" / "g00" / "i01-train.mcap"  # a Ray worker's files land in folders yet to be made
     _write_atomic(path, b"abc")
     _write_atomic(path, b"defg")
     assert path.read_bytes() == b"defg" and sorted(p.name for p in path.parent.iterdir()) == ["i01-train.mcap"]
