@@ -60,9 +60,20 @@ def betainc(a: float, b: float, x: float) -> float:
 
 
 def t_cdf(t: float, df: float) -> float:
-    """P(T <= t) for Student's t with `df` degrees of freedom."""
-    x = df / (df + t * t)
-    tail = 0.5 * betainc(df / 2.0, 0.5, x)
+    """P(T <= t) for Student's t with `df` degrees of freedom.
+
+    The tail is I_x(df/2, 1/2) with x = df / (df + t^2); near t = 0, where x rounds to 1, it is taken from
+    the complement I_{1-x}(1/2, df/2) with 1 - x = t^2 / (df + t^2) computed as such (so that the
+    quantiles near the median are exact, not off by 1e-8).
+
+    >>> t_cdf(0.0, 5), t_cdf(1e-12, 5) > 0.5
+    (0.5, True)
+    """
+    t2 = t * t
+    if t2 < df:
+        tail = 0.5 - 0.5 * betainc(0.5, df / 2.0, t2 / (df + t2))
+    else:
+        tail = 0.5 * betainc(df / 2.0, 0.5, df / (df + t2))
     return 1.0 - tail if t > 0 else tail
 
 
@@ -79,9 +90,17 @@ def t_ppf(q: float, df: float) -> float:
 
 
 def f_sf(f: float, d1: float, d2: float) -> float:
-    """P(F > f) for the F distribution with (d1, d2) degrees of freedom."""
+    """P(F > f) for the F distribution with (d1, d2) degrees of freedom: I_x(d2/2, d1/2) with
+    x = d2 / (d2 + d1 f); for small f, where x rounds to 1, 1 - I_{1-x}(d1/2, d2/2) with 1 - x computed as
+    d1 f / (d2 + d1 f) (not 1 for f = 2e-16).
+
+    >>> f_sf(0.0, 1, 2), f_sf(2.2e-16, 1, 2) < 1.0
+    (1.0, True)
+    """
     if f <= 0.0:
         return 1.0
+    if d1 * f < d2:
+        return 1.0 - betainc(d1 / 2.0, d2 / 2.0, d1 * f / (d2 + d1 * f))
     return betainc(d2 / 2.0, d1 / 2.0, d2 / (d2 + d1 * f))
 
 
@@ -148,6 +167,8 @@ def icc_oneway(groups: Sequence[Sequence[float]]) -> ICC:
 
     >>> round(icc_oneway([[1.0, 1.1], [2.0, 2.1], [3.0, 3.1]]).icc, 3)
     0.995
+    >>> icc_oneway([[2.0, 2.0], [2.0, 2.0]]).p  # no spread at all: no test
+    nan
     """
     data = np.asarray(groups, dtype=np.float64)
     if data.ndim != 2 or data.shape[0] < 2 or data.shape[1] < 2:
@@ -157,6 +178,9 @@ def icc_oneway(groups: Sequence[Sequence[float]]) -> ICC:
     msb = k * float(((data.mean(axis=1) - grand) ** 2).sum()) / (g - 1)
     msw = float(((data - data.mean(axis=1, keepdims=True)) ** 2).sum()) / (g * (k - 1))
     icc = (msb - msw) / (msb + (k - 1) * msw) if msb + (k - 1) * msw > 0 else 0.0
-    f = msb / msw if msw > 0 else math.inf
-    p = f_sf(f, g - 1, g * (k - 1)) if math.isfinite(f) else 0.0
+    if msw > 0:
+        f = msb / msw
+        p = f_sf(f, g - 1, g * (k - 1))
+    else:  # no spread within groups: F is infinite (p 0) if the groups differ, undefined (nan) if all are equal
+        f, p = (math.inf, 0.0) if msb > 0 else (math.nan, math.nan)
     return ICC(icc, f, p, max(0.0, (msb - msw) / k), msw, g, k)

@@ -283,6 +283,7 @@ def test_possession_codes_and_values():
 # ---------------------------------------------------------------------------------------- against reference
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_matches_reference_on_edge_case_states(state, prev_has):
@@ -399,6 +400,7 @@ def test_separation_edge_cases(a0, a1, b0, obj, hit):
     assert sep_case(a0, a1, b0, obj) is hit
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=3))
 def test_vectorised_separation_equals_brute_force(state):
@@ -452,6 +454,7 @@ def test_hull_zero_for_collinear_team(ks, slope, offset, vertical):
     assert compute_metrics(*state).west[0, COL["ownAreaOfConvexHull"]] == 0.0
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(max_ticks=4))
 def test_hull_matches_monotone_chain_reference(state):
@@ -476,6 +479,7 @@ def in_field(state):
     return tuple(np.clip(a, -FIELD_HALF, FIELD_HALF) for a in state)
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_ranges(state):
@@ -503,6 +507,7 @@ SAME_STATE_SWAP = {
 }
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states())
 def test_perspectives_swap_own_and_opp(state):
@@ -514,6 +519,7 @@ def test_perspectives_swap_own_and_opp(state):
         np.testing.assert_array_equal(np.isin(w, list(mine)), np.isin(e, list(theirs)))
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
@@ -530,6 +536,7 @@ def test_swapping_sides_with_x_mirror_swaps_perspectives(state, prev_has):
     assert s.last_has == m.last_has[::-1]
 
 
+@pytest.mark.slow
 @settings(max_examples=examples(150), deadline=None)
 @given(states(), st.tuples(st.booleans(), st.booleans()))
 def test_y_mirror_leaves_metrics_unchanged(state, prev_has):

@@ -8,6 +8,7 @@ import warnings
 from pathlib import Path
 
 import polars as pl
+import pytest
 
 import analysis
 import recorder
@@ -17,6 +18,7 @@ ROOT = Path(__file__).resolve().parent.parent
 SAMPLES = ROOT / "sample_logs"
 
 
+@pytest.mark.slow
 def test_make_samples_rebuilds_every_sample_byte_for_byte() -> None:
     out = subprocess.run(
         [sys.executable, str(SAMPLES / "make_samples.py"), "--check"], capture_output=True, text=True, timeout=600

@@ -6,6 +6,7 @@ import itertools
 import math
 
 import numpy as np
+import pytest
 from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
@@ -86,6 +87,7 @@ point = st.tuples(coord, ycoord)
 
 
 # Most draws put two robots closer than 0.12 and are rejected: on a loaded machine generation is slow.
+@pytest.mark.slow
 @settings(deadline=None, suppress_health_check=[HealthCheck.too_slow, HealthCheck.filter_too_much])
 @given(
     me=point, ball=point, mates=st.lists(point, min_size=4, max_size=4), opps=st.lists(point, min_size=5, max_size=5)
@@ -112,3 +114,12 @@ def test_a_projection_is_idempotent_and_keeps_what_its_encoding_keeps(state, enc
     if encoding == "region_ball":
         assert (a["bits"] & 4) == (b["bits"] & 4) and b["ball_vo"] == b["own_goal_vo"] == b["opp_goal_vo"] == 0
     assert project_states(np.array([state, -1]), encoding).tolist() == [once, -1]
+
+
+def test_describe_names_every_part():
+    assert S.describe(S.encode(2, 0, 1, 2, 4)) == "midfield-left ball:own own-goal:even opp-goal:opp closest:ball"
+    assert S.describe(S.encode(5, 2, 0, 1, 3)) == (
+        "forward-right ball:opp own-goal:own opp-goal:even closest:own-goal,opp-goal"
+    )
+    assert S.describe(S.encode(0, 1, 1, 1, 0)).endswith("closest:-")
+    assert S.describe(S.encode(1, 1, 2, 0, 7)).split()[0::4] == ["defence-right", "closest:ball,own-goal,opp-goal"]
