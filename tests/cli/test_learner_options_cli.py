@@ -7,6 +7,7 @@ import json
 from pathlib import Path
 
 import numpy as np
+import pytest
 
 import recorder
 from soccerlog.cli.main import main
@@ -58,6 +59,7 @@ def test_bad_learner_options_are_one_line_errors(tmp_path, capsys):
         assert not Path(out).exists()
 
 
+@pytest.mark.slow
 def test_learn_start_continues_a_policy_and_set_changes_the_reward(tmp_path, capsys):
     train_log = tmp_path / "t.mcap"
     assert (
@@ -80,6 +82,7 @@ def test_learn_start_continues_a_policy_and_set_changes_the_reward(tmp_path, cap
     capsys.readouterr()
 
 
+@pytest.mark.slow
 def test_evolve_stores_the_learner_preset_in_its_settings_and_its_logs(tmp_path):
     out = tmp_path / "ga"
     args = ["evolve", "-o", str(out), "--population", "2", "--generations", "1", "--train-seconds", "5"]

@@ -73,6 +73,7 @@ def test_offline_equals_online_under_the_training_weights_and_differs_under_othe
     assert np.array_equal(other.tables.visits, online.tables.visits)  # the same decisions, other rewards
 
 
+@pytest.mark.slow
 @pytest.mark.parametrize(
     ("changes", "seconds", "seed"),
     [
