@@ -866,12 +866,11 @@ def serve_web(
 def _die_with_parent() -> None:
     """In the server's process before it starts (Linux): be sent SIGTERM when the process that started it
     ends, however it ends (killed included), so no server is left listening behind a dead command."""
-    if sys.platform.startswith("linux"):
-        import ctypes
-        import signal
+    import signal
 
-        pr_set_pdeathsig = 1
-        ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, int(signal.SIGTERM))
+    from soccerlog.signals import die_with_parent
+
+    die_with_parent(signal.SIGTERM)
 
 
 def _strip_ansi(text: str) -> str:

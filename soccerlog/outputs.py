@@ -24,6 +24,11 @@ under its name only once it is whole:
   is a folder of files (``tournament``): a folder holding ``marker`` is the command's own and is resumed;
   any other non-empty folder is refused unless ``force``; ``locked_dir`` holds ``DIR/.soccerlog.lock``.
 - ``partial_path(path)``: ``OUT.partial``, the name an unfinished output has.
+- ``atomic_file(path)``, ``atomic_write_bytes(path, data)``, ``atomic_write_text(path, text)``: a file
+  inside a command's own (locked) output folder, written to a hidden temporary name in the same folder and
+  renamed onto ``path`` (``os.replace``) once whole; the temporary file is removed if the write fails.
+- ``drop_inherited_locks()``: in a forked worker, close its copies of the parent's locks, so that a lock
+  is held by the command's own process only (and is free as soon as it ends).
 
 Logs follow the same convention through ``soccerlog.recording.RecordingSink``: the log is written as
 ``OUT.partial`` (the lock is taken in the game process, the forked writer writes to it by name) and renamed
@@ -125,11 +130,26 @@ def check_output(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = ()
     return out
 
 
+#: The locks this process holds (by descriptor), so that a forked worker can drop its copies.
+_HELD: dict[int, OutputLock] = {}
+
+
+def drop_inherited_locks() -> None:
+    """In a freshly forked worker: close the descriptors of the parent's locks (the parent keeps its lock:
+    a flock lasts while any descriptor of it is open, and the worker's copy would keep it past the parent)."""
+    for fd, lock in list(_HELD.items()):
+        with contextlib.suppress(OSError):
+            os.close(fd)
+        lock._fd = -1
+    _HELD.clear()
+
+
 class OutputLock:
     """An exclusive, non-blocking lock on an open file (flock); released by ``release`` or process exit."""
 
     def __init__(self, path: Path, fd: int) -> None:
         self.path, self._fd = path, fd
+        _HELD[fd] = self
 
     @classmethod
     def acquire(cls, path: Path, busy: str) -> OutputLock:
@@ -157,6 +177,7 @@ class OutputLock:
 
     def release(self) -> None:
         if self._fd >= 0:
+            _HELD.pop(self._fd, None)
             os.close(self._fd)  # drops the flock (forked children holding the descriptor keep it until they end)
             self._fd = -1
 
@@ -177,6 +198,34 @@ def lock_partial(path: PathLike, *, force: bool) -> OutputLock:
 def commit(partial: PathLike, path: PathLike) -> None:
     """Move a finished partial file onto its final name (atomically, on the same file system)."""
     os.replace(partial, path)
+
+
+@contextlib.contextmanager
+def atomic_file(path: PathLike) -> Iterator[Path]:
+    """Yield a hidden temporary name next to ``path`` to write to; rename it onto ``path`` when the block
+    ends normally, remove it when the block raises. For files inside a command's own locked folder (no
+    ``--force`` rules, no lock of its own: the folder's lock covers it)."""
+    out = Path(path)
+    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
+    try:
+        yield tmp
+        os.replace(tmp, out)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def atomic_write_bytes(path: PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` whole or not at all (``atomic_file``)."""
+    with atomic_file(path) as tmp:
+        tmp.write_bytes(data)
+
+
+def atomic_write_text(path: PathLike, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` whole or not at all (``atomic_file``)."""
+    with atomic_file(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
 
 
 @contextlib.contextmanager

@@ -13,9 +13,7 @@ from __future__ import annotations
 
 import json
 import math
-import multiprocessing
 import os
-import signal
 import time
 from collections.abc import Callable, Iterable, Sequence
 from dataclasses import asdict, dataclass
@@ -26,7 +24,9 @@ import polars as pl
 import recorder
 from soccerlog.errors import UserError
 from soccerlog.game import MAX_SEED, GameConfig, play_game
-from soccerlog.outputs import locked_dir
+from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir
+from soccerlog.pool import default_workers, run_tasks
+from soccerlog.signals import interrupts_held
 from soccerlog.teams import make_team
 
 GAMES_DIR = "games"
@@ -155,15 +155,6 @@ def _play_star(args: tuple[Fixture, float, Path | None]) -> GameRecord:
     return play_fixture(*args)
 
 
-def _ignore_sigint() -> None:
-    """Workers leave Ctrl-C to the parent, which stops them and keeps DIR consistent."""
-    signal.signal(signal.SIGINT, signal.SIG_IGN)
-
-
-def default_workers() -> int:
-    return os.cpu_count() or 1
-
-
 def run_fixtures(
     fixtures: Sequence[Fixture],
     seconds: float,
@@ -171,44 +162,19 @@ def run_fixtures(
     on_result: Callable[[GameRecord], None],
     logs_dir: Path | None = None,
 ) -> None:
-    """Play `fixtures`, `workers` at a time (in this process when 1), calling `on_result` as each ends; each
-    game is recorded in `logs_dir` when given.
+    """Play `fixtures`, `workers` at a time (in this process when 1; ``soccerlog.pool``), calling
+    `on_result` as each ends; each game is recorded in `logs_dir` when given.
 
     On KeyboardInterrupt the pool is terminated (games under way are dropped) and the interrupt re-raised.
     """
-    if workers <= 1 or len(fixtures) <= 1:
-        for f in fixtures:
-            on_result(play_fixture(f, seconds, logs_dir))
-        return
-    # fork: workers start at once and need no re-import of the caller's main module (spawn would re-run it)
-    method = "fork" if "fork" in multiprocessing.get_all_start_methods() else "spawn"
-    ctx = multiprocessing.get_context(method)
-    pool = ctx.Pool(min(workers, len(fixtures)), initializer=_ignore_sigint)
-    try:
-        for record in pool.imap_unordered(_play_star, [(f, seconds, logs_dir) for f in fixtures]):
-            on_result(record)
-        pool.close()
-    except BaseException:
-        pool.terminate()
-        raise
-    finally:
-        pool.join()
+    run_tasks(_play_star, [(f, seconds, logs_dir) for f in fixtures], workers, on_result)
 
 
 # -------------------------------------------------------------------------------------------- storage
-def _write_atomic(path: Path, text: str | bytes) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    if isinstance(text, str):
-        tmp.write_text(text, encoding="utf-8")
-    else:
-        tmp.write_bytes(text)
-    os.replace(tmp, path)
-
-
 def save_game(out_dir: Path, record: GameRecord) -> None:
     games = out_dir / GAMES_DIR
     games.mkdir(parents=True, exist_ok=True)
-    _write_atomic(games / f"{record.fixture.key}.json", json.dumps(asdict(record), sort_keys=True) + "\n")
+    atomic_write_text(games / f"{record.fixture.key}.json", json.dumps(asdict(record), sort_keys=True) + "\n")
 
 
 def load_games(out_dir: Path) -> list[GameRecord]:
@@ -331,24 +297,16 @@ def rebuild(out_dir: Path) -> list[GameRecord]:
     """Rewrite games.parquet and table.md from every game stored in DIR; return the records."""
     records = load_games(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    tmp = out_dir / f".{GAMES_PARQUET}.tmp{os.getpid()}"
-    games_frame(records).write_parquet(tmp)
-    os.replace(tmp, out_dir / GAMES_PARQUET)
-    _write_atomic(out_dir / TABLE_MD, render_table(records))
+    with atomic_file(out_dir / GAMES_PARQUET) as tmp:
+        games_frame(records).write_parquet(tmp)
+    atomic_write_text(out_dir / TABLE_MD, render_table(records))
     return records
 
 
 def _rebuild_uninterrupted(out_dir: Path) -> None:
     """rebuild() with Ctrl-C held off (only possible in the main thread), so a second one cannot cut it."""
-    try:
-        previous = signal.signal(signal.SIGINT, signal.SIG_IGN)
-    except ValueError:  # not the main thread
+    with interrupts_held():
         rebuild(out_dir)
-        return
-    try:
-        rebuild(out_dir)
-    finally:
-        signal.signal(signal.SIGINT, previous)
 
 
 # ----------------------------------------------------------------------------------------- tournament

@@ -251,14 +251,16 @@ def test_points_and_cross_table_from_real_results(played: tuple[Path, Path]) -> 
 
 
 def test_workers_leave_ctrl_c_to_the_parent() -> None:
-    from soccerlog.tournament import _ignore_sigint
+    from soccerlog.signals import worker_signals
 
-    previous = signal.getsignal(signal.SIGINT)
+    previous = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
     try:
-        _ignore_sigint()
+        worker_signals()
         assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+        assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the pool's terminate ends it silently
     finally:
-        signal.signal(signal.SIGINT, previous)
+        signal.signal(signal.SIGINT, previous[0])
+        signal.signal(signal.SIGTERM, previous[1])
 
 
 def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch) -> None:
@@ -428,12 +430,12 @@ def test_an_empty_tournament_folder_rebuilds_an_empty_table(tmp_path: Path) -> N
 def test_one_worker_plays_in_this_process_and_reports_each_game(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    import soccerlog.tournament as t
+    import soccerlog.pool
 
     def no_pool(method: str) -> None:
         raise AssertionError("a process pool was started for one worker")
 
-    monkeypatch.setattr(t.multiprocessing, "get_context", no_pool)
+    monkeypatch.setattr(soccerlog.pool.multiprocessing, "get_context", no_pool)
     reported: list[GameRecord] = []
     start = time.perf_counter()
     report = run_tournament(["null", "brian"], [1], SHORT_S, tmp_path / "t", workers=1, on_result=reported.append)

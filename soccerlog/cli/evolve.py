@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 
 from tqdm import tqdm
@@ -13,6 +12,7 @@ from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings, evolve
 from soccerlog.pool import default_workers
+from soccerlog.signals import terminate_as_interrupt
 
 
 def add_fitness_options(p: argparse.ArgumentParser) -> None:
@@ -108,15 +108,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def sigterm_as_interrupt() -> None:
-    """SIGTERM stops a run like Ctrl-C: workers are terminated, finished individuals are kept."""
-
-    def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, handler)
-
-
 def progress(quiet: bool, settings: EvolveSettings):
     """Callbacks drawing one progress bar per generation."""
     bars: list[tqdm] = []
@@ -150,10 +141,10 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
     settings = EvolveSettings(args.optimizer, args.population, args.generations, args.seed, fitness_from(args))
     backend = make_backend(args.workers, args.ray)
-    sigterm_as_interrupt()
     start, result, close = progress(args.quiet, settings)
     try:
-        out = evolve(args.output, settings, backend, start, result)
+        with terminate_as_interrupt():  # SIGTERM stops a run as Ctrl-C does; finished individuals are kept
+            out = evolve(args.output, settings, backend, start, result)
     finally:
         close()
         backend.close()

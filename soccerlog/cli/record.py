@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 
 from tqdm import tqdm
@@ -13,6 +12,7 @@ from soccerlog.game import play_game
 from soccerlog.outputs import check_output, partial_path
 from soccerlog.recording import RecordingSink
 from soccerlog.reward import Weights, load_weights
+from soccerlog.signals import StopRequest
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -31,34 +31,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
-
-
-class StopRequest:
-    """Set by Ctrl-C (SIGINT) or SIGTERM: the game stops after the current tick and the log is finished.
-    A second Ctrl-C interrupts at once (the log is still closed, possibly without its last batch)."""
-
-    def __init__(self) -> None:
-        self.requested = False
-        self._previous: dict[int, object] = {}
-
-    def __call__(self) -> bool:
-        return self.requested
-
-    def handle(self, signum: int, frame: object) -> None:
-        if self.requested and signum == signal.SIGINT:
-            raise KeyboardInterrupt
-        self.requested = True
-
-    @classmethod
-    def install(cls) -> StopRequest:
-        stop = cls()
-        for signum in (signal.SIGINT, signal.SIGTERM):
-            stop._previous[signum] = signal.signal(signum, stop.handle)
-        return stop
-
-    def restore(self) -> None:
-        for signum, handler in self._previous.items():
-            signal.signal(signum, handler)  # type: ignore[arg-type]
 
 
 def run(args: argparse.Namespace) -> int:

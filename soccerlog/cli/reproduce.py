@@ -8,12 +8,13 @@ from dataclasses import replace
 
 from tqdm import tqdm
 
-from soccerlog.cli.evolve import add_run_options, sigterm_as_interrupt
+from soccerlog.cli.evolve import add_run_options
 from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import PRESETS
 from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings
+from soccerlog.signals import terminate_as_interrupt
 
 
 def _describe(name: str) -> str:
@@ -76,7 +77,6 @@ def run(args: argparse.Namespace) -> int:
         evolve = EvolveSettings(args.optimizer, args.population, args.generations, 0, fitness)
         settings = ReproduceSettings(evolve, args.ga_runs, args.policies, args.eval_games, preset=args.preset)
     backend = make_backend(args.workers, args.ray)
-    sigterm_as_interrupt()
     bars: list[tqdm] = []
 
     def stage(name: str, n: int) -> None:
@@ -94,7 +94,8 @@ def run(args: argparse.Namespace) -> int:
         )
 
     try:
-        out = reproduce(args.output, settings, backend, stage, lambda r: bars[-1].update(1) if bars else None)
+        with terminate_as_interrupt():  # SIGTERM stops it as Ctrl-C does
+            out = reproduce(args.output, settings, backend, stage, lambda r: bars[-1].update(1) if bars else None)
     finally:
         if bars:
             bars[-1].close()

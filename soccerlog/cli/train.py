@@ -9,13 +9,13 @@ from tqdm import tqdm
 
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_team
-from soccerlog.cli.record import StopRequest
 from soccerlog.game import check_game_values
 from soccerlog.learn.games import train
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import check_output
 from soccerlog.reward import Weights, load_weights
+from soccerlog.signals import StopRequest
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import signal
 import sys
 import time
 from pathlib import Path
@@ -11,6 +10,7 @@ from pathlib import Path
 from soccerlog.cli.logs import add_strict_option, warnings_reported
 from soccerlog.errors import UserError
 from soccerlog.outputs import atomic_output, check_output
+from soccerlog.signals import terminate_as_interrupt
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -121,8 +121,7 @@ def run(args: argparse.Namespace) -> int:
             view.save_rrd(data, tmp)
         print(f"{out}: {what}, {out.stat().st_size / 1e6:.1f} MB")
     if args.web:
-        previous = signal.signal(signal.SIGTERM, _interrupt)  # SIGTERM stops serving as Ctrl-C does
-        try:
+        with terminate_as_interrupt():  # SIGTERM stops serving as Ctrl-C does
             server = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port, bind=args.bind)
             try:
                 print(f"serving {what} at {server.url}  (Ctrl-C to stop)", flush=True)
@@ -134,10 +133,4 @@ def run(args: argparse.Namespace) -> int:
                 print("soccerlog view: stopped serving", file=sys.stderr)
             finally:
                 server.stop()
-        finally:
-            signal.signal(signal.SIGTERM, previous)
     return 0
-
-
-def _interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt

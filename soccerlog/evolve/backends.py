@@ -9,16 +9,15 @@ its node and returns the logs' bytes with its result; the driver writes them int
 
 from __future__ import annotations
 
-import os
 import socket
 import tempfile
 from collections.abc import Callable, Sequence
 from dataclasses import replace
-from pathlib import Path
 from typing import Protocol
 
 from soccerlog.errors import UserError
 from soccerlog.evolve.fitness import Individual, IndividualResult, evaluate_individual, read_individual, with_run
+from soccerlog.outputs import atomic_write_bytes
 from soccerlog.pool import run_tasks
 
 RAY_CONNECT_TIMEOUT_S = 10.0
@@ -52,13 +51,6 @@ def _ray_task(ind: Individual) -> tuple[IndividualResult, dict[str, bytes]]:
         result = evaluate_individual(local)
         files = {p.name: p.read_bytes() for p in local.paths()}
     return result, files
-
-
-def _write_atomic(path: Path, data: bytes) -> None:
-    path.parent.mkdir(parents=True, exist_ok=True)
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_bytes(data)
-    os.replace(tmp, path)
 
 
 def _check_address(address: str) -> None:
@@ -105,8 +97,9 @@ class RayBackend:
                 done, pending = ray.wait(pending, num_returns=1)
                 played, files = ray.get(done[0])
                 ind = by_ref[done[0]]
+                ind.folder.mkdir(parents=True, exist_ok=True)
                 for name, data in files.items():
-                    _write_atomic(ind.folder / name, data)
+                    atomic_write_bytes(ind.folder / name, data)
                 result = read_individual(ind)  # from the logs as they now lie in the run directory
                 if result is None:
                     raise RuntimeError(f"{ind.folder / ind.stem}: the logs a Ray worker returned are incomplete")

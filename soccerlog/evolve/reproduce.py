@@ -36,7 +36,7 @@ from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResu
 from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, check_settings_dir, evolve
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
 from soccerlog.metrics import METRIC_NAMES
-from soccerlog.outputs import locked_dir
+from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir
 from soccerlog.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
 
@@ -202,14 +202,12 @@ def _reproduce(out: Path, settings: ReproduceSettings, backend: Backend, on_stag
                 }
             )
     results = results_frame(rows)
-    tmp = out / f".results.parquet.tmp{os.getpid()}"
-    results.write_parquet(tmp)
-    os.replace(tmp, out / "results.parquet")
+    with atomic_file(out / "results.parquet") as tmp:
+        results.write_parquet(tmp)
     t1 = table1(results, settings)
     t2 = table2({k: v for k, v in weight_sets.items() if k != "equal"})
     for name, text in (("table1.md", t1), ("table2.md", t2)):
-        (out / f".{name}.tmp").write_text(text, encoding="utf-8")
-        os.replace(out / f".{name}.tmp", out / name)
+        atomic_write_text(out / name, text)
     return Reproduction(settings, runs, results, t1, t2)
 
 

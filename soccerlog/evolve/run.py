@@ -33,7 +33,7 @@ from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.cmaes import CMAES, CMASettings
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed, read_individual
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
-from soccerlog.outputs import LOCK_NAME, check_output_dir, locked_dir
+from soccerlog.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
 from soccerlog.reward import Weights
 
 SETTINGS_JSON = "settings.json"
@@ -147,21 +147,14 @@ def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
     check_output_dir(folder, force=False, marker=SETTINGS_JSON)  # writable (also as root), not being written
     if not path.exists():
         folder.mkdir(exist_ok=True)
-        _write_atomic(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+        atomic_write_text(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
 
 
 def write_run_log(run_dir: Path, result: RunResult) -> None:
     """``run.mcap``: every generation's individuals and summary (written whole, then renamed into place)."""
-    tmp = run_dir / f".{RUN_LOG}.tmp{os.getpid()}"
     config = {"kind": "run", "evolve": result.settings.to_dict(), "soccerlog_version": __version__}
     best_f, best_w, best_g, best_i = -np.inf, np.zeros(12), 0, 0
-    with recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS) as w:
+    with atomic_file(run_dir / RUN_LOG) as tmp, recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS) as w:
         for g in result.generations:
             f = g.fitness
             w.write_individuals(
@@ -188,7 +181,6 @@ def write_run_log(run_dir: Path, result: RunResult) -> None:
                     best_index=np.array([best_i]),
                 )
             )
-    os.replace(tmp, run_dir / RUN_LOG)
 
 
 def evolve(
@@ -239,7 +231,7 @@ def _evolve(run_dir, settings, backend, on_generation_start, on_result) -> RunRe
         result.generations.append(gen)
         opt.tell(gen.fitness)
         write_run_log(run_dir, result)
-        _write_atomic(run_dir / BEST_JSON, json.dumps(result.best_weights.to_dict(), indent=2) + "\n")
+        atomic_write_text(run_dir / BEST_JSON, json.dumps(result.best_weights.to_dict(), indent=2) + "\n")
     return result
 
 
