@@ -18,6 +18,7 @@ from soccerlog.errors import UserError
 from soccerlog.evolve.backends import LocalBackend, RayBackend
 from soccerlog.evolve.fitness import FitnessSettings, Individual, individual_seed, read_individual
 from soccerlog.evolve.run import EvolveSettings, evolve, load_run
+from soccerlog.outputs import check_output_dir
 
 FIT = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
 SMALL = EvolveSettings(population=4, generations=2, seed=3, fitness=FIT)
@@ -111,27 +112,39 @@ def seed_is_stable() -> bool:
     return individual_seed(3, 0, 1) == individual_seed(3, 0, 1) != individual_seed(3, 1, 0)
 
 
-def _interrupted_then_resumed(tmp_path: Path, sig: int) -> Path:
+def _interrupted_then_resumed(tmp_path: Path, how: str) -> Path:
+    """Stop `soccerlog evolve` mid-generation (Ctrl-C or SIGTERM or SIGKILL to its process group, or a
+    SIGKILL to the command alone, its workers left to die with it), then resume it at once."""
     run_dir = tmp_path / "run"
     cmd = [sys.executable, "-m", "soccerlog.cli.main", *CLI, "-o", str(run_dir)]
-    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.PIPE, stderr=subprocess.PIPE)
+    proc = subprocess.Popen(cmd, start_new_session=True, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE)
     deadline = time.monotonic() + 300
     while time.monotonic() < deadline and not list((run_dir / "g01").glob("i0*-train.mcap*")):
         time.sleep(0.05)
     assert proc.poll() is None, "the run ended before it could be interrupted"
-    os.killpg(proc.pid, sig)  # to the whole process group, as Ctrl-C or a dying machine does
-    proc.communicate(timeout=120)
+    if how == "SIGKILL-command":
+        proc.kill()
+        proc.wait(timeout=120)  # not communicate(): an orphaned worker would hold stderr open
+        err = ""
+        # no worker lives on holding the run's lock: the folder is free the moment the command is gone
+        check_output_dir(run_dir, force=False, marker="settings.json")
+    else:
+        os.killpg(proc.pid, getattr(signal, how))  # as Ctrl-C, a stop or a dying machine reaches every process
+        err = proc.communicate(timeout=120)[1].decode()
     assert proc.returncode != 0
-    assert not (run_dir / "g01" / "i03-eval-schemademo-west-0.mcap").exists() or sig == signal.SIGKILL
-    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)
+    if how in ("SIGINT", "SIGTERM"):
+        assert proc.returncode == 130 and "Traceback" not in err, err  # no worker's KeyboardInterrupt either
+    assert not (run_dir / "g01" / "i03-eval-schemademo-west-0.mcap").exists() or how.startswith("SIGKILL")
+    done = subprocess.run(cmd, capture_output=True, text=True, timeout=600)  # at once: no wait for orphans
     assert done.returncode == 0, done.stderr
+    assert "Traceback" not in done.stderr, done.stderr
     return run_dir
 
 
-@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["SIGTERM", "SIGKILL"])
-def test_stopped_mid_generation_then_resumed_equals_an_uninterrupted_run(reference, tmp_path, sig):
+@pytest.mark.parametrize("how", ["SIGINT", "SIGTERM", "SIGKILL", "SIGKILL-command"])
+def test_stopped_mid_generation_then_resumed_equals_an_uninterrupted_run(reference, tmp_path, how):
     ref_dir, _ = reference
-    run_dir = _interrupted_then_resumed(tmp_path, sig)
+    run_dir = _interrupted_then_resumed(tmp_path, how)
     _, ref_ind, ref_gen = load_run(ref_dir)
     _, ind, gen = load_run(run_dir)
     assert ind.equals(ref_ind) and gen.equals(ref_gen)  # the final population, fitness and best so far
