@@ -61,6 +61,11 @@ def register(sub: argparse._SubParsersAction) -> None:
         "--workers", type=int, default=default_workers(), help="games played at once (default: one per core)"
     )
     p.add_argument("--replay", action="store_true", help="play every game again, even those already in DIR")
+    p.add_argument(
+        "--force",
+        action="store_true",
+        help="replace logs in DIR of another configuration (another --seconds, or another policy of the same name)",
+    )
     p.add_argument("--json", action="store_true", help="print the summary as JSON")
     p.add_argument("--quiet", action="store_true", help="no progress bar")
     p.set_defaults(func=run)
@@ -96,7 +101,9 @@ def run(args: argparse.Namespace) -> int:
         leave=False,
     )
     with bar, locked_dir(out):
-        results = evaluate(spec, games, workers=args.workers, replay=args.replay, on_result=lambda r: bar.update(1))
+        results = evaluate(
+            spec, games, workers=args.workers, replay=args.replay, force=args.force, on_result=lambda r: bar.update(1)
+        )
     summary = summarise(results)
     if args.json:
         doc = {

@@ -33,7 +33,7 @@ def register(sub: argparse._SubParsersAction) -> None:
 
 def run(args: argparse.Namespace) -> int:
     weights = load_weights(args.weights)
-    out = check_output(args.output, force=args.force, inputs=args.logs)
+    out = check_output(args.output, force=args.force, inputs=[*args.logs, args.weights])
     with warnings_reported("learn"):
         policy = learn_offline(args.logs, weights, credit=args.credit)
     with atomic_output(out, force=args.force) as tmp:

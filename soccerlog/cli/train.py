@@ -67,7 +67,8 @@ def run(args: argparse.Namespace) -> int:
     check_team(args.opponent)
     check_game_values(args.seconds, args.seed, names=("--seconds", "--seed"))
     weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
-    out = check_output(args.output, force=args.force, inputs=[args.start] if args.start else [])
+    inputs = [p for p in (args.weights, args.start) if p]  # every file this command reads
+    out = check_output(args.output, force=args.force, inputs=inputs)
     with warnings_reported("train"):
         start = load_policy(args.start) if args.start else None
     settings = LearnerSettings(credit=args.credit, shared_table=args.shared_table, decision_ticks=args.decision_ticks)

@@ -18,7 +18,9 @@ from typing import Any
 
 import recorder
 from recorder import open_quietly
+from soccerlog.errors import UserError
 from soccerlog.learn.games import PolicySpec, play_policy
+from soccerlog.outputs import same_file
 from soccerlog.pool import run_tasks
 from soccerlog.reward import score_rate
 from soccerlog.sim.types import SIDES, Side
@@ -105,6 +107,25 @@ def read_result(path: str | os.PathLike[str], game: EvalGame | None = None, fing
     return EvalResult(str(opponent), side, int(g.get("seed", 0)), own, opp, int(end.detail["ticks"]), str(path))
 
 
+def other_configuration(game: EvalGame, fingerprint: str) -> str | None:
+    """How the finished evaluation log at ``game.path`` differs from `game` played by the policy of
+    `fingerprint` (its length, seed, opponent or policy), or None when it is this game, or no finished
+    evaluation log (missing, unfinished or damaged: it is simply played again)."""
+    theirs = read_result(game.path)
+    if theirs is None or read_result(game.path, game, fingerprint) is not None:
+        return None
+    log = open_quietly(game.path)
+    g = log.config.get("game", {})
+    learner = log.config.get("learner", {}).get(theirs.side, {})
+    if g.get("seconds") != game.seconds:
+        seconds = g.get("seconds")
+        theirs_s = f"{seconds:g} s" if isinstance(seconds, float | int) else "another length"
+        return f"games of {theirs_s}, asked {game.seconds:g} s"
+    if learner.get("policy_sha256") != fingerprint:
+        return "the games of another policy under the same name"
+    return f"{theirs.opponent} on the {theirs.side} side, seed {theirs.seed}"
+
+
 def _play(args: tuple[PolicySpec, EvalGame]) -> EvalResult:
     spec, game = args
     play_policy(
@@ -128,10 +149,23 @@ def evaluate(
     *,
     workers: int = 1,
     replay: bool = False,
+    force: bool = False,
     on_result: Callable[[EvalResult], None] | None = None,
 ) -> list[EvalResult]:
-    """Play (or read back, unless `replay`) every game; results in schedule order."""
+    """Play (or read back, unless `replay`) every game; results in schedule order.
+
+    A finished log of another configuration under a game's name (another length, or another policy of the
+    same name) is a ``UserError`` before any game is played, unless `force` (then it is replaced): an
+    evaluation folder keeps one configuration's games. So is a game log that is the policy log itself."""
     fingerprint = spec.fingerprint()
+    for g in games:
+        if spec.from_log and os.path.lexists(g.path) and same_file(g.path, spec.source):
+            raise UserError(f"{g.path}: is the input {spec.source} itself; evaluate into another folder")
+        if not force and (other := other_configuration(g, fingerprint)) is not None:
+            raise UserError(
+                f"{Path(g.path).parent} holds evaluation logs of another configuration ({Path(g.path).name}: "
+                f"{other}); use another -o, or --force to replace them"
+            )
     done: dict[str, EvalResult] = {}
     todo = []
     for g in games:

@@ -214,3 +214,51 @@ def test_outputs_follow_the_one_rule(train_log, tmp_path, capsys):
         "1",
     )
     assert "input" in err
+
+
+def _one_line(err: str) -> str:
+    lines = [line for line in err.splitlines() if line.strip()]
+    assert len(lines) == 1 and "Traceback" not in err, err
+    return lines[0]
+
+
+def test_evaluate_keeps_one_configuration_per_folder(train_log, tmp_path, capsys):
+    """A second evaluation into the same folder with other settings must not replace the first's logs."""
+    out = tmp_path / "eval"
+    base = ["evaluate", "--opponents", "null", "--games", "1", "--quiet", "--workers", "1", "-o", str(out)]
+    assert main([*base, "--policy", "fixed:attack", "--seconds", "2"]) == 0
+    capsys.readouterr()
+    logs = sorted(out.glob("*.mcap"))
+    before = {p: p.read_bytes() for p in logs}
+    assert main([*base, "--policy", "fixed:attack", "--seconds", "1"]) == 2
+    line = _one_line(capsys.readouterr().err)
+    assert "another configuration" in line and "games of 2 s, asked 1 s" in line and "--force" in line
+    assert {p: p.read_bytes() for p in logs} == before
+    # another policy of the same name (a policy log trained again) is another configuration too
+    policy = tmp_path / "p.mcap"
+    policy.write_bytes(train_log.read_bytes())
+    assert main([*base, "--policy", str(policy), "--seconds", "2"]) == 0
+    capsys.readouterr()
+    mine = sorted(out.glob("p-vs-*.mcap"))
+    before = {p: p.read_bytes() for p in mine}
+    assert main(["learn", "--from", str(train_log), "--weights", PAPER, "--credit", "difference", "-o", str(policy),
+                 "--force"]) == 0  # fmt: skip
+    capsys.readouterr()
+    assert main([*base, "--policy", str(policy), "--seconds", "2"]) == 2
+    assert "another policy" in _one_line(capsys.readouterr().err)
+    assert {p: p.read_bytes() for p in mine} == before
+    # --force replaces them
+    assert main([*base, "--policy", "fixed:attack", "--seconds", "1", "--force"]) == 0
+    assert all(recorder.open(p).config["game"]["seconds"] == 1.0 for p in out.glob("fixed-attack-*.mcap"))
+
+
+def test_evaluate_never_writes_over_its_policy_log(train_log, tmp_path, capsys):
+    out = tmp_path / "eval"
+    out.mkdir()
+    policy = tmp_path / "p.mcap"
+    policy.write_bytes(train_log.read_bytes())
+    (out / "p-vs-null-west-s0.mcap").symlink_to(policy)  # a game's name that is the policy log itself
+    argv = ["evaluate", "--policy", str(policy), "--opponents", "null", "--games", "1", "--seconds", "1"]
+    assert main([*argv, "--quiet", "--workers", "1", "-o", str(out)]) == 2
+    assert "is the input" in _one_line(capsys.readouterr().err)
+    assert policy.read_bytes() == train_log.read_bytes()

@@ -82,11 +82,28 @@ def test_no_command_writes_over_the_log_it_reads(
     assert log.read_bytes() == before
 
 
-def test_record_does_not_write_over_its_weights_file(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
+TRAINING_LOG = ROOT / "sample_logs" / "learning" / "train-paper-schemademo-60s.mcap"
+# every command that reads a weights file W, given -o OUT: W is one of its inputs like the logs
+WEIGHTS_READERS: dict[str, Callable[[Path, Path], list[str]]] = {
+    "record": lambda w, out: ["record", "--seconds", "1", "--quiet", "--weights", str(w), "-o", str(out)],
+    "train": lambda w, out: ["train", "--seconds", "1", "--quiet", "--weights", str(w), "-o", str(out)],
+    "learn": lambda w, out: ["learn", "--from", str(TRAINING_LOG), "--weights", str(w), "-o", str(out)],
+    "rescore": lambda w, out: ["rescore", "--weights", str(w), str(SAMPLE), "-o", str(out)],
+}
+
+
+@pytest.mark.parametrize("alias", ["same", "symlink"])
+@pytest.mark.parametrize("command", list(WEIGHTS_READERS))
+def test_no_command_writes_over_the_weights_file_it_reads(
+    command: str, alias: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
     weights = tmp_path / "w.mcap"
     shutil.copyfile(EQUAL, weights)
-    argv = ["record", "--seconds", "1", "--quiet", "--weights", str(weights), "-o", str(weights), "--force"]
-    assert main(argv) == 2
+    given = weights
+    if alias == "symlink":  # the weights named through a link, as a GA run's best.json often is
+        given = tmp_path / "link.json"
+        given.symlink_to(weights)
+    assert main([*WEIGHTS_READERS[command](given, weights), "--force"]) == 2
     assert "is the input" in one_line(capsys.readouterr().err)
     assert weights.read_bytes() == EQUAL.read_bytes()
 
