@@ -10,6 +10,7 @@ from __future__ import annotations
 import difflib
 import json
 import math
+import sys
 from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
@@ -42,7 +43,11 @@ def _json_repr(value: Any) -> str:
     try:
         return json.dumps(value)
     except (TypeError, ValueError):
+        pass
+    try:
         return repr(value)
+    except ValueError:  # an int past the conversion limit (sys.get_int_max_str_digits())
+        return f"an integer of about {int(value.bit_length() * math.log10(2))} digits"
 
 
 @dataclass(frozen=True, eq=False)
@@ -163,6 +168,10 @@ def load_weights(path: str | Path) -> Weights:
         data = json.loads(text, object_pairs_hook=no_duplicates)
     except json.JSONDecodeError as exc:
         raise UserError(f"{source}: not valid JSON at line {exc.lineno} column {exc.colno}: {exc.msg}") from None
+    except ValueError:  # an integer past Python's conversion limit (sys.get_int_max_str_digits())
+        raise UserError(
+            f"{source}: holds an integer of more than {sys.get_int_max_str_digits()} digits; weights are finite numbers"
+        ) from None
     except RecursionError:
         raise UserError(f"{source}: JSON nested too deeply") from None
     return Weights.from_mapping(data, source=source)

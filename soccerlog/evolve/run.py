@@ -245,4 +245,8 @@ def load_run(run_dir: str | os.PathLike[str]) -> tuple[dict[str, Any], Individua
         log = recorder.open(run_dir / RUN_LOG)
     except recorder.LogError as exc:
         raise UserError(str(exc)) from None
-    return json.loads(path.read_text(encoding="utf-8")), log.individuals(), log.generations()
+    try:
+        settings = json.loads(path.read_text(encoding="utf-8"))
+    except ValueError:
+        raise UserError(f"{path} is damaged; it cannot say which run this is") from None
+    return settings, log.individuals(), log.generations()

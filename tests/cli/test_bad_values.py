@@ -106,3 +106,34 @@ def test_tournament_refuses_seeds_and_lengths_up_front(
     assert main(["tournament", "--teams", "null,brian", *args, "-o", str(tmp_path / "t")]) == 2
     assert says in one_line(capsys.readouterr().err)
     assert not (tmp_path / "t").exists()
+
+
+WEIGHTS_COMMANDS = {
+    "record": lambda w, out: ["record", "--seconds", "1", "--quiet", "--weights", str(w), "-o", str(out)],
+    "train": lambda w, out: ["train", "--seconds", "1", "--quiet", "--weights", str(w), "-o", str(out)],
+    "learn": lambda w, out: ["learn", "--from", str(SAMPLE), "--weights", str(w), "-o", str(out)],
+    "rescore": lambda w, out: ["rescore", "--weights", str(w), str(SAMPLE), "--json"],
+}
+
+
+@pytest.mark.parametrize("sign", ["", "-"])
+@pytest.mark.parametrize("command", list(WEIGHTS_COMMANDS))
+def test_a_weight_with_more_digits_than_python_converts_is_refused(
+    command: str, sign: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    names = list(Weights.equal().to_dict())
+    w = tmp_path / "digits.json"
+    w.write_text("{" + ", ".join(f'"{n}": 1' for n in names[:-1]) + f', "{names[-1]}": {sign}{"9" * 5000}}}')
+    assert main(WEIGHTS_COMMANDS[command](w, tmp_path / "out.mcap")) == 2
+    captured = capsys.readouterr()
+    line = one_line(captured.err)
+    assert "digits.json" in line and "more than 4300 digits" in line and len(line) < 300
+    assert captured.out == "" and not (tmp_path / "out.mcap").exists()
+
+
+def test_the_api_refuses_a_weight_with_more_digits_than_python_converts() -> None:
+    d = Weights.equal().to_dict() | {"ballPossession": 10**5000}
+    with pytest.raises(
+        UserError, match="'ballPossession' must be a finite number, got an integer of about 5000 digits"
+    ):
+        Weights.from_mapping(d)
