@@ -464,10 +464,14 @@ class Log:
             self._warn(f"{self.path.name}: the {schema.METADATA_CONFIG!r} metadata record is missing")
         for key, value in (raw or {}).items():
             try:
-                self.config[key] = json.loads(value)
-            except ValueError:
-                self._warn(f"{self.path.name}: config entry {key!r} is not valid JSON; kept as text")
-                self.config[key] = value
+                parsed = json.loads(value)
+            except ValueError:  # not JSON (or an integer past Python's conversion limit)
+                self._warn(f"{self.path.name}: config entry {key!r} is not valid JSON; ignored")
+                continue
+            if key in schema.CONFIG_OBJECTS and not isinstance(parsed, dict):
+                self._warn(f"{self.path.name}: config entry {key!r} is not a JSON object; ignored")
+                continue
+            self.config[key] = parsed
         self._topic_ids = {ch.topic: cid for cid, ch in sorted(self._channels.items())}
 
     # -- warnings ---------------------------------------------------------------------------------

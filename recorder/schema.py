@@ -55,7 +55,8 @@ File-level records:
 - MCAP metadata ``soccerlog.format``: format name and version, start time, tick length, robot order,
   metric and possession names.
 - MCAP metadata ``soccerlog.config``: the game's config, one entry per top-level key, each value
-  JSON-encoded.
+  JSON-encoded; the entries of ``CONFIG_OBJECTS`` are JSON objects. A reader drops (with a warning) an
+  entry that is not JSON, or one of those that is not an object, so no reader walks a damaged value.
 - Attachments: larger artefacts (Q-tables, config files), by name. A learner's policy is
   ``learner/<side>/policy.npz`` at the end of the game, with snapshots ``learner/<side>/policy@<s>s.npz``
   every simulated minute (see ``soccerlog/learn/policy.py``).
@@ -80,6 +81,10 @@ SCHEMA_ENCODING = "protobuf"
 
 METADATA_FORMAT = "soccerlog.format"
 METADATA_CONFIG = "soccerlog.config"
+#: The config entries whose values are JSON objects (the others are strings: kind, soccerlog_version, ...).
+CONFIG_OBJECTS = frozenset(
+    {"game", "sim", "metric_params", "weights", "learner", "evolve", "tournament", "packages", "teams"}
+)
 
 N_PLAYERS = 5
 N_ROBOTS = 2 * N_PLAYERS

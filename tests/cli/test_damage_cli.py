@@ -196,3 +196,42 @@ def test_strict_exits_2_on_any_damage_and_writes_nothing(
         ["cut.mcap" if damaged == "truncated" else "corrupt.mcap"]
     )
     assert main([*[a.format(log=SAMPLE, tmp=tmp_path) for a in argv], "--strict"]) == 0  # a whole log passes
+
+
+def _damage_config(src: Path, dst: Path, how: str) -> None:
+    """`src` with every value of its soccerlog.config metadata record damaged, keeping every length: "text"
+    makes each value not JSON, "string" makes each a JSON string (so no object entry is an object)."""
+    data = bytearray(src.read_bytes())
+    k = data.find(schema.METADATA_CONFIG.encode()) + len(schema.METADATA_CONFIG)
+    size = int.from_bytes(data[k : k + 4], "little")
+    k += 4
+    end = k + size
+    while k < end:
+        k += 4 + int.from_bytes(data[k : k + 4], "little")  # the key
+        n = int.from_bytes(data[k : k + 4], "little")
+        k += 4
+        data[k : k + n] = b"#" * n if how == "text" else b'"' + b" " * (n - 2) + b'"'
+        k += n
+    dst.write_bytes(bytes(data))
+
+
+@pytest.mark.parametrize("how", ["text", "string"])
+def test_a_log_whose_config_entries_are_damaged_is_read_without_them(
+    how: str, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    log = tmp_path / "cfg.mcap"
+    _damage_config(SAMPLE, log, how)
+    with pytest.warns(recorder.RecoveryWarning, match="config entry 'game' is not"):
+        read = recorder.open(log)
+    assert "game" not in read.config and "metric_params" not in read.config  # dropped, not kept as text
+    commands = [
+        ["info", str(log)],
+        ["rescore", "--weights", str(PAPER), str(log)],
+        ["export", str(log), "-o", str(tmp_path / "cfg.csv")],
+        ["view", str(log), "--save", str(tmp_path / "cfg.rrd")],
+        ["report", str(log), "-o", str(tmp_path / "report")],
+    ]
+    for argv in commands:
+        assert main(argv) == 0, argv
+        err = capsys.readouterr().err
+        assert "Traceback" not in err and "unknown key" not in err, err
