@@ -181,7 +181,7 @@ def test_empty_log(tmp_path):
 
 def test_config_metadata_is_json_per_key(tmp_path):
     path = tmp_path / "c.mcap"
-    config = {"seed": 5, "teams": {"west": "a", "east": "b"}, "weights": [1.5, -2.0], "note": None}
+    config = {"seed": 5, "teams": {"west": "a", "east": "b"}, "vector": [1.5, -2.0], "note": None}
     with recorder.LogWriter(path, config=config):
         pass
     from mcap.reader import make_reader
@@ -192,6 +192,14 @@ def test_config_metadata_is_json_per_key(tmp_path):
     assert meta[schema.METADATA_FORMAT]["format"] == "soccerlog"
     assert json.loads(meta[schema.METADATA_FORMAT]["metric_names"]) == list(schema.METRIC_NAMES)
     assert recorder.open(path).config == config
+
+
+def test_a_config_entry_that_must_be_an_object_and_is_not_is_dropped(tmp_path):
+    path = tmp_path / "c.mcap"
+    with recorder.LogWriter(path, config={"weights": [1.5, -2.0], "game": "brian v null", "kind": "game"}):
+        pass
+    with pytest.warns(recorder.RecoveryWarning, match="config entry 'weights' is not a JSON object; ignored"):
+        assert recorder.open(path).config == {"kind": "game"}
 
 
 def test_events_in_any_order_come_back_sorted(tmp_path):
