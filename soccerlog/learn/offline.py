@@ -20,6 +20,7 @@ played one after the other give the tables of that sequence.
 from __future__ import annotations
 
 import os
+import warnings
 from collections.abc import Sequence
 from dataclasses import replace
 from pathlib import Path
@@ -28,6 +29,7 @@ import numpy as np
 
 import recorder
 from recorder import schema
+from soccerlog.damage import describe_damage
 from soccerlog.errors import UserError
 from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name, policy_sides
@@ -87,20 +89,51 @@ def replay_updates(
     d = settings.decision_ticks
     disc = settings.discounts(d)
     n = len(decisions)
-    reward = np.empty(n)
-    length = np.empty(n, dtype=np.int64)
+    # A damaged log (cut off, a chunk lost) is learned from as far as it reads back: a decision whose
+    # outcome is not all there (past the last tick read, its successor lost, or the last one read) is left
+    # out; in a whole log every decision is used (the last one of each learner ends with the game).
+    damaged = log.recovered or describe_damage(log, ticks).damaged
+    usable = np.ones(n, dtype=bool)
+    reward = np.zeros(n)
+    length = np.zeros(n, dtype=np.int64)
     next_state = np.full(n, -1, dtype=np.int64)
     for j in range(N_LEARNERS):
         idx = np.flatnonzero(learner == j)
+        if damaged:
+            inside = decisions.tick[idx] <= last
+            usable[idx[~inside]] = False
+            idx = idx[inside]
+            if len(idx) == 0:
+                continue
+            usable[idx[-1]] = False  # its successor, or the end of the game, is not in what reads back
         k = decisions.tick[idx]
         stops = np.append(k[1:], last + 1)
         next_state[idx[:-1]] = decisions.state[idx[1:]]
         for i, (start, stop) in zip(idx, zip(k, stops, strict=True), strict=True):
             if stop > last + 1:
                 raise UserError(f"{log.path.name}: a decision at tick {start} lies past the last tick")
+            if stop - start > len(disc):  # longer than a decision lasts: the decisions between were lost
+                if not damaged:
+                    raise UserError(
+                        f"{log.path.name}: the decision at tick {start} lasts {stop - start} ticks, longer than "
+                        f"a decision ({d}); the log's decisions do not fit its learner settings"
+                    )
+                usable[i] = False
+                continue
             reward[i] = decision_return(rewards[start:stop, j], disc)
             length[i] = stop - start
+    left_out = int(n - usable.sum())
+    if left_out:
+        warnings.warn(
+            f"{log.path.name}: {left_out} of {n} learner decisions left out (their outcome is in the damaged "
+            f"or lost part of the log); learning from the other {n - left_out}",
+            recorder.RecoveryWarning,
+            stacklevel=2,
+        )
+    if not usable.any():
+        raise UserError(f"{log.path.name}: no learner decision with its whole outcome reads back (a damaged log)")
     order = np.lexsort((learner, decisions.tick))
+    order = order[usable[order]]
     apply_updates(
         tables,
         settings,
@@ -111,7 +144,7 @@ def replay_updates(
         length[order],
         next_state[order],
     )
-    return n
+    return int(usable.sum())
 
 
 def learn_offline(

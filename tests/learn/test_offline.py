@@ -1,0 +1,43 @@
+"""Offline learning from a damaged training log: from what reads back, with the damage warning."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import recorder
+from soccerlog.cli.main import main
+from soccerlog.learn.offline import learn_offline
+from soccerlog.reward import load_weights
+
+ROOT = Path(__file__).parent.parent.parent
+TRAIN = ROOT / "sample_logs" / "learning" / "train-paper-schemademo-60s.mcap"
+PAPER = ROOT / "sample_logs" / "weights" / "paper.json"
+
+
+@pytest.mark.parametrize("fraction", [0.3, 0.5, 0.7, 0.95])
+def test_a_truncated_training_log_is_learned_from_as_far_as_it_reads_back(
+    fraction: float, tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    data = TRAIN.read_bytes()
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(data[: int(len(data) * fraction)])
+    with pytest.warns(recorder.RecoveryWarning) as caught:
+        read = len(recorder.open(cut).decisions())
+        policy = learn_offline([cut], load_weights(PAPER))
+    messages = [str(w.message) for w in caught]
+    assert any(f"4 of {read} learner decisions left out" in m for m in messages), messages  # one per learner
+    assert policy.decisions == read - 4
+    assert policy.tables.visits.sum() == policy.decisions and np.isfinite(policy.tables.q).all()
+    out = tmp_path / "p.mcap"
+    assert main(["learn", "--from", str(cut), "--weights", str(PAPER), "-o", str(out)]) == 0
+    err = capsys.readouterr().err
+    assert "Traceback" not in err and "decisions left out" in err
+    assert out.exists()
+
+
+def test_a_whole_log_uses_every_decision() -> None:
+    policy = learn_offline([TRAIN], load_weights(PAPER))
+    assert policy.decisions == len(recorder.open(TRAIN).decisions())
