@@ -111,8 +111,9 @@ def save_run_rrd(data: RunData, path: str | os.PathLike[str]) -> Path:
     out = Path(path)
     rec = rr.RecordingStream(view.APPLICATION_ID, recording_id=uuid.uuid4())
     rec.send_recording_name(f"GA run {data.name}")
-    rec.save(out, default_blueprint=run_blueprint(data))
+    stream = rec.binary_stream()
+    rec.send_blueprint(run_blueprint(data), make_active=False, make_default=True)
     send_run(data, rec)
-    rec.flush()
+    view.write_stream(stream, out)
     rec.disconnect()
     return out

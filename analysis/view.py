@@ -731,11 +731,20 @@ def save_rrd(data: GameData, path: str | os.PathLike[str], *, blueprint: rrb.Blu
     the ``.rrd`` file ``path``."""
     out = Path(path)
     rec = new_recording(data)
-    rec.save(out, default_blueprint=blueprint or game_blueprint(data))
+    stream = rec.binary_stream()
+    rec.send_blueprint(blueprint or game_blueprint(data), make_active=False, make_default=True)
     send_game(data, rec)
-    rec.flush()
+    write_stream(stream, out)
     rec.disconnect()
     return out
+
+
+def write_stream(stream: rr.BinaryStream, path: Path) -> None:
+    """The encoded recording of `stream`, written to `path` by Python's file I/O: a failed write (a full disk,
+    a file size limit) is an ``OSError`` here, where Rerun's own file sink only logs it (or blocks)."""
+    from soccerlog.outputs import write_bytes
+
+    write_bytes(path, stream.read() or b"")
 
 
 def has_display() -> bool:

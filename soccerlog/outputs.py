@@ -27,6 +27,9 @@ under its name only once it is whole:
 - ``atomic_file(path)``, ``atomic_write_bytes(path, data)``, ``atomic_write_text(path, text)``: a file
   inside a command's own (locked) output folder, written to a hidden temporary name in the same folder and
   renamed onto ``path`` (``os.replace``) once whole; the temporary file is removed if the write fails.
+- ``write_frame(frame, path)``: a polars frame as Parquet (or CSV, by the suffix) through Python's file I/O,
+  so a failed write (a full disk, a file size limit) is an ``OSError`` naming the file (polars' own
+  Parquet writer reports it as a ``ComputeError``).
 - ``drop_inherited_locks()``: in a forked worker, close its copies of the parent's locks, so that a lock
   is held by the command's own process only (and is free as soon as it ends).
 
@@ -39,10 +42,12 @@ onto ``OUT`` when the game ends, also when it was interrupted and finished clean
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from soccerlog.errors import UserError
 
@@ -50,6 +55,9 @@ try:  # POSIX; elsewhere the lock is an exclusive create of the partial file
     import fcntl
 except ImportError:  # pragma: no cover
     fcntl = None  # type: ignore[assignment]
+
+if TYPE_CHECKING:
+    import polars as pl
 
 PARTIAL_SUFFIX = ".partial"
 LOCK_NAME = ".soccerlog.lock"
@@ -226,6 +234,26 @@ def atomic_write_text(path: PathLike, text: str) -> None:
     """Write ``text`` (UTF-8) to ``path`` whole or not at all (``atomic_file``)."""
     with atomic_file(path) as tmp:
         tmp.write_text(text, encoding="utf-8")
+
+
+def write_bytes(path: PathLike, data: bytes) -> None:
+    """``data`` into the file ``path``; a failed write is an ``OSError`` that names the file."""
+    try:
+        with open(path, "wb") as f:
+            f.write(data)
+    except OSError as exc:
+        failed = OSError(f"cannot write {path}: {exc.strerror or exc}")
+        failed.errno = exc.errno
+        raise failed from None
+
+
+def write_frame(frame: pl.DataFrame, path: PathLike, fmt: str | None = None) -> None:
+    """`frame` as Parquet or CSV (`fmt`, or ``path``'s suffix: .csv is CSV, anything else Parquet), encoded in
+    memory and written by ``write_bytes``."""
+    buf = io.BytesIO()
+    kind = fmt or ("csv" if Path(path).suffix.lower() == ".csv" else "parquet")
+    frame.write_csv(buf) if kind == "csv" else frame.write_parquet(buf)
+    write_bytes(path, buf.getvalue())
 
 
 @contextlib.contextmanager

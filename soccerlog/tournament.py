@@ -24,7 +24,7 @@ import polars as pl
 import recorder
 from soccerlog.errors import UserError
 from soccerlog.game import MAX_SEED, GameConfig, play_game
-from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir
+from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
 from soccerlog.pool import default_workers, run_tasks
 from soccerlog.signals import interrupts_held
 from soccerlog.teams import make_team
@@ -298,7 +298,7 @@ def rebuild(out_dir: Path) -> list[GameRecord]:
     records = load_games(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with atomic_file(out_dir / GAMES_PARQUET) as tmp:
-        games_frame(records).write_parquet(tmp)
+        write_frame(games_frame(records), tmp, "parquet")
     atomic_write_text(out_dir / TABLE_MD, render_table(records))
     return records
 

@@ -10,7 +10,7 @@ import recorder
 from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
 from soccerlog.damage import describe_damage
 from soccerlog.errors import UserError
-from soccerlog.outputs import atomic_output, check_output
+from soccerlog.outputs import atomic_output, check_output, write_frame
 
 FORMATS = {".parquet": "parquet", ".pq": "parquet", ".csv": "csv"}
 
@@ -59,10 +59,7 @@ def run(args: argparse.Namespace) -> int:
     if args.table == "decisions":
         nulls.pop("action_name", None)
     with atomic_output(out, force=args.force) as tmp:
-        if fmt == "parquet":
-            frame.write_parquet(tmp)
-        else:
-            frame.write_csv(tmp)
+        write_frame(frame, tmp, fmt)
     print(f"wrote {frame.height} rows x {frame.width} columns to {out}")
     if damage.damaged:
         print(f"soccerlog export: warning: {damage.note()}; those ticks have no row", file=sys.stderr)

@@ -9,7 +9,7 @@ from pathlib import Path
 from analysis.dataset import CATALOG_NAME, DatasetError, load_catalog, open_dataset, update_catalog
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.errors import UserError
-from soccerlog.outputs import atomic_output, check_output
+from soccerlog.outputs import atomic_output, check_output, write_frame
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -42,7 +42,7 @@ def run(args: argparse.Namespace) -> int:
         except DatasetError as exc:
             raise UserError(str(exc)) from None
     with atomic_output(out, force=True) as tmp:
-        frame.write_parquet(tmp)
+        write_frame(frame, tmp, "parquet")
     print(
         f"{out}: {report.logs} logs ({report.read} read, {report.reused} unchanged since the last index, "
         f"{report.dropped} gone or changed); {report.damaged} damaged (flagged)"

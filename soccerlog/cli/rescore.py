@@ -11,7 +11,7 @@ import polars as pl
 from soccerlog.cli.logs import add_strict_option, open_log, warnings_reported
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams
-from soccerlog.outputs import atomic_output, check_output
+from soccerlog.outputs import atomic_output, check_output, write_frame
 from soccerlog.rescore import Rescored, load_weight_sets, rescore_log, write_rescored_log
 from soccerlog.reward import SIDES
 
@@ -84,7 +84,7 @@ def run(args: argparse.Namespace) -> int:
                     write_rescored_log(logs[0], results[0], tmp)
             else:
                 frame = rewards_frame(results, several_logs=len(results) > 1)
-                frame.write_parquet(tmp) if out.suffix == ".parquet" else frame.write_csv(tmp)
+                write_frame(frame, tmp, out.suffix[1:])
     rows = [row for r in results for row in r.summary()]
     if args.json:
         print(json.dumps(rows, indent=2, allow_nan=False))

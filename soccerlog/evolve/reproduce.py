@@ -36,7 +36,7 @@ from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResu
 from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, check_settings_dir, evolve
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
 from soccerlog.metrics import METRIC_NAMES
-from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir
+from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
 from soccerlog.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
 
@@ -203,7 +203,7 @@ def _reproduce(out: Path, settings: ReproduceSettings, backend: Backend, on_stag
             )
     results = results_frame(rows)
     with atomic_file(out / "results.parquet") as tmp:
-        results.write_parquet(tmp)
+        write_frame(results, tmp, "parquet")
     t1 = table1(results, settings)
     t2 = table2({k: v for k, v in weight_sets.items() if k != "equal"})
     for name, text in (("table1.md", t1), ("table2.md", t2)):

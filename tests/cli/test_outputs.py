@@ -196,3 +196,35 @@ def test_tournament_folder_rules(tmp_path: Path, capsys: pytest.CaptureFixture[s
     assert main([*argv, "-o", str(tmp_path / "t")]) == 0
     assert main([*argv, "-o", str(tmp_path / "t")]) == 0  # its own folder: resumed, not refused
     assert "0 games played, 2 already" in capsys.readouterr().out
+
+
+RUN_DIR = ROOT / "sample_logs" / "ga-run"
+# every command whose output write can fail mid-way (its writer is a library's: polars, rerun)
+WRITERS: dict[str, Callable[[Path, Path], list[str]]] = {
+    "export-parquet": lambda log, out: ["export", str(log), "-o", str(out / "x.parquet")],
+    "export-csv": lambda log, out: ["export", str(log), "-o", str(out / "x.csv")],
+    "rescore-parquet": lambda log, out: ["rescore", "--weights", str(EQUAL), str(log), "-o", str(out / "x.parquet")],
+    "rescore-csv": lambda log, out: ["rescore", "--weights", str(EQUAL), str(log), "-o", str(out / "x.csv")],
+    "view-save": lambda log, out: ["view", str(log), "--save", str(out / "x.rrd")],
+    "view-run-save": lambda log, out: ["view", str(RUN_DIR), "--save", str(out / "x.rrd")],
+    "index": lambda log, out: ["index", str(log.parent)],
+}
+
+
+@pytest.mark.parametrize("command", list(WRITERS))
+def test_a_failed_write_is_one_line_exit_1_and_leaves_nothing(command: str, log: Path, tmp_path: Path) -> None:
+    """As on a full disk: the file size limit (ulimit -f) makes the output's write fail part way."""
+    import resource
+    import subprocess
+    import sys
+
+    def limit() -> None:
+        resource.setrlimit(resource.RLIMIT_FSIZE, (2048, 2048))
+
+    out = tmp_path / "out"
+    out.mkdir()
+    argv = [sys.executable, "-m", "soccerlog.cli.main", *WRITERS[command](log, out)]
+    done = subprocess.run(argv, preexec_fn=limit, capture_output=True, text=True, timeout=300, cwd=ROOT)
+    assert done.returncode == 1, done.stderr
+    assert "cannot write" in one_line(done.stderr) and "File too large" in done.stderr
+    assert [p.name for p in out.iterdir()] == [] and not list(log.parent.glob("catalog.parquet*"))
