@@ -250,7 +250,12 @@ def _int(value: Any) -> int | None:
 
 
 def _float(value: Any) -> float | None:
-    return float(value) if isinstance(value, int | float) and not isinstance(value, bool) else None
+    if isinstance(value, bool) or not isinstance(value, int | float):
+        return None
+    try:
+        return float(value)
+    except OverflowError:  # an int past the float range: an odd value in a log's config
+        return None
 
 
 def log_kind(config: dict[str, Any]) -> str:
@@ -365,9 +370,50 @@ def _catalog_row(file: LogFile, log: recorder.Log) -> dict[str, Any]:
     return _game_row(file, log) | _summary_row(log)
 
 
+INT64_RANGE = (-(2**63), 2**63 - 1)
+
+
+def _fits(value: Any, dtype: Any) -> bool:
+    """Whether a value read from a log fits a column of `dtype` (null always does)."""
+    if value is None:
+        return True
+    if dtype == pl.Int64:
+        return isinstance(value, int) and not isinstance(value, bool) and INT64_RANGE[0] <= value <= INT64_RANGE[1]
+    if dtype == pl.Float64:
+        if isinstance(value, bool) or not isinstance(value, int | float):
+            return False
+        try:
+            float(value)
+        except OverflowError:  # an int past the float range
+            return False
+        return True
+    if dtype == pl.String:
+        return isinstance(value, str)
+    if dtype == pl.Boolean:
+        return isinstance(value, bool | np.bool_)
+    return True
+
+
 def rows_frame(rows: list[dict[str, Any]], frame_schema: dict[str, Any]) -> pl.DataFrame:
-    """Rows as a frame of exactly `frame_schema`'s columns and types."""
-    return pl.DataFrame(rows, schema=frame_schema, orient="row") if rows else pl.DataFrame(schema=frame_schema)
+    """Rows as a frame of exactly `frame_schema`'s columns and types. A value that does not fit its column
+    (a seed past int64, a team name that is a number: an odd value in one log's config) is left empty, with
+    a warning naming the log, so that one log cannot make a whole folder unreadable."""
+    if not rows:
+        return pl.DataFrame(schema=frame_schema)
+    fitted = []
+    for row in rows:
+        odd = [k for k, dtype in frame_schema.items() if not _fits(row.get(k), dtype)]
+        if odd:
+            row = dict(row) | dict.fromkeys(odd)
+            what = ", ".join(f"{k}" for k in odd)
+            warnings.warn(
+                f"{row.get('path') or row.get('game')}: {what}: a value that does not fit the column's type; "
+                "left empty",
+                DatasetWarning,
+                stacklevel=2,
+            )
+        fitted.append(row)
+    return pl.DataFrame(fitted, schema=frame_schema, orient="row")
 
 
 # ------------------------------------------------------------------------------------------- dataset

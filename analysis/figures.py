@@ -271,6 +271,8 @@ def goal_window_frame(ticks: pl.DataFrame, horizon_s: float) -> pl.DataFrame:
     for _, g in ticks.sort("game", "t").group_by("game", maintain_order=True):
         t = g["t"].to_numpy().astype(np.float64)
         keep = t + horizon_s <= t.max() + 1e-9
+        if not keep.any():  # a game no longer than the horizon: no tick has a whole window
+            continue
         goal = g["goal"].to_list()
         gt = {s: np.array([x for x, k in zip(t, goal, strict=True) if k == s]) for s in SIDES}
         for s, other in (("west", "east"), ("east", "west")):

@@ -16,6 +16,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
+from soccerlog.game import MAX_SEED
 from soccerlog.sim.types import Command
 
 from .episode import Episode, StepResult, episode_path, next_episode_index
@@ -23,6 +24,13 @@ from .settings import EnvSettings
 from .spaces import action_space, check_action, motor_command, observation_space
 
 ENV_NAME = "soccerbots_v0"
+
+
+def check_seed(seed: object) -> int:
+    """A game seed given to ``reset``: an integer in 0..2**63 - 1 (a ``ValueError`` otherwise)."""
+    if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or not 0 <= seed <= MAX_SEED:
+        raise ValueError(f"seed must be an integer in 0..{MAX_SEED} (2**63 - 1), got {seed!r}")
+    return int(seed)
 
 
 class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
@@ -87,9 +95,7 @@ class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
         the one ``play_game`` plays with that seed, and later seedless resets draw their seeds from it;
         without one, the settings' seed the first time, then the next drawn seed. `options` are ignored."""
         if seed is not None:
-            if isinstance(seed, bool) or not isinstance(seed, int | np.integer) or seed < 0:
-                raise ValueError(f"seed must be an integer >= 0, got {seed!r}")
-            game_seed = int(seed)
+            game_seed = check_seed(seed)
             self._seeds = np.random.default_rng(game_seed)
         elif self._next_seed is not None:
             game_seed = self._next_seed

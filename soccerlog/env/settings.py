@@ -23,6 +23,7 @@ from typing import Any, Literal
 import numpy as np
 
 from soccerlog.errors import UserError
+from soccerlog.game import MAX_SEED
 from soccerlog.learn.control import LEARNER_PLAYERS
 from soccerlog.reward import Weights, load_weights
 from soccerlog.sim.config import SimConfig
@@ -72,8 +73,8 @@ class EnvSettings:
             raise UserError(f"env seconds: must be a finite number of at least one tick (0.05 s), got {self.seconds!r}")
         if not _integer(self.decision_ticks) or self.decision_ticks < 1:
             raise UserError(f"env decision_ticks: must be an integer >= 1, got {self.decision_ticks!r}")
-        if not _integer(self.seed) or self.seed < 0:
-            raise UserError(f"env seed: must be an integer >= 0, got {self.seed!r}")
+        if not _integer(self.seed) or not 0 <= self.seed <= MAX_SEED:
+            raise UserError(f"env seed: must be an integer in 0..{MAX_SEED} (2**63 - 1), got {self.seed!r}")
         object.__setattr__(self, "seed", int(self.seed))
         object.__setattr__(self, "decision_ticks", int(self.decision_ticks))
         object.__setattr__(self, "seconds", float(self.seconds))

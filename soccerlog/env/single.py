@@ -21,7 +21,7 @@ from gymnasium import spaces
 from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.state import N_STATES
 
-from .parallel import SoccerBotsParallelEnv
+from .parallel import SoccerBotsParallelEnv, check_seed
 from .settings import EnvSettings
 from .spaces import feature_space
 
@@ -58,6 +58,8 @@ class SoccerBotsEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             self.observation_space = spaces.MultiDiscrete([N_STATES] * n)
 
     def reset(self, *, seed: int | None = None, options: dict[str, Any] | None = None) -> tuple[np.ndarray, dict]:
+        if seed is not None:
+            check_seed(seed)  # before gymnasium's own seeding, which takes other ranges
         super().reset(seed=seed)
         observations, infos = self.parallel.reset(seed=seed, options=options)
         return self._stack(observations), infos[self.parallel.possible_agents[0]]

@@ -33,6 +33,7 @@ from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.cmaes import CMAES, CMASettings
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed, read_individual
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
+from soccerlog.game import MAX_SEED
 from soccerlog.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
 from soccerlog.reward import Weights
 
@@ -59,8 +60,8 @@ class EvolveSettings:
             raise UserError(f"--population must be at least 2, got {self.population}")
         if self.generations < 1:
             raise UserError(f"--generations must be at least 1, got {self.generations}")
-        if not 0 <= self.seed < 2**63:
-            raise UserError(f"--seed must be in 0..2**63-1, got {self.seed}")
+        if not 0 <= self.seed <= MAX_SEED:
+            raise UserError(f"--seed must be in 0..{MAX_SEED} (2**63 - 1), got {self.seed}")
 
     def optimizer_settings(self) -> GASettings | CMASettings:
         return GASettings(population=self.population) if self.optimizer == "ga" else CMASettings(self.population)

@@ -19,6 +19,7 @@ from typing import Any
 import recorder
 from recorder import open_quietly
 from soccerlog.errors import UserError
+from soccerlog.game import MAX_SEED
 from soccerlog.learn.games import PolicySpec, play_policy
 from soccerlog.outputs import same_file
 from soccerlog.pool import run_tasks
@@ -63,7 +64,13 @@ class EvalResult:
 def schedule(
     label: str, opponents: Sequence[str], games: int, seconds: float, seed: int, out_dir: str | os.PathLike[str]
 ) -> list[EvalGame]:
-    """Every evaluation game, each with its log path under `out_dir`."""
+    """Every evaluation game, each with its log path under `out_dir`; game g has seed ``seed + g``, so the
+    last seed must be a game seed too (at most 2**63 - 1: a ``UserError`` otherwise)."""
+    if seed < 0 or seed + games - 1 > MAX_SEED:
+        raise UserError(
+            f"--seed {seed} with --games {games}: the games' seeds {seed}..{seed + games - 1} must lie in "
+            f"0..{MAX_SEED} (2**63 - 1)"
+        )
     out = Path(out_dir)
     return [
         EvalGame(opp, side, seed + g, seconds, str(out / f"{label}-vs-{opp}-{side}-s{seed + g}.mcap"))

@@ -232,3 +232,29 @@ def test_the_tournament_table_is_rebuilt_from_its_logs(tmp_path: Path) -> None:
         for b, s in row.items()
     )
     assert table.drop("goal_diff_mean").rows() == expected
+
+
+def test_one_log_with_odd_config_values_leaves_the_folder_readable(
+    tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """A seed past int64 (written before seeds were checked), a float past the float range, a team that is
+    a number: the log is read with those cells empty and a warning; every other log is read as usual."""
+    from soccerlog.cli.main import main
+    from tests.recorder.synth import synth_game, write_game
+
+    folder = tmp_path / "logs"
+    folder.mkdir()
+    shutil.copy(SAMPLES / "brian-null-30s.mcap", folder / "ok.mcap")
+    game = synth_game(100)
+    game.config["game"] = {"west": 7, "east": "null", "seed": 2**63, "seconds": 10**400, "ticks": 2**64}
+    write_game(folder / "odd.mcap", game)
+    with pytest.warns(DatasetWarning, match=r"odd\.mcap: west, seed, ticks_planned: a value that does not fit"):
+        games = open_dataset(folder, use_catalog=False).games
+    assert games.height == 2
+    odd = games.filter(pl.col("path").str.ends_with("odd.mcap")).row(0, named=True)
+    assert odd["seed"] is None and odd["west"] is None and odd["east"] == "null" and odd["ticks"] == 100
+    assert games.filter(pl.col("path").str.ends_with("ok.mcap"))["seed"].to_list() == [0]
+    for argv in (["index", str(folder)], ["report", str(folder), "-o", str(tmp_path / "report")]):
+        assert main(argv) == 0, argv
+        assert "Traceback" not in capsys.readouterr().err
+    assert pl.read_parquet(folder / "catalog.parquet").height == 2

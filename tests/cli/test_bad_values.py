@@ -137,3 +137,26 @@ def test_the_api_refuses_a_weight_with_more_digits_than_python_converts() -> Non
         UserError, match="'ballPossession' must be a finite number, got an integer of about 5000 digits"
     ):
         Weights.from_mapping(d)
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["play", "--seed", str(2**63)],
+        ["record", "--seed", str(2**63), "--quiet"],
+        ["train", "--seed", str(2**63), "--quiet"],
+        ["evaluate", "--policy", "random", "--seed", str(2**63), "--quiet"],
+        ["evaluate", "--policy", "random", "--seed", str(2**63 - 1), "--games", "2", "--quiet"],  # the second game
+        ["evolve", "--seed", str(2**63), "--quiet"],
+        ["tournament", "--teams", "null,brian", "--seeds", str(2**63)],
+    ],
+    ids=lambda argv: " ".join(argv[:1] + [a for a in argv if a.startswith("--games")]),
+)
+def test_every_seed_option_refuses_seeds_past_int64(
+    argv: list[str], tmp_path: Path, capsys: pytest.CaptureFixture[str]
+) -> None:
+    out = tmp_path / "out"
+    extra = [] if argv[0] == "play" else ["-o", str(out)]
+    assert main([*argv, *extra]) == 2
+    assert "9223372036854775807" in one_line(capsys.readouterr().err)
+    assert not out.exists()

@@ -83,3 +83,22 @@ def test_gymnasium_env_same_seed_same_episode():
         return out
 
     assert same(episode(4), episode(4)) and not same(episode(4), episode(5))
+
+
+def test_seeds_past_int64_are_refused_by_reset_and_settings() -> None:
+    """A seed past 2**63 - 1 would make a log whose seed no catalog column holds: refused up front."""
+    import pytest
+
+    from soccerlog.env import EnvSettings, parallel_env
+    from soccerlog.errors import UserError
+
+    env = parallel_env()
+    for seed in (2**63, 2**64, -1):
+        with pytest.raises(ValueError, match=r"0\.\.9223372036854775807"):
+            env.reset(seed=seed)
+        with pytest.raises(ValueError, match=r"0\.\.9223372036854775807"):
+            SoccerBotsEnv().reset(seed=seed)
+        with pytest.raises(UserError, match=r"0\.\.9223372036854775807"):
+            EnvSettings(seed=seed)
+    _, info = env.reset(seed=2**63 - 1)  # the largest seed plays
+    assert next(iter(info.values()))["seed"] == 2**63 - 1
