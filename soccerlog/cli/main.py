@@ -18,6 +18,7 @@ from __future__ import annotations
 
 import argparse
 import importlib
+import os
 import sys
 import warnings
 from collections.abc import Callable, Sequence
@@ -47,11 +48,12 @@ COMMANDS: tuple[str, ...] = (
 
 
 class _Parser(argparse.ArgumentParser):
-    """argparse with usage errors on one line and exit code 2 (argparse's own convention)."""
+    """argparse with usage errors on one line (no usage block: it points to --help) and exit code 2, for
+    the main parser and every subcommand's."""
 
     def error(self, message: str) -> None:  # type: ignore[override]
-        self.print_usage(sys.stderr)
-        self.exit(2, f"{self.prog}: error: {message}\n")
+        text = " ".join(message.split())
+        self.exit(2, f"{self.prog}: error: {text} (see `{self.prog} --help`)\n")
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -85,7 +87,10 @@ def one_line_warnings(command: str) -> Callable[..., None]:
 
 def main(argv: Sequence[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args, extra = parser.parse_known_args(argv)
+    if extra:  # named by the subcommand they were given to (argparse names the main parser)
+        prog = f"soccerlog {args.command}" if getattr(args, "command", None) else "soccerlog"
+        parser.exit(2, f"{prog}: error: unrecognized arguments: {' '.join(extra)} (see `{prog} --help`)\n")
     if not getattr(args, "func", None):
         parser.print_help()
         return 2
@@ -94,9 +99,38 @@ def main(argv: Sequence[str] | None = None) -> int:
         return _run(args)
 
 
+def _stdout_closed() -> bool:
+    """Whether standard output is a pipe or socket whose reader has gone (``soccerlog info | head -1``)."""
+    try:
+        import select
+
+        poll = select.poll()
+        poll.register(sys.stdout.fileno(), select.POLLOUT)
+        return any(ev & (select.POLLERR | select.POLLHUP) for _, ev in poll.poll(0))
+    except (AttributeError, OSError, ValueError):  # no poll (Windows), no real stdout (a test's capture)
+        return False
+
+
+def _quiet_stdout() -> None:
+    """Point standard output at /dev/null, so that the interpreter's flush at exit does not fail again."""
+    try:
+        devnull = os.open(os.devnull, os.O_WRONLY)
+        os.dup2(devnull, sys.stdout.fileno())
+    except (AttributeError, OSError, ValueError):
+        pass
+
+
 def _run(args: argparse.Namespace) -> int:
     try:
-        return int(args.func(args) or 0)
+        code = int(args.func(args) or 0)
+        sys.stdout.flush()  # here, so that a reader that went away is seen here and not at exit
+        return code
+    except BrokenPipeError as exc:
+        if _stdout_closed():
+            _quiet_stdout()  # the reader of our output has all it wanted (`| head`): not an error
+            return 0
+        print(f"soccerlog {args.command}: error: {exc}", file=sys.stderr)  # another pipe: a machine failure
+        return 1
     except UserError as exc:
         print(f"soccerlog {args.command}: error: {exc}", file=sys.stderr)
         return 2

@@ -87,3 +87,52 @@ def test_the_exit_code_rule_is_written_down() -> None:
     assert "## Exit codes" in readme
     for line in ("| 0 |", "| 1 |", "| 2 |", "| 130 |"):
         assert line in readme
+
+
+@pytest.mark.parametrize("argv", [[], *([c] for c in COMMANDS)], ids=lambda a: a[0] if a else "soccerlog")
+def test_usage_errors_are_one_line_for_every_command(argv: list[str], capsys: pytest.CaptureFixture[str]) -> None:
+    for bad in (["--no-such-option"], ["--seed", "x", "--seconds", "x", "--games", "x", "--workers", "x"]):
+        with pytest.raises(SystemExit) as exit_:
+            main([*argv, *bad])
+        assert exit_.value.code == 2
+        err = capsys.readouterr().err
+        lines = [line for line in err.splitlines() if line.strip()]
+        prog = " ".join(["soccerlog", *argv])
+        assert len(lines) == 1 and lines[0].startswith(f"{prog}: error: "), err
+        assert lines[0].endswith(f"(see `{prog} --help`)")
+
+
+ROOT = Path(__file__).parent.parent.parent
+
+
+@pytest.mark.parametrize(
+    "argv",
+    [
+        ["info", str(ROOT / "sample_logs" / "brian-null-30s.mcap"), "--json"],
+        ["info", str(ROOT / "sample_logs" / "brian-null-30s.mcap")],
+        [
+            "rescore",
+            "--weights",
+            str(ROOT / "sample_logs" / "weights" / "equal.json"),
+            "--json",
+            str(ROOT / "sample_logs" / "brian-null-30s.mcap"),
+        ],  # fmt: skip
+        ["play", "--seconds", "1", "--json"],
+    ],
+    ids=lambda a: " ".join(x for x in a if not x.startswith("/")),
+)
+def test_a_reader_that_closes_stdout_is_not_an_error(argv: list[str]) -> None:
+    """`soccerlog info LOG --json | head -1`: the pipe is closed before the command writes (as head does
+    once it has its line): exit 0, nothing on stderr."""
+    for _ in range(2):
+        proc = subprocess.Popen(
+            [sys.executable, "-m", "soccerlog.cli.main", *argv],
+            stdout=subprocess.PIPE,
+            stderr=subprocess.PIPE,
+            cwd=ROOT,
+        )
+        assert proc.stdout is not None and proc.stderr is not None
+        proc.stdout.close()  # the reader is gone before the first line is written
+        err = proc.stderr.read().decode()
+        assert proc.wait(timeout=120) == 0, err
+        assert err == ""
