@@ -176,7 +176,7 @@ def find_logs(
         for path in sorted(p for p in root.rglob("*") if p.is_file()):
             name = path.name
             if name.startswith(".") or not _is_log_name(name):
-                if name != CATALOG_NAME and not name.startswith("."):
+                if name not in (CATALOG_NAME, CATALOG_NAME + ".partial") and not name.startswith("."):  # ours
                     ignored.append(path)
                 continue
             if name.endswith(PARTIAL_SUFFIX) and path.with_name(name[: -len(".partial")]).exists():

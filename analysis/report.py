@@ -25,6 +25,7 @@ import json
 import math
 import os
 import re
+import shutil
 import tempfile
 import warnings
 from collections.abc import Callable, Iterator
@@ -41,7 +42,7 @@ from analysis.tables import cross_table
 from recorder import schema
 from soccerlog.errors import UserError
 from soccerlog.evolve.run import BEST_JSON
-from soccerlog.outputs import atomic_output, check_output_dir, locked_dir
+from soccerlog.outputs import LOCK_NAME, atomic_output, check_output_dir, locked_dir
 from soccerlog.reward import load_weights
 from soccerlog.tournament import GAMES_DIR, games_frame, load_games
 
@@ -681,25 +682,39 @@ def build_report(path: PathLike) -> tuple[str, Report]:
 
 def write_report(report: Report, out: Path, *, force: bool) -> list[Path]:
     """Write OUT/report.md (figures in OUT/figures/) and OUT/report.html; return the files written."""
-    written = []
     with locked_dir(out):
-        if report.figures:
-            (out / FIGURES_DIR).mkdir(exist_ok=True)
-        for name, data in report.figures.items():
-            with atomic_output(out / FIGURES_DIR / name, force=True) as tmp:
-                tmp.write_bytes(data)
-            written.append(out / FIGURES_DIR / name)
-        for name, text in ((REPORT_MD, report.to_markdown()), (REPORT_HTML, report.to_html())):
-            with atomic_output(out / name, force=True) as tmp:
-                tmp.write_text(text, encoding="utf-8")
-            written.append(out / name)
+        return _write_report_files(report, out)
+
+
+def _write_report_files(report: Report, out: Path) -> list[Path]:
+    written = []
+    if report.figures:
+        (out / FIGURES_DIR).mkdir(exist_ok=True)
+    for name, data in report.figures.items():
+        with atomic_output(out / FIGURES_DIR / name, force=True) as tmp:
+            tmp.write_bytes(data)
+        written.append(out / FIGURES_DIR / name)
+    for name, text in ((REPORT_MD, report.to_markdown()), (REPORT_HTML, report.to_html())):
+        with atomic_output(out / name, force=True) as tmp:
+            tmp.write_text(text, encoding="utf-8")
+        written.append(out / name)
     return written
 
 
 def report(path: PathLike, out: PathLike, *, force: bool = False) -> tuple[str, list[Path]]:
-    """Check OUT, build the report of PATH, write it; (kind, files written)."""
+    """Check OUT, build the report of PATH, write it; (kind, files written). OUT is locked from before the
+    build to the last file written: a second report to the same OUT meanwhile is a UserError (one writer)."""
     out_dir = check_report_dir(out, force=force)
     if Path(path).exists() and Path(path).resolve() == out_dir.resolve():
         raise UserError(f"{out}: is the input itself; write the report to another folder")
-    kind, rep = build_report(path)
-    return kind, write_report(rep, out_dir, force=force)
+    created = not out_dir.exists()
+    try:
+        with locked_dir(out_dir):
+            if (out_dir / REPORT_MD).exists() and not force:  # another report ended since the check above
+                raise UserError(f"{out_dir} already holds a report; pass --force to replace it")
+            kind, rep = build_report(path)
+            return kind, _write_report_files(rep, out_dir)
+    except BaseException:
+        if created and {p.name for p in out_dir.iterdir()} <= {LOCK_NAME}:  # leave no empty folder behind
+            shutil.rmtree(out_dir, ignore_errors=True)
+        raise

@@ -35,13 +35,13 @@ def run(args: argparse.Namespace) -> int:
     if not args.dir.is_dir():
         raise UserError(f"{args.dir}: not a folder" if args.dir.exists() else f"{args.dir}: no such folder")
     out = check_output(args.dir / CATALOG_NAME, force=True)
-    with warnings_reported("index"):
-        try:
-            ds = open_dataset(args.dir, workers=args.workers)
-            frame, report = update_catalog(ds, load_catalog(ds.root))
-        except DatasetError as exc:
-            raise UserError(str(exc)) from None
-    with atomic_output(out, force=True) as tmp:
+    with atomic_output(out, force=True) as tmp:  # locked from before the work: one index of DIR at a time
+        with warnings_reported("index"):
+            try:
+                ds = open_dataset(args.dir, workers=args.workers)
+                frame, report = update_catalog(ds, load_catalog(ds.root))
+            except DatasetError as exc:
+                raise UserError(str(exc)) from None
         write_frame(frame, tmp, "parquet")
     print(
         f"{out}: {report.logs} logs ({report.read} read, {report.reused} unchanged since the last index, "

@@ -102,3 +102,25 @@ def test_tournament_no_logs_records_nothing(tmp_path: Path, capsys: pytest.Captu
     assert main(args) == 0  # with logs, the games stored without their logs are played again, recorded
     assert "2 games played, 0 already in" in capsys.readouterr().out
     assert sorted(p.name for p in (out / "logs").iterdir()) == ["brian__null__1.mcap", "null__brian__1.mcap"]
+
+
+def test_a_second_index_of_the_same_folder_while_one_runs_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """One writer per output: a second `index DIR` started while the first reads the logs gets exit 2."""
+    import analysis.dataset
+    import soccerlog.cli.index as index_cli
+
+    shutil.copy(SAMPLES / "brian-null-30s.mcap", tmp_path / "a.mcap")
+    real = analysis.dataset.update_catalog
+    second: list[int] = []
+
+    def update_and_meanwhile_index_again(*args, **kwargs):
+        second.append(main(["index", str(tmp_path)]))  # another index of DIR while this one works
+        return real(*args, **kwargs)
+
+    monkeypatch.setattr(index_cli, "update_catalog", update_and_meanwhile_index_again)
+    assert main(["index", str(tmp_path)]) == 0
+    assert second == [2]
+    assert "another process is writing it" in capsys.readouterr().err
+    assert sorted(p.name for p in tmp_path.iterdir()) == ["a.mcap", CATALOG_NAME]

@@ -238,3 +238,25 @@ def test_a_figure_that_cannot_be_drawn_becomes_a_note():
     assert "- figure x left out: no ticks" in rep.to_markdown()
     assert rep.figure("y", lambda p: figures.action_frequencies(pl.DataFrame({"x": [1]}), p), "c") is None
     assert rep.notes[1].startswith("figure y left out:") and "state" in rep.notes[1]
+
+
+def test_a_second_report_to_the_same_folder_while_one_runs_is_refused(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
+) -> None:
+    """One writer per output: a second `report ... -o OUT` started while the first builds gets exit 2."""
+    import analysis.report
+    from soccerlog.cli.main import main
+
+    log = Path(__file__).resolve().parents[2] / "sample_logs" / "brian-null-30s.mcap"
+    out = tmp_path / "rep"
+    real = analysis.report.build_report
+    second: list[int] = []
+
+    def build_and_meanwhile_report_again(path):
+        second.append(main(["report", str(log), "-o", str(out), "--force"]))
+        return real(path)
+
+    monkeypatch.setattr(analysis.report, "build_report", build_and_meanwhile_report_again)
+    assert main(["report", str(log), "-o", str(out)]) == 0
+    assert second == [2]
+    assert "another process is writing in it" in capsys.readouterr().err
