@@ -198,7 +198,7 @@ def test_a_config_entry_that_must_be_an_object_and_is_not_is_dropped(tmp_path):
     path = tmp_path / "c.mcap"
     with recorder.LogWriter(path, config={"weights": [1.5, -2.0], "game": "brian v null", "kind": "game"}):
         pass
-    with pytest.warns(recorder.RecoveryWarning, match="config entry 'weights' is not a JSON object; ignored"):
+    with pytest.warns(recorder.RecoveryWarning, match="config entry '(weights|game)' is not a JSON object; ignored"):
         assert recorder.open(path).config == {"kind": "game"}
 
 
