@@ -742,11 +742,20 @@ def save_rrd(data: GameData, path: str | os.PathLike[str], *, blueprint: rrb.Blu
     the ``.rrd`` file ``path``."""
     out = Path(path)
     rec = new_recording(data)
-    rec.save(out, default_blueprint=blueprint or game_blueprint(data))
+    stream = rec.binary_stream()  # type: ignore[misc]  # rerun-sdk's annotation of this method is wrong
+    rec.send_blueprint(blueprint or game_blueprint(data), make_active=False, make_default=True)
     send_game(data, rec)
-    rec.flush()
+    write_stream(stream, out)
     rec.disconnect()
     return out
+
+
+def write_stream(stream: rr.BinaryStream, path: Path) -> None:
+    """The encoded recording of `stream`, written to `path` by Python's file I/O: a failed write (a full disk,
+    a file size limit) is an ``OSError`` here, where Rerun's own file sink only logs it (or blocks)."""
+    from soccerlog.outputs import write_bytes
+
+    write_bytes(path, stream.read() or b"")
 
 
 def has_display() -> bool:
@@ -895,12 +904,11 @@ def serve_web(
 def _die_with_parent() -> None:
     """In the server's process before it starts (Linux): be sent SIGTERM when the process that started it
     ends, however it ends (killed included), so no server is left listening behind a dead command."""
-    if sys.platform.startswith("linux"):
-        import ctypes
-        import signal
+    import signal
 
-        pr_set_pdeathsig = 1
-        ctypes.CDLL(None, use_errno=True).prctl(pr_set_pdeathsig, int(signal.SIGTERM))
+    from soccerlog.signals import die_with_parent
+
+    die_with_parent(signal.SIGTERM)
 
 
 def _strip_ansi(text: str) -> str:

@@ -29,6 +29,14 @@ under its name only once it is whole:
   any other non-empty folder is refused unless ``force``; ``locked_dir`` holds ``DIR/.soccerlog.lock`` (and
   removes it when the block ends).
 - ``partial_path(path)``: ``OUT.partial``, the name an unfinished output has.
+- ``atomic_file(path)``, ``atomic_write_bytes(path, data)``, ``atomic_write_text(path, text)``: a file
+  inside a command's own (locked) output folder, written to a hidden temporary name in the same folder and
+  renamed onto ``path`` (``os.replace``) once whole; the temporary file is removed if the write fails.
+- ``write_frame(frame, path)``: a polars frame as Parquet (or CSV, by the suffix) through Python's file I/O,
+  so a failed write (a full disk, a file size limit) is an ``OSError`` naming the file (polars' own
+  Parquet writer reports it as a ``ComputeError``).
+- ``drop_inherited_locks()``: in a forked worker, close its copies of the parent's locks, so that a lock
+  is held by the command's own process only (and is free as soon as it ends).
 
 Logs follow the same convention through ``soccerlog.recording.RecordingSink``: the log is written as
 ``OUT.partial`` (the lock is taken in the game process, the forked writer writes to it by name) and renamed
@@ -39,10 +47,12 @@ onto ``OUT`` when the game ends, also when it was interrupted and finished clean
 from __future__ import annotations
 
 import contextlib
+import io
 import os
 import tempfile
 from collections.abc import Iterator, Sequence
 from pathlib import Path
+from typing import TYPE_CHECKING
 
 from soccerlog.errors import UserError
 
@@ -50,6 +60,9 @@ try:  # POSIX; elsewhere the lock is an exclusive create of the partial file
     import fcntl
 except ImportError:  # pragma: no cover
     fcntl = None  # type: ignore[assignment]
+
+if TYPE_CHECKING:
+    import polars as pl
 
 PARTIAL_SUFFIX = ".partial"
 LOCK_NAME = ".soccerlog.lock"
@@ -153,11 +166,26 @@ def check_output(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = ()
     return out
 
 
+#: The locks this process holds (by descriptor), so that a forked worker can drop its copies.
+_HELD: dict[int, OutputLock] = {}
+
+
+def drop_inherited_locks() -> None:
+    """In a freshly forked worker: close the descriptors of the parent's locks (the parent keeps its lock:
+    a flock lasts while any descriptor of it is open, and the worker's copy would keep it past the parent)."""
+    for fd, lock in list(_HELD.items()):
+        with contextlib.suppress(OSError):
+            os.close(fd)
+        lock._fd = -1
+    _HELD.clear()
+
+
 class OutputLock:
     """An exclusive, non-blocking lock on an open file (flock); released by ``release`` or process exit."""
 
     def __init__(self, path: Path, fd: int) -> None:
         self.path, self._fd = path, fd
+        _HELD[fd] = self
 
     @classmethod
     def acquire(cls, path: Path, busy: str) -> OutputLock:
@@ -185,6 +213,7 @@ class OutputLock:
 
     def release(self) -> None:
         if self._fd >= 0:
+            _HELD.pop(self._fd, None)
             os.close(self._fd)  # drops the flock (forked children holding the descriptor keep it until they end)
             self._fd = -1
 
@@ -205,6 +234,54 @@ def lock_partial(path: PathLike, *, force: bool, inputs: Sequence[PathLike] = ()
 def commit(partial: PathLike, path: PathLike) -> None:
     """Move a finished partial file onto its final name (atomically, on the same file system)."""
     os.replace(partial, path)
+
+
+@contextlib.contextmanager
+def atomic_file(path: PathLike) -> Iterator[Path]:
+    """Yield a hidden temporary name next to ``path`` to write to; rename it onto ``path`` when the block
+    ends normally, remove it when the block raises. For files inside a command's own locked folder (no
+    ``--force`` rules, no lock of its own: the folder's lock covers it)."""
+    out = Path(path)
+    tmp = out.with_name(f".{out.name}.tmp{os.getpid()}")
+    try:
+        yield tmp
+        os.replace(tmp, out)
+    except BaseException:
+        with contextlib.suppress(OSError):
+            tmp.unlink()
+        raise
+
+
+def atomic_write_bytes(path: PathLike, data: bytes) -> None:
+    """Write ``data`` to ``path`` whole or not at all (``atomic_file``)."""
+    with atomic_file(path) as tmp:
+        tmp.write_bytes(data)
+
+
+def atomic_write_text(path: PathLike, text: str) -> None:
+    """Write ``text`` (UTF-8) to ``path`` whole or not at all (``atomic_file``)."""
+    with atomic_file(path) as tmp:
+        tmp.write_text(text, encoding="utf-8")
+
+
+def write_bytes(path: PathLike, data: bytes) -> None:
+    """``data`` into the file ``path``; a failed write is an ``OSError`` that names the file."""
+    try:
+        with open(path, "wb") as f:
+            f.write(data)
+    except OSError as exc:
+        failed = OSError(f"cannot write {path}: {exc.strerror or exc}")
+        failed.errno = exc.errno
+        raise failed from None
+
+
+def write_frame(frame: pl.DataFrame, path: PathLike, fmt: str | None = None) -> None:
+    """`frame` as Parquet or CSV (`fmt`, or ``path``'s suffix: .csv is CSV, anything else Parquet), encoded in
+    memory and written by ``write_bytes``."""
+    buf = io.BytesIO()
+    kind = fmt or ("csv" if Path(path).suffix.lower() == ".csv" else "parquet")
+    frame.write_csv(buf) if kind == "csv" else frame.write_parquet(buf)
+    write_bytes(path, buf.getvalue())
 
 
 @contextlib.contextmanager

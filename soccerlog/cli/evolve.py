@@ -3,7 +3,6 @@
 from __future__ import annotations
 
 import argparse
-import signal
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -14,6 +13,7 @@ from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings, evolve
 from soccerlog.pool import default_workers
+from soccerlog.signals import terminate_as_interrupt
 
 
 def add_fitness_options(p: argparse.ArgumentParser) -> None:
@@ -131,15 +131,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.set_defaults(func=run)
 
 
-def sigterm_as_interrupt() -> None:
-    """SIGTERM stops a run like Ctrl-C: workers are terminated, finished individuals are kept."""
-
-    def handler(signum: int, frame: object) -> None:
-        raise KeyboardInterrupt
-
-    signal.signal(signal.SIGTERM, handler)
-
-
 def progress(
     quiet: bool, settings: EvolveSettings
 ) -> tuple[Callable[[int, int], None], Callable[[object], None], Callable[[], None]]:
@@ -161,10 +152,10 @@ def run(args: argparse.Namespace) -> int:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
     settings = EvolveSettings(args.optimizer, args.population, args.generations, args.seed, fitness_from(args))
     backend = make_backend(args.workers, args.ray)
-    sigterm_as_interrupt()
     start, result, close = progress(args.quiet, settings)
     try:
-        out = evolve(args.output, settings, backend, start, result)
+        with terminate_as_interrupt():  # SIGTERM stops a run as Ctrl-C does; finished individuals are kept
+            out = evolve(args.output, settings, backend, start, result)
     finally:
         close()
         backend.close()

@@ -9,7 +9,7 @@ from pathlib import Path
 from analysis.dataset import CATALOG_NAME, DatasetError, load_catalog, open_dataset, update_catalog
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.errors import UserError
-from soccerlog.outputs import atomic_output, check_output
+from soccerlog.outputs import atomic_output, check_output, write_frame
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -35,14 +35,14 @@ def run(args: argparse.Namespace) -> int:
     if not args.dir.is_dir():
         raise UserError(f"{args.dir}: not a folder" if args.dir.exists() else f"{args.dir}: no such folder")
     out = check_output(args.dir / CATALOG_NAME, force=True)
-    with warnings_reported("index"):
-        try:
-            ds = open_dataset(args.dir, workers=args.workers)
-            frame, report = update_catalog(ds, load_catalog(ds.root))
-        except DatasetError as exc:
-            raise UserError(str(exc)) from None
-    with atomic_output(out, force=True) as tmp:
-        frame.write_parquet(tmp)
+    with atomic_output(out, force=True) as tmp:  # locked from before the work: one index of DIR at a time
+        with warnings_reported("index"):
+            try:
+                ds = open_dataset(args.dir, workers=args.workers)
+                frame, report = update_catalog(ds, load_catalog(ds.root))
+            except DatasetError as exc:
+                raise UserError(str(exc)) from None
+        write_frame(frame, tmp, "parquet")
     print(
         f"{out}: {report.logs} logs ({report.read} read, {report.reused} unchanged since the last index, "
         f"{report.dropped} gone or changed); {report.damaged} damaged (flagged)"

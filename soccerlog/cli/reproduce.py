@@ -5,7 +5,7 @@ from __future__ import annotations
 import argparse
 from dataclasses import replace
 
-from soccerlog.cli.evolve import add_run_options, sigterm_as_interrupt, with_learner
+from soccerlog.cli.evolve import add_run_options, with_learner
 from soccerlog.cli.options import add_learner_options
 from soccerlog.cli.progress import Phases
 from soccerlog.errors import UserError
@@ -14,6 +14,7 @@ from soccerlog.evolve.fitness import PRESETS
 from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings
 from soccerlog.game import check_game_values
+from soccerlog.signals import terminate_as_interrupt
 
 
 def _describe(name: str) -> str:
@@ -104,10 +105,10 @@ def run(args: argparse.Namespace) -> int:
         settings = ReproduceSettings(evolve, args.ga_runs, args.policies, args.eval_games, preset=args.preset)
     settings = with_lengths(settings, args.train_seconds, args.eval_seconds)
     backend = make_backend(args.workers, args.ray)
-    sigterm_as_interrupt()
     phases = Phases("reproduce", "item", quiet=args.quiet)
     try:
-        out = reproduce(args.output, settings, backend, phases.start, lambda r: phases.update(1))
+        with terminate_as_interrupt():  # SIGTERM stops it as Ctrl-C does
+            out = reproduce(args.output, settings, backend, phases.start, lambda r: phases.update(1))
     finally:
         phases.close()
         backend.close()

@@ -13,7 +13,7 @@ from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnin
 from soccerlog.cli.options import add_variant_options, variant_from
 from soccerlog.errors import UserError
 from soccerlog.metrics import MetricParams
-from soccerlog.outputs import atomic_output, check_output
+from soccerlog.outputs import atomic_output, check_output, write_frame
 from soccerlog.rescore import Rescored, load_weight_sets, rescore_log, write_rescored_log
 from soccerlog.reward import SIDES
 
@@ -91,7 +91,7 @@ def run(args: argparse.Namespace) -> int:
                 wrote = f"wrote {args.logs[0]} rescored under {weights[0].name} to {out}"
             else:
                 frame = rewards_frame(results, several_logs=len(results) > 1)
-                frame.write_parquet(tmp) if out.suffix == ".parquet" else frame.write_csv(tmp)
+                write_frame(frame, tmp, out.suffix[1:])
                 wrote = f"wrote {frame.height} rows x {frame.width} columns to {out}"
     rows = [row for r in results for row in r.summary()]
     if args.json:

@@ -10,7 +10,6 @@ from dataclasses import replace
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import add_learner_options, check_team
 from soccerlog.cli.progress import Progress
-from soccerlog.cli.record import StopRequest
 from soccerlog.errors import UserError
 from soccerlog.game import check_game_values
 from soccerlog.learn.games import sequence_paths, train
@@ -19,6 +18,7 @@ from soccerlog.learn.presets import LearnerPreset, learner_preset
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import check_output, partial_path
 from soccerlog.reward import Weights, load_weights
+from soccerlog.signals import StopRequest
 from soccerlog.sim.config import SimConfig
 
 

@@ -33,7 +33,8 @@ from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.cmaes import CMAES, CMASettings
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed, read_individual
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
-from soccerlog.outputs import LOCK_NAME, check_output_dir, locked_dir
+from soccerlog.game import MAX_SEED
+from soccerlog.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
 from soccerlog.reward import Weights
 
 SETTINGS_JSON = "settings.json"
@@ -59,8 +60,8 @@ class EvolveSettings:
             raise UserError(f"--population must be at least 2, got {self.population}")
         if self.generations < 1:
             raise UserError(f"--generations must be at least 1, got {self.generations}")
-        if not 0 <= self.seed < 2**63:
-            raise UserError(f"--seed must be in 0..2**63-1, got {self.seed}")
+        if not 0 <= self.seed <= MAX_SEED:
+            raise UserError(f"--seed must be in 0..{MAX_SEED} (2**63 - 1), got {self.seed}")
 
     def optimizer_settings(self) -> GASettings | CMASettings:
         return GASettings(population=self.population) if self.optimizer == "ga" else CMASettings(self.population)
@@ -159,21 +160,14 @@ def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
     check_output_dir(folder, force=False, marker=SETTINGS_JSON)  # writable (also as root), not being written
     if not path.exists():
         folder.mkdir(parents=True, exist_ok=True)
-        _write_atomic(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
-
-
-def _write_atomic(path: Path, text: str) -> None:
-    tmp = path.with_name(f".{path.name}.tmp{os.getpid()}")
-    tmp.write_text(text, encoding="utf-8")
-    os.replace(tmp, path)
+        atomic_write_text(path, json.dumps(mine, indent=2, sort_keys=True) + "\n")
 
 
 def write_run_log(run_dir: Path, result: RunResult) -> None:
     """``run.mcap``: every generation's individuals and summary (written whole, then renamed into place)."""
-    tmp = run_dir / f".{RUN_LOG}.tmp{os.getpid()}"
     config = {"kind": "run", "evolve": result.settings.to_dict(), "soccerlog_version": __version__}
     best_f, best_w, best_g, best_i = -np.inf, np.zeros(12), 0, 0
-    with recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS) as w:
+    with atomic_file(run_dir / RUN_LOG) as tmp, recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS) as w:
         for g in result.generations:
             f = g.fitness
             w.write_individuals(
@@ -200,7 +194,6 @@ def write_run_log(run_dir: Path, result: RunResult) -> None:
                     best_index=np.array([best_i]),
                 )
             )
-    os.replace(tmp, run_dir / RUN_LOG)
 
 
 def evolve(
@@ -257,7 +250,7 @@ def _evolve(
         result.generations.append(gen)
         opt.tell(gen.fitness)
         write_run_log(run_dir, result)
-        _write_atomic(run_dir / BEST_JSON, json.dumps(result.best_weights.to_dict(), indent=2) + "\n")
+        atomic_write_text(run_dir / BEST_JSON, json.dumps(result.best_weights.to_dict(), indent=2) + "\n")
     return result
 
 
@@ -271,4 +264,8 @@ def load_run(run_dir: str | os.PathLike[str]) -> tuple[dict[str, Any], Individua
         log = recorder.open(run_dir / RUN_LOG)
     except recorder.LogError as exc:
         raise UserError(str(exc)) from None
-    return json.loads(path.read_text(encoding="utf-8")), log.individuals(), log.generations()
+    try:
+        settings = json.loads(path.read_text(encoding="utf-8"))
+    except ValueError:
+        raise UserError(f"{path} is damaged; it cannot say which run this is") from None
+    return settings, log.individuals(), log.generations()

@@ -7,7 +7,8 @@ import socket
 import pytest
 
 from soccerlog.errors import UserError
-from soccerlog.evolve.backends import LocalBackend, _check_address, _write_atomic, make_backend
+from soccerlog.evolve.backends import LocalBackend, _check_address, make_backend
+from soccerlog.outputs import atomic_write_bytes
 
 
 def test_an_address_must_be_host_and_port():
@@ -46,8 +47,8 @@ def test_local_backend_without_an_address_and_ray_with_one():
         make_backend(3, "nowhere")  # a Ray backend, whose address is checked first
 
 
-def test_write_atomic_creates_the_folder_and_leaves_no_temporary(tmp_path):
-    path = tmp_path / "run" / "g00" / "i01-train.mcap"  # a Ray worker's files land in folders yet to be made
-    _write_atomic(path, b"abc")
-    _write_atomic(path, b"defg")
+def test_an_atomic_write_leaves_no_temporary(tmp_path):
+    path = tmp_path / "i01-train.mcap"  # how the Ray backend lands a worker's files (in folders it makes)
+    atomic_write_bytes(path, b"abc")
+    atomic_write_bytes(path, b"defg")
     assert path.read_bytes() == b"defg" and sorted(p.name for p in path.parent.iterdir()) == ["i01-train.mcap"]
