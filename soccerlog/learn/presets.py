@@ -31,12 +31,15 @@ class LearnerPreset:
 
 LEARNER_PRESETS: dict[str, LearnerPreset] = {
     "paper": LearnerPreset("paper", (), 1, "schemademo", "the paper's learner: the defaults, one game v schemademo"),
+    # The best of docs/learning.md's study (offline 4.41 [3.35, 5.46] null+brian v random 2.61, p = 0.005;
+    # online, ten 600-s games: 4.08 [2.96, 5.20], p = 0.03): better than random, short of always attacking.
     "learns": LearnerPreset(
         "learns",
-        ("credit=difference", "goal_credit=scorer", "goal_weight=100"),
-        1,
-        "schemademo",
-        "difference credit, a goal worth 100 credited to its scorer",
+        ("credit=difference", "shaping=potential"),
+        10,
+        "null,brian,schemademo",
+        "the study's best: difference credit, the metrics as a potential; ten 600-s games v null, brian, "
+        "schemademo in turn",
     ),
 }
 

@@ -38,7 +38,20 @@ def test_train_with_a_preset_set_and_games_logs_each_game_and_the_settings(tmp_p
 
 def test_train_credit_beats_the_preset_and_set_beats_both(tmp_path):
     out = tmp_path / "t.mcap"
-    args = ["train", "--learner-preset", "learns", "--credit", "team", "--seconds", "5", "--quiet", "-o", str(out)]
+    args = [
+        "train",
+        "--learner-preset",
+        "learns",
+        "--credit",
+        "team",
+        "--seconds",
+        "5",
+        "--games",
+        "1",
+        "--quiet",
+        "-o",
+        str(out),
+    ]
     assert main(args) == 0
     assert load_policy(out).settings.credit == "team"
     assert main([*args, "--set", "credit=difference", "--force"]) == 0
