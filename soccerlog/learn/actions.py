@@ -4,7 +4,9 @@ Each action sums an *aggression* vector (attraction toward a target point, full 
 ``ARRIVE_M`` and fading to zero at the point, so a robot settles there) and a *fear* vector (repulsion
 from robots within ``FEAR_M`` of my rim and from walls within ``FEAR_WALL_M``); the robot heads along the
 sum at a speed of its length (capped at 1). All vectors are relative to the robot, in global axes, as
-the observation gives them.
+the observation gives them. Every action plays the mirror image (x -> -x, same player numbers) of its
+play on the other side, as the simulator places the teams; all but holding off also play the half-turned
+image (x, y -> -x, -y), the symmetry of the simulator's counter-clockwise noise.
 
 - attack: the ball player heads for the point behind the ball on the line from the opponent goal
   (then for the ball itself) and kicks when lined up on the goal mouth; the others hold off.
@@ -21,7 +23,8 @@ Two rules keep the team from gridlock (a feasibility prototype needed both):
 - Only one robot goes for the ball: among the field players whose current action is a ball action
   (attack or a pass), the one closest to the ball is the *ball player* (the team decides, see
   ``team.py``). Every other robot on a ball action *holds off*: it waits ``HOLD_BACK_M`` behind the ball
-  toward its own goal, spread across the field by player number.
+  toward its own goal, spread across the field by player number (in global y, as the simulator's
+  mirrored kick-off places the players: see ``hold_off``).
 - The ball player feels no fear of opponents (it has to reach the ball past them), only of teammates.
 
 Unstick (a robot commanding speed that has not moved for a while drives off in a random direction) is
@@ -54,7 +57,7 @@ SUPPORT_BACK_M = 0.25
 SUPPORT_SIDE_M = 0.30
 DEFEND_M = 0.35
 HOLD_BACK_M = 0.30
-HOLD_SPREAD_M = (0.0, 0.30, -0.30, 0.15, -0.15)  # by player number, across the field (attacking frame)
+HOLD_SPREAD_M = (0.0, 0.30, -0.30, 0.15, -0.15)  # by player number, global y: the same wing on both sides
 FIELD_MARGIN_M = 0.10  # targets are kept this far inside the walls
 
 
@@ -147,9 +150,14 @@ def forward_mate(o: Observation) -> Vec | None:
 
 
 def hold_off(o: Observation) -> Vec:
-    """Where a robot on a ball action waits while another plays the ball: behind the ball, spread."""
+    """Where a robot on a ball action waits while another plays the ball: behind the ball, spread across
+    the field by player number in *global* y, not the attacking frame's: the simulator places the east team
+    as the west team's mirror image (x -> -x, player 2 on the north wing on both sides), so each player
+    waits on the same wing it starts on, whichever side it plays (a spread turned with the attacking frame
+    sent the east team's holders to the other wing: always-attack scored 15.4 goals a game against Null
+    Team playing east, 4.9 west; experiments/side_cause.py)."""
     a = _frame(o)
-    spot = add(o.ball, (-a * HOLD_BACK_M, a * HOLD_SPREAD_M[o.player]))
+    spot = add(o.ball, (-a * HOLD_BACK_M, HOLD_SPREAD_M[o.player]))
     return _inside(o, spot)
 
 

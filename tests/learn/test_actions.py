@@ -5,7 +5,7 @@ from __future__ import annotations
 import math
 
 import pytest
-from hypothesis import assume, given, settings
+from hypothesis import HealthCheck, assume, given, settings
 from hypothesis import strategies as st
 
 from soccerlog.learn import actions as A
@@ -123,12 +123,14 @@ def _half_turn(p):
     return (-p[0], -p[1])
 
 
+def _mirror(p):
+    return (-p[0], p[1])
+
+
 _xy = st.tuples(st.floats(-1.25, 1.25), st.floats(-0.65, 0.65))
-
-
-@settings(max_examples=300, deadline=None, derandomize=True)
-@given(
+_field = (
     st.sampled_from(list(Action)),
+    st.integers(1, 4),
     _xy,
     _xy,
     st.lists(_xy, min_size=4, max_size=4),
@@ -137,27 +139,68 @@ _xy = st.tuples(st.floats(-1.25, 1.25), st.floats(-0.65, 0.65))
     st.booleans(),
     st.booleans(),
 )
-def test_every_action_is_the_same_for_either_side_of_a_half_turned_field(
-    action, me, ball, mates, opponents, heading, can_kick, ball_player
-):
-    """The side question of docs/learning.md: a mirror error in any action's geometry would make one
-    side play differently from the other. The field turned half round (x, y -> -x, -y) with the sides
-    swapped must give the same command turned half round, for every action."""
+
+
+def _west_and_east(action, player, me, ball, mates, opponents, heading, can_kick, ball_player, turn, east_heading):
+    """The command of `action` on the west side, and on the east side of the field transformed by `turn`."""
     assume(math.hypot(me[0] - ball[0], me[1] - ball[1]) > 1e-3)
-    west = act(
-        action, make_obs(me, ball, mates=mates, opponents=opponents, heading=heading, can_kick=can_kick), ball_player
-    )
+    assume(all(math.hypot(me[0] - p[0], me[1] - p[1]) > 1e-6 for p in [*mates, *opponents]))
+    west_obs = make_obs(me, ball, player=player, mates=mates, opponents=opponents, heading=heading, can_kick=can_kick)
     east_obs = make_obs(
-        _half_turn(me),
-        _half_turn(ball),
+        turn(me),
+        turn(ball),
+        player=player,
         side="east",
-        mates=[_half_turn(m) for m in mates],
-        opponents=[_half_turn(o) for o in opponents],
-        heading=heading + math.pi,
+        mates=[turn(m) for m in mates],
+        opponents=[turn(o) for o in opponents],
+        heading=east_heading,
         can_kick=can_kick,
     )
-    east = act(action, east_obs, ball_player)
+    return act(action, west_obs, ball_player), act(action, east_obs, ball_player)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True)
+@given(*_field)
+def test_every_action_is_the_same_for_either_side_of_a_mirrored_field(
+    action, player, me, ball, mates, opponents, heading, can_kick, ball_player
+):
+    """The side question of docs/learning.md. The simulator places the east team as the west team's mirror
+    image (x -> -x, the same player numbers), so the field mirrored with the sides swapped must give the
+    mirrored command, for every action and player (holding off on the same wing: a spread by player number
+    turned with the attacking frame broke this, and always-attack scored three times as much against Null
+    Team playing east as west)."""
+    west, east = _west_and_east(
+        action, player, me, ball, mates, opponents, heading, can_kick, ball_player, _mirror, math.pi - heading
+    )
+    assert math.isclose(east.speed, west.speed, abs_tol=1e-9)
+    assert east.kick == west.kick
+    if west.speed > 1e-9:
+        assert same_angle(east.heading_rad, math.pi - west.heading_rad, 1e-6)
+
+
+@settings(max_examples=300, deadline=None, derandomize=True, suppress_health_check=[HealthCheck.filter_too_much])
+@given(*_field)
+def test_every_action_but_holding_off_is_the_same_for_either_side_of_a_half_turned_field(
+    action, player, me, ball, mates, opponents, heading, can_kick, ball_player
+):
+    """The half-turn (x, y -> -x, -y) is the symmetry of the simulator's counter-clockwise noise: every action's
+    geometry keeps it, except holding off (a learner on a ball action that is not the ball player), which
+    spreads the holders across the field by player number in global y, as the mirrored kick-off places them."""
+    assume(ball_player or action not in A.BALL_ACTIONS)
+    # support's "toward the middle of the field" of a lead on the centre line is a tie (broken toward +y)
+    assume(all(abs(m[1]) > 1e-9 for m in mates))
+    west, east = _west_and_east(
+        action, player, me, ball, mates, opponents, heading, can_kick, ball_player, _half_turn, heading + math.pi
+    )
     assert math.isclose(east.speed, west.speed, abs_tol=1e-9)
     assert east.kick == west.kick
     if west.speed > 1e-9:
         assert same_angle(east.heading_rad, west.heading_rad + math.pi, 1e-6)
+
+
+def test_holding_off_waits_on_the_same_wing_on_either_side():
+    """Player 2 starts on the north wing on both sides (east mirrors x) and waits north of the ball on both."""
+    for side, me, ball in (("west", (-0.15, 0.5), (0.0, 0.0)), ("east", (0.15, 0.5), (0.0, 0.0))):
+        cmd = act(Action.ATTACK, make_obs(me, ball, player=2, side=side), ball_player=False)
+        back = -A.HOLD_BACK_M if side == "west" else A.HOLD_BACK_M
+        assert same_angle(cmd.heading_rad, heading_to(me, (back, A.HOLD_SPREAD_M[2])), 1e-9)

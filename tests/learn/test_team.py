@@ -14,6 +14,7 @@ from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.team import LearnerTeam
 from soccerlog.reward import PAPER_WEIGHTS, Weights
+from soccerlog.sim.config import SimConfig
 from soccerlog.teams import make_team
 
 
@@ -166,3 +167,43 @@ def test_unstick_a_blocked_learner_drives_off():
 
     play_game(cfg, sinks=[Probe()], teams=(team, make_team("null")))
     assert len(positions) == 100 and positions[-1] != positions[0]
+
+
+@pytest.mark.parametrize("action", [Action.ATTACK, Action.PASS_FORWARD], ids=lambda a: a.name.lower())
+def test_the_learners_kick_off_run_is_the_mirror_image_of_their_run_on_the_other_side(action):
+    """The side question of docs/learning.md. The simulator places the east team as the west team's mirror
+    image (x -> -x, same player numbers: player 2 starts on the north wing on both sides), so the learners'
+    first second, before anyone meets the ball (no noise drawn yet), must be the mirror image of their first
+    second on the other side. Holding off on the wrong wing on one side (the spread by player number turned
+    with the attacking frame) made always-attack score 15.4 goals a game against Null Team playing east
+    against 4.9 playing west (experiments/side_cause.py)."""
+    receive = SimConfig().receive_positions_west_m
+    sim = SimConfig(kickoff_positions_west_m=receive)  # both teams at the receive positions, whoever kicks off
+    runs = {}
+    for side in ("west", "east"):
+        learner = LearnerTeam(mode="fixed", fixed_action=int(action))
+        teams = (learner, make_team("null")) if side == "west" else (make_team("null"), learner)
+        names = ("learner", "null") if side == "west" else ("null", "learner")
+        states = []
+
+        class Probe:
+            def start(self, config, world):
+                pass
+
+            def tick(self, record):
+                states.append(record.state)
+
+            def end(self, result):
+                pass
+
+        play_game(GameConfig(*names, seconds=1.0, seed=5, sim=sim), sinks=[Probe()], teams=teams)
+        s = np.array(states)
+        assert np.all(s[:, 2:4] == 0.0)  # the ball never moved: no contact, no noise
+        first = 4 + 5 * (0 if side == "west" else 5)
+        runs[side] = s[:, first : first + 25].reshape(len(s), 5, 5)[:, :, 0:2]  # (tick, player, x y)
+    # the learners, players 1..4 (the goalie, player 0, turns half round at the kick-off: a turn of exactly pi
+    # is counter-clockwise on both sides in the simulator, the half-turn's symmetry, not the mirror's)
+    west, east = runs["west"][:, 1:], runs["east"][:, 1:]
+    assert np.abs(west - west[0]).max() > 0.1  # the learners did move
+    np.testing.assert_allclose(east[..., 0], -west[..., 0], atol=1e-9)
+    np.testing.assert_allclose(east[..., 1], west[..., 1], atol=1e-9)
