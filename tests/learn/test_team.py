@@ -169,6 +169,22 @@ def test_unstick_a_blocked_learner_drives_off():
     assert len(positions) == 100 and positions[-1] != positions[0]
 
 
+class _StateProbe:
+    """A sink that keeps every tick's state."""
+
+    def __init__(self):
+        self.states = []
+
+    def start(self, config, world):
+        pass
+
+    def tick(self, record):
+        self.states.append(record.state)
+
+    def end(self, result):
+        pass
+
+
 @pytest.mark.parametrize("action", [Action.ATTACK, Action.PASS_FORWARD], ids=lambda a: a.name.lower())
 def test_the_learners_kick_off_run_is_the_mirror_image_of_their_run_on_the_other_side(action):
     """The side question of docs/learning.md. The simulator places the east team as the west team's mirror
@@ -184,20 +200,9 @@ def test_the_learners_kick_off_run_is_the_mirror_image_of_their_run_on_the_other
         learner = LearnerTeam(mode="fixed", fixed_action=int(action))
         teams = (learner, make_team("null")) if side == "west" else (make_team("null"), learner)
         names = ("learner", "null") if side == "west" else ("null", "learner")
-        states = []
-
-        class Probe:
-            def start(self, config, world):
-                pass
-
-            def tick(self, record):
-                states.append(record.state)
-
-            def end(self, result):
-                pass
-
-        play_game(GameConfig(*names, seconds=1.0, seed=5, sim=sim), sinks=[Probe()], teams=teams)
-        s = np.array(states)
+        probe = _StateProbe()
+        play_game(GameConfig(*names, seconds=1.0, seed=5, sim=sim), sinks=[probe], teams=teams)
+        s = np.array(probe.states)
         assert np.all(s[:, 2:4] == 0.0)  # the ball never moved: no contact, no noise
         first = 4 + 5 * (0 if side == "west" else 5)
         runs[side] = s[:, first : first + 25].reshape(len(s), 5, 5)[:, :, 0:2]  # (tick, player, x y)
