@@ -1,6 +1,6 @@
 """Why always-attack scored more against Null Team playing east than west (issue 18, question 6).
 
-    .venv/bin/python experiments/side_cause.py [--seeds 10] [--seconds 200] [--workers 2]
+    .venv/bin/python experiments/side_cause.py [--seeds 10] [--seconds 200] [--workers 2] [--variants now,old]
 
 The simulator places the east team as the west team's *mirror image* (x -> -x, the same player numbers:
 player 2 starts on the north wing on both sides; faithful to TeamBots). The learners used to spread the
@@ -103,10 +103,14 @@ def main() -> int:
     ap.add_argument("--seeds", type=int, default=10)
     ap.add_argument("--seconds", type=float, default=200.0)
     ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--variants", default=",".join(VARIANTS), help=f"comma-separated, of {', '.join(VARIANTS)}")
     a = ap.parse_args()
+    variants = [v for v in a.variants.split(",") if v]
+    if not set(variants) <= set(VARIANTS):
+        ap.error(f"--variants: choose from {', '.join(VARIANTS)}")
     tasks = [
         (variant, side, quirk, 77 + k, a.seconds)
-        for variant in VARIANTS
+        for variant in variants
         for quirk in (True, False)
         for side in ("west", "east")
         for k in range(a.seeds)
@@ -129,7 +133,7 @@ def main() -> int:
         "| median s goal to goal, west / east |"
     )
     print("|---|---|---|---|---|---|")
-    for variant in VARIANTS:
+    for variant in variants:
         for quirk in (True, False):
             w, e = goals[(variant, "west", quirk)], goals[(variant, "east", quirk)]
             t = welch(e, w)

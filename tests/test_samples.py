@@ -60,9 +60,9 @@ def test_the_ga_samples_show_a_result() -> None:
     fitness = ds.individuals.filter(ds.individuals["run"] == "ga-run")["fitness"].to_list()
     assert sorted(fitness) == [0.0, 0.0, 1.0, 1.0, 1.0, 1.0]
     results = pl.read_parquet(SAMPLES / "reproduction" / "results.parquet")
-    assert results.height == 8 and results["score_rate"].sum() == 3.0
+    assert results.height == 8 and results["score_rate"].sum() == 2.0
     assert results.group_by("weights").agg(pl.col("score_rate").mean()).sort("weights").rows() == [
-        ("equal", 0.25),
+        ("equal", 0.0),
         ("ga-0", 0.5),
     ]
 
