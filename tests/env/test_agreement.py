@@ -41,15 +41,15 @@ def assert_same_game(env_log: recorder.Log, game_log: recorder.Log) -> None:
 
 
 def test_a_fixed_action_episode_is_the_fixed_learning_teams_game(tmp_path):
-    """East, against brian: the learners score three goals, so decisions restart at kick-offs too."""
+    """East, against brian: the learners score two goals and concede one, so decisions restart at kick-offs too."""
     env = SoccerBotsParallelEnv(opponent="brian", side="east", seconds=60.0, record_dir=str(tmp_path / "env"))
-    rewards, infos = play_episode(env, 0, lambda step, agents: dict.fromkeys(agents, int(Action.ATTACK)))
-    assert (infos[-1]["goals_for"], infos[-1]["goals_against"]) == (3, 0)
-    assert sum(i["scored"] for i in infos) == 3
+    rewards, infos = play_episode(env, 2, lambda step, agents: dict.fromkeys(agents, int(Action.ATTACK)))
+    assert (infos[-1]["goals_for"], infos[-1]["goals_against"]) == (2, 1)
+    assert sum(i["scored"] for i in infos) == 2 and sum(i["conceded"] for i in infos) == 1
     short = [i for i in infos if i["ticks"] < 10]
     assert len(short) >= 3 and all(i["scored"] or i["conceded"] or i is infos[-1] for i in short)  # goals end steps
     ref = tmp_path / "ref.mcap"
-    play_policy(parse_policy("fixed:attack"), opponent="brian", side="east", seconds=60.0, seed=0, path=ref)
+    play_policy(parse_policy("fixed:attack"), opponent="brian", side="east", seconds=60.0, seed=2, path=ref)
     env_log, game_log = recorder.open(next((tmp_path / "env").glob("*.mcap"))), recorder.open(ref)
     assert_same_game(env_log, game_log)
     # each step's reward is the logged total reward of the step's ticks (the recorder's own scoring)
