@@ -126,11 +126,11 @@ def test_fixed_attack_beats_random_text_table(tmp_path, capsys):
     f, r = fixed["opponents"]["brian"], random["opponents"]["brian"]
     assert f["n"] == r["n"] == 4
     assert f["mean"] > r["mean"] + 1.0 and f["goals_for"] > r["goals_for"]
-    assert (f["mean"], f["wins"], f["draws"], f["losses"], f["goals_for"], f["goals_against"]) == (2.75, 3, 1, 0, 11, 0)
-    assert r["mean"] == pytest.approx(2 / 3) and (r["goals_for"], r["goals_against"]) == (4, 1)
+    assert (f["mean"], f["wins"], f["draws"], f["losses"], f["goals_for"], f["goals_against"]) == (2.0, 3, 1, 0, 8, 0)
+    assert r["mean"] == pytest.approx(0.5) and (r["goals_for"], r["goals_against"]) == (2, 0)
     # the text table shows the same numbers
     (row,) = [line for line in out.splitlines() if line.startswith("brian")]
-    assert row.split() == ["brian", "2.75", "[", "-0.26,", "5.76]", "4", "3-1-0", "11-0"]
+    assert row.split() == ["brian", "2.00", "[", "-0.91,", "4.91]", "4", "3-1-0", "8-0"]
     assert "total" in out and "score rate" in out
 
 

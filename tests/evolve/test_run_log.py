@@ -97,8 +97,8 @@ def test_bad_evolve_settings():
         ({"optimizer": "pso"}, "--optimizer must be one of ga, cma, got 'pso'"),
         ({"population": 1}, "--population must be at least 2, got 1"),
         ({"generations": 0}, "--generations must be at least 1, got 0"),
-        ({"seed": -1}, r"--seed must be in 0..2\*\*63-1, got -1"),
-        ({"seed": 2**63}, r"--seed must be in 0..2\*\*63-1"),
+        ({"seed": -1}, r"--seed must be in 0..9223372036854775807 \(2\*\*63 - 1\), got -1"),
+        ({"seed": 2**63}, r"--seed must be in 0..9223372036854775807 \(2\*\*63 - 1\), got 9223372036854775808"),
     ]:
         with pytest.raises(UserError, match=message):
             EvolveSettings(**kwargs)

@@ -9,6 +9,7 @@ from pathlib import Path
 import pytest
 
 import recorder
+from soccerlog.errors import UserError
 from soccerlog.learn.evaluate import EvalResult, evaluate, schedule, summarise, total
 from soccerlog.learn.games import parse_policy
 
@@ -76,5 +77,7 @@ def test_evaluate_plays_each_game_in_this_process_then_reads_it_back(tmp_path):
     assert evaluate(spec, games, replay=True) == first  # played again: the same games
     assert [Path(g.path).stat().st_mtime_ns for g in games] != stamps
     other = parse_policy("fixed:defend")
-    assert evaluate(other, games[:1])[0].path == games[0].path  # another policy's log is not read back
+    with pytest.raises(UserError, match="another configuration"):  # another policy's log is refused ...
+        evaluate(other, games[:1])
+    assert evaluate(other, games[:1], force=True)[0].path == games[0].path  # ... or replaced, not read back
     assert recorder.open(games[0].path).config["learner"]["west"]["fixed_action"] == "defend"
