@@ -11,6 +11,11 @@ team decides (``LearnerTeam``).
 Rewards come from the step's ticks through ``scoring.score_ticks_small`` (bit for bit
 ``scoring.score_ticks``, what recording and rescoring use), the possession history carried from step to
 step: a step's reward is the sum of the team's total reward (immediate + delayed) over its ticks.
+
+The reward options of ``EnvSettings`` change that sum (``step_reward``): ``goal_weight`` scales the
+delayed part, ``shaping="potential"`` makes the immediate part a potential (``reward.potential_shaping``,
+the last potential carried from step to step) and discounts the step's ticks to its decision with the
+per-tick discount, so the step rewards telescope; ``reward_scale`` multiplies the result.
 """
 
 from __future__ import annotations
@@ -32,7 +37,7 @@ from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.state import state_of
 from soccerlog.metrics import DEFAULT_PARAMS, METRIC_NAMES
 from soccerlog.recording import RecordingSink
-from soccerlog.reward import Goal
+from soccerlog.reward import Goal, potential_shaping
 from soccerlog.scoring import score_ticks_small
 from soccerlog.sim.types import Command, Observation, Side
 from soccerlog.teams import make_team
@@ -72,16 +77,50 @@ class StepResult:
 
     tick: int  # the decision's tick (the step's first)
     ticks: int  # ticks played
-    reward: float  # sum over the ticks of the team's total reward (immediate + delayed)
-    immediate: float
+    reward: float  # the step's reward (``step_reward``): by default the sum of immediate + delayed over the ticks
+    immediate: float  # the paper's two parts over the step's ticks, before the reward options
     delayed: float
     metrics: dict[str, float]  # the twelve metrics of the team's perspective, mean over the step's ticks
     scored: int  # goals for and against in this step
     conceded: int
 
 
+def step_reward(
+    settings: EnvSettings, immediate: np.ndarray, delayed: np.ndarray, prev_phi: float
+) -> tuple[float, float]:
+    """(the step's reward, the last potential) from the step's per-tick immediate and delayed rewards;
+    `prev_phi` is the last potential of the step before (0 at the start of a game).
+
+    By default the sum of immediate + delayed (the paper's reward). Otherwise each tick's reward is
+    ``shaped + goal_weight * delayed``, shaped the immediate reward (``immediate``) or its potential-based
+    shaping ``g phi(t) - phi(t - 1)`` (``potential``, g = ``tick_discount``); under ``potential`` the
+    step's ticks are discounted to its decision, ``sum_j g**j r(k + j)`` (as the tabular learner's
+    decision reward), so that the shaping telescopes over the step to ``g**n phi(k + n - 1) - phi(k - 1)``.
+    The result is multiplied by ``reward_scale``.
+    """
+    last_phi = float(immediate[-1]) if immediate.shape[0] else prev_phi
+    if settings.paper_reward:
+        return float((immediate + delayed).sum()), last_phi
+    goal = delayed if settings.goal_weight == 1.0 else settings.goal_weight * delayed
+    if settings.shaping == "potential":
+        g = settings.tick_discount
+        per_tick = potential_shaping(immediate, g, prev_phi) + goal
+        reward = float((per_tick * g ** np.arange(len(per_tick))).sum())
+    else:
+        reward = float((immediate + goal).sum())
+    return reward * settings.reward_scale, last_phi
+
+
 def learner_entry(settings: EnvSettings) -> dict[str, Any]:
-    """The ``learner`` entry of an episode log's config, shaped as ``learn.games.learner_config`` writes it."""
+    """The ``learner`` entry of an episode log's config, shaped as ``learn.games.learner_config`` writes it.
+    Its settings carry the env's reward options the tabular learner shares (goal weight, and the shaping
+    with the env's discount), so ``learn --from`` relearns under the reward the episode was played with."""
+    variant: dict[str, Any] = {}
+    if settings.goal_weight != 1.0:
+        variant["goal_weight"] = settings.goal_weight
+    if settings.shaping != "immediate":
+        variant["shaping"] = settings.shaping
+        variant["discount"] = settings.discount
     return {
         settings.side: {
             "mode": EXTERNAL,
@@ -89,7 +128,7 @@ def learner_entry(settings: EnvSettings) -> dict[str, Any]:
             "policy_source": EXTERNAL,
             "policy_sha256": None,
             # what `soccerlog learn --from` replays the decisions with (the env's decision interval)
-            "settings": LearnerSettings(decision_ticks=settings.decision_ticks).to_dict(),
+            "settings": LearnerSettings(decision_ticks=settings.decision_ticks, **variant).to_dict(),
             "credit": "team",
             "action_names": list(ACTION_NAMES) if settings.action_kind == "discrete" else [],
             "weights": settings.weights.to_dict(),
@@ -151,6 +190,7 @@ class Episode:
         self.world = self.game.world
         self._base = 0 if self.side == "west" else config.sim.players_per_team
         self._prev_has = (False, False)
+        self._phi = 0.0  # the last tick's potential (shaping="potential")
         self._need_states = settings.observation_kind == "discrete" or self.sink is not None
         self._pending: list[tuple[Any, ...]] = []  # decision rows not yet handed to the sink
         self._written_batches = 0
@@ -184,9 +224,11 @@ class Episode:
 
     def observe(self) -> list[Any]:
         """Each agent's observation now: a float32 feature row (``box``) or its state (``discrete``)."""
-        if self.settings.observation_kind == "discrete":
+        s = self.settings
+        if s.observation_kind == "discrete":
             return list(self.states)
-        return list(features(self.world, self.side, self.players, self.ticks_left))
+        total = self.game.n_ticks if s.normalize_observations else None
+        return list(features(self.world, self.side, self.players, self.ticks_left, total))
 
     # -------------------------------------------------------------------------------------------- step
     def step(self, actions: list[int] | list[Command]) -> StepResult:
@@ -230,7 +272,7 @@ class Episode:
         )
         self._prev_has = scored.metrics.last_has
         immediate, delayed = scored.immediate[side], scored.delayed[side]
-        reward = float((immediate + delayed).sum())
+        reward, self._phi = step_reward(self.settings, immediate, delayed, self._phi)
         means = scored.metrics.values(side).mean(axis=0).tolist()
         scored_for = sum(1 for _, by in goals if by == side)
         result = StepResult(

@@ -55,8 +55,10 @@ class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
         self.render_mode = None
         self.possible_agents = [f"player_{p}" for p in s.players]
         self.agents: list[str] = []
-        self._observation_spaces = {a: observation_space(s.observation_kind, s.seconds) for a in self.possible_agents}
-        self._action_spaces = {a: action_space(s.action_kind) for a in self.possible_agents}
+        self._observation_spaces = {
+            a: observation_space(s.observation_kind, s.seconds, s.normalize_observations) for a in self.possible_agents
+        }
+        self._action_spaces = {a: action_space(s.action_kind, s.symmetric_actions) for a in self.possible_agents}
         self._episode: Episode | None = None
         self._seeds = np.random.default_rng(s.seed)  # the seeds of episodes reset without one
         self._next_seed: int | None = s.seed  # the first such episode plays the settings' seed
@@ -133,12 +135,12 @@ class SoccerBotsParallelEnv(ParallelEnv[str, Any, Any]):
         if not isinstance(actions, dict) or set(actions) != set(self.agents):
             got = sorted(actions) if isinstance(actions, dict) else type(actions).__name__
             raise ValueError(f"step needs one action for each agent {self.agents}, got {got}")
-        kind = self.settings.action_kind
-        checked = [check_action(a, actions[a], kind) for a in self.agents]
+        kind, symmetric = self.settings.action_kind, self.settings.symmetric_actions
+        checked = [check_action(a, actions[a], kind, symmetric) for a in self.agents]
         if kind == "discrete":
             result = episode.step(checked)  # type: ignore[arg-type]  # discrete: check_action gave ints
         else:
-            motors: list[Command] = [motor_command(m, episode.side) for m in checked]  # type: ignore[arg-type]  # box: arrays
+            motors: list[Command] = [motor_command(m, episode.side, symmetric) for m in checked]  # type: ignore[arg-type]  # box: arrays
             result = episode.step(motors)
         agents = self.agents
         observations = dict(zip(agents, episode.observe(), strict=True))

@@ -32,8 +32,20 @@ from soccerlog.teams import REGISTRY, team_names
 
 ActionKind = Literal["discrete", "box"]
 ObservationKind = Literal["box", "discrete"]
+Shaping = Literal["immediate", "potential"]
 ACTION_KINDS: tuple[str, ...] = ("discrete", "box")
 OBSERVATION_KINDS: tuple[str, ...] = ("box", "discrete")
+SHAPINGS: tuple[str, ...] = ("immediate", "potential")
+#: The options for standard learners (docs/env.md); at these defaults an episode, its rewards and its log are
+#: what they were before the options existed, and ``to_dict`` leaves them out.
+LEARNER_OPTION_DEFAULTS: dict[str, Any] = {
+    "normalize_observations": False,
+    "symmetric_actions": False,
+    "reward_scale": 1.0,
+    "goal_weight": 1.0,
+    "shaping": "immediate",
+    "discount": 0.99,
+}
 
 
 @dataclass(frozen=True)
@@ -51,6 +63,19 @@ class EnvSettings:
     - players: the controlled players, ascending; the others play SibHeteroG (player 0: its goalie).
       ``(1, 2, 3, 4)`` by default, ``(0, 1, 2, 3, 4)`` for all five.
     - record_dir: where each episode is written as a soccerlog log (None: no recording).
+
+    Options for standard learners (``docs/env.md``; the defaults are today's environment, bit for bit):
+
+    - normalize_observations: ``box`` features scaled into [-1, 1] (positions, heading, ball velocity) or
+      [0, 1] (goals squashed as g / (g + 10), time left as a fraction of the episode).
+    - symmetric_actions: the ``box`` action space is [-1, 1] for all three motor values (speed and kick
+      rescaled from [0, 1]), as Stable-Baselines3 recommends.
+    - reward_scale: the step reward is multiplied by this (> 0).
+    - goal_weight: a goal is worth +-goal_weight instead of +-1 (in [0, 1e6]).
+    - shaping: ``immediate`` (the paper's: the weighted metrics of each tick) or ``potential`` (the weighted
+      metrics as a potential Phi, F = g Phi(t) - Phi(t - 1) per tick, ``reward.potential_shaping``).
+    - discount: the discount per step (per ``decision_ticks`` ticks) of the learner, in (0, 1]; potential
+      shaping uses its per-tick root ``tick_discount`` (set it to the learner's gamma).
     """
 
     opponent: str = "schemademo"
@@ -63,6 +88,12 @@ class EnvSettings:
     observation_kind: ObservationKind = "box"
     players: tuple[int, ...] = LEARNER_PLAYERS
     record_dir: str | None = None
+    normalize_observations: bool = False
+    symmetric_actions: bool = False
+    reward_scale: float = 1.0
+    goal_weight: float = 1.0
+    shaping: Shaping = "immediate"
+    discount: float = 0.99
 
     def __post_init__(self) -> None:
         if not isinstance(self.opponent, str) or self.opponent not in REGISTRY:
@@ -98,18 +129,48 @@ class EnvSettings:
             if not isinstance(self.record_dir, str | Path):
                 raise UserError(f"env record_dir: must be a folder path, got {self.record_dir!r}")
             object.__setattr__(self, "record_dir", str(self.record_dir))
+        for name in ("normalize_observations", "symmetric_actions"):
+            if not isinstance(getattr(self, name), bool | np.bool_):
+                raise UserError(f"env {name}: must be true or false, got {cut(repr(getattr(self, name)))}")
+            object.__setattr__(self, name, bool(getattr(self, name)))
+        if not _number(self.reward_scale) or not math.isfinite(self.reward_scale) or self.reward_scale <= 0:
+            raise UserError(f"env reward_scale: must be a finite number > 0, got {cut(repr(self.reward_scale))}")
+        if not _number(self.goal_weight) or not math.isfinite(self.goal_weight) or not 0 <= self.goal_weight <= 1e6:
+            raise UserError(f"env goal_weight: must be a number in [0, 1e6], got {cut(repr(self.goal_weight))}")
+        if self.shaping not in SHAPINGS:
+            raise UserError(f"env shaping: must be one of {', '.join(SHAPINGS)}, got {cut(repr(self.shaping))}")
+        if not _number(self.discount) or not math.isfinite(self.discount) or not 0 < self.discount <= 1:
+            raise UserError(f"env discount: must be a number in (0, 1] (per step), got {cut(repr(self.discount))}")
+        for name in ("reward_scale", "goal_weight", "discount"):
+            object.__setattr__(self, name, float(getattr(self, name)))
 
     @property
     def ticks(self) -> int:
         """Ticks of one episode."""
         return SimConfig().ticks_for(self.seconds)
 
+    @property
+    def tick_discount(self) -> float:
+        """The discount per tick, ``discount ** (1 / decision_ticks)`` (what potential shaping uses)."""
+        return float(self.discount ** (1.0 / self.decision_ticks))
+
+    @property
+    def paper_reward(self) -> bool:
+        """True when the step reward is the paper's, unchanged (no reward option set)."""
+        return self.reward_scale == 1.0 and self.goal_weight == 1.0 and self.shaping == "immediate"
+
     def to_dict(self) -> dict[str, Any]:
-        """A JSON-ready copy (what an episode's log stores under ``env``, without ``record_dir``)."""
+        """A JSON-ready copy (what an episode's log stores under ``env``, without ``record_dir``). The
+        options for standard learners appear where they differ from their defaults (the discount whenever
+        the shaping is ``potential``, which it defines), so a log of the default settings is what it was
+        before they existed."""
         d = asdict(self)
         d["weights"] = self.weights.to_dict()
         d["players"] = list(self.players)
         del d["record_dir"]
+        for name, default in LEARNER_OPTION_DEFAULTS.items():
+            if d[name] == default and not (name == "discount" and self.shaping == "potential"):
+                del d[name]
         return d
 
 

@@ -5,7 +5,7 @@ player order:
 
 - actions: ``MultiDiscrete([5] * n)`` (``discrete``) or ``Box((n, 3))`` motor commands (``box``);
 - observations: ``Box((n, 29))`` features (``box``) or ``MultiDiscrete([1296] * n)`` states (``discrete``);
-- reward: the team's total reward over the step (what each agent of the parallel environment gets);
+- reward: the team's reward over the step (what each agent of the parallel environment gets);
 - info: the team's step info (tick, ticks, metrics, immediate, delayed, scored, conceded, goals_for,
   goals_against); terminated at the end of the game, never truncated.
 """
@@ -23,7 +23,7 @@ from soccerlog.learn.state import N_STATES
 
 from .parallel import SoccerBotsParallelEnv, check_seed
 from .settings import EnvSettings
-from .spaces import feature_space
+from .spaces import feature_space, motor_bounds
 
 ENV_ID = "soccerlog/SoccerBots-v0"
 
@@ -49,10 +49,10 @@ class SoccerBotsEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         if s.action_kind == "discrete":
             self.action_space = spaces.MultiDiscrete([N_ACTIONS] * n)
         else:
-            low, high = np.array([-1.0, 0.0, 0.0], np.float32), np.array([1.0, 1.0, 1.0], np.float32)
+            low, high = motor_bounds(s.symmetric_actions)
             self.action_space = spaces.Box(np.tile(low, (n, 1)), np.tile(high, (n, 1)), dtype=np.float32)
         if s.observation_kind == "box":
-            one = feature_space(s.seconds)
+            one = feature_space(s.seconds, normalize=s.normalize_observations)
             self.observation_space = spaces.Box(np.tile(one.low, (n, 1)), np.tile(one.high, (n, 1)), dtype=np.float32)
         else:
             self.observation_space = spaces.MultiDiscrete([N_STATES] * n)

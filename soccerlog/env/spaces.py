@@ -8,6 +8,9 @@ Observations (per agent; ``observation_kind``):
   own position (x, y) and heading (cos, sin), the ball's position and velocity, the four teammates'
   positions by player number, the five opponents' positions by player number, the own and the
   opponent's goals so far and the time left in the episode (s).
+  With ``normalize_observations`` every feature is on a comparable scale (``normalize``): positions over
+  the field's half sizes plus the margin, the ball's velocity over its bound, both in [-1, 1]; the goals
+  squashed to g / (g + GOAL_SCALE) in [0, 1); the time left as a fraction of the episode, in [0, 1].
 - ``discrete``: ``Discrete(1296)``, the learner's state ``soccerlog.learn.state.state_of``.
 
 Actions (per agent; ``action_kind``):
@@ -17,7 +20,8 @@ Actions (per agent; ``action_kind``):
   step under the team rules of ``soccerlog.learn.control`` (one ball player, unstick).
 - ``box``: ``Box([-1, 0, 0], [1, 1, 1])`` float32 motor commands held for the step: heading (times pi,
   in the attacking frame: 0 toward the opponent goal, counter-clockwise), speed (fraction of the top
-  speed) and kick (kicks, when the ball is in the kick zone, above 0.5).
+  speed) and kick (kicks, when the ball is in the kick zone, above 0.5). With ``symmetric_actions`` all
+  three lie in [-1, 1]: speed (a + 1) / 2 of the top speed, kick above 0.
 """
 
 from __future__ import annotations
@@ -52,6 +56,9 @@ FEATURE_NAMES: tuple[str, ...] = (
 N_FEATURES = len(FEATURE_NAMES)  # 29
 MARGIN_M = 0.1  # the position bounds leave this much room around the field
 BALL_SPEED_BOUND_M_PER_S = 1.0  # a kick gives 0.5 m/s, a push the robot's 0.3 m/s; speed is never gained
+GOAL_SCALE = 10.0  # normalised goals: g / (g + GOAL_SCALE), half way at 10 goals
+_X = [0, 4, *range(8, 26, 2)]
+_Y = [1, 5, *range(9, 26, 2)]
 
 
 def attack_sign(side: Side) -> float:
@@ -59,9 +66,13 @@ def attack_sign(side: Side) -> float:
     return 1.0 if side == "west" else -1.0
 
 
-def feature_space(seconds: float, sim: SimConfig | None = None) -> spaces.Box:
-    """The ``box`` observation space of one agent in an episode of `seconds`."""
+def feature_space(seconds: float, sim: SimConfig | None = None, normalize: bool = False) -> spaces.Box:
+    """The ``box`` observation space of one agent in an episode of `seconds` (`normalize`: of the
+    normalised features, every bound -1, 0 or 1)."""
     c = sim or SimConfig()
+    if normalize:
+        low = [-1.0] * 26 + [0.0] * 3
+        return spaces.Box(np.array(low, np.float32), np.ones(N_FEATURES, np.float32), dtype=np.float32)
     ticks = c.ticks_for(seconds)
     hx, hy = c.half_length_m + MARGIN_M, c.half_width_m + MARGIN_M
     v = BALL_SPEED_BOUND_M_PER_S
@@ -70,20 +81,45 @@ def feature_space(seconds: float, sim: SimConfig | None = None) -> spaces.Box:
     return spaces.Box(np.array(low, np.float32), np.array(high, np.float32), dtype=np.float32)
 
 
-def observation_space(kind: str, seconds: float) -> spaces.Space:
+def observation_space(kind: str, seconds: float, normalize: bool = False) -> spaces.Space:
     """One agent's observation space."""
-    return feature_space(seconds) if kind == "box" else spaces.Discrete(N_STATES)
+    return feature_space(seconds, normalize=normalize) if kind == "box" else spaces.Discrete(N_STATES)
 
 
-def action_space(kind: str) -> spaces.Space:
+def motor_bounds(symmetric: bool = False) -> tuple[np.ndarray, np.ndarray]:
+    """(low, high) float32 of one agent's motor command: heading, speed, kick."""
+    low = np.array([-1.0, -1.0 if symmetric else 0.0, -1.0 if symmetric else 0.0], np.float32)
+    return low, np.ones(3, np.float32)
+
+
+def action_space(kind: str, symmetric: bool = False) -> spaces.Space:
     """One agent's action space."""
     if kind == "discrete":
         return spaces.Discrete(N_ACTIONS)
-    return spaces.Box(np.array([-1.0, 0.0, 0.0], np.float32), np.array([1.0, 1.0, 1.0], np.float32), dtype=np.float32)
+    low, high = motor_bounds(symmetric)
+    return spaces.Box(low, high, dtype=np.float32)
 
 
-def features(world: World, side: Side, players: Sequence[int], ticks_left: int) -> np.ndarray:
-    """``(len(players), N_FEATURES)`` float32: the ``box`` observations of `players` of `side` now."""
+def normalize(raw: np.ndarray, total_ticks: int, sim: SimConfig | None = None) -> np.ndarray:
+    """``box`` features (float64, ``(n, N_FEATURES)``) on comparable scales, in the bounds of
+    ``feature_space(..., normalize=True)``: x over the half length plus the margin, y over the half width
+    plus the margin, the ball's velocity over its bound, heading as it is, goals g / (g + GOAL_SCALE), the
+    time left over the episode's length."""
+    c = sim or SimConfig()
+    out = raw.copy()
+    out[:, _X] /= c.half_length_m + MARGIN_M
+    out[:, _Y] /= c.half_width_m + MARGIN_M
+    out[:, 6:8] /= BALL_SPEED_BOUND_M_PER_S
+    out[:, 26:28] = raw[:, 26:28] / (raw[:, 26:28] + GOAL_SCALE)
+    out[:, 28] = raw[:, 28] / (total_ticks * c.tick_s)
+    return out
+
+
+def features(
+    world: World, side: Side, players: Sequence[int], ticks_left: int, total_ticks: int | None = None
+) -> np.ndarray:
+    """``(len(players), N_FEATURES)`` float32: the ``box`` observations of `players` of `side` now;
+    normalised (``normalize``) when the episode's `total_ticks` is given."""
     a = attack_sign(side)
     n = world.config.players_per_team
     robots = world.robots
@@ -92,7 +128,7 @@ def features(world: World, side: Side, players: Sequence[int], ticks_left: int) 
     base = 0 if side == "west" else n
     headings = [robots[base + p].heading_rad for p in players]
     scores = (world.score_west, world.score_east) if side == "west" else (world.score_east, world.score_west)
-    out = np.empty((len(players), N_FEATURES), dtype=np.float32)
+    out = np.empty((len(players), N_FEATURES))  # float64, each value rounded to float32 once at the end
     out[:, 0:2] = own[list(players)]
     out[:, 2] = [a * math.cos(h) for h in headings]
     out[:, 3] = [a * math.sin(h) for h in headings]
@@ -100,19 +136,24 @@ def features(world: World, side: Side, players: Sequence[int], ticks_left: int) 
     out[:, 8:16] = own[_MATES[list(players)]].reshape(len(players), 8)
     out[:, 16:26] = opp.reshape(1, 10)
     out[:, 26:29] = [scores[0], scores[1], ticks_left * world.config.tick_s]
-    return out
+    if total_ticks is not None:
+        out = normalize(out, total_ticks, world.config)
+    return out.astype(np.float32)
 
 
 _MATES = np.array([[m for m in range(5) if m != p] for p in range(5)])  # each player's teammates, in order
 
 
-def motor_command(action: np.ndarray, side: Side) -> Command:
-    """The command of a ``box`` action (heading in the attacking frame, speed, kick)."""
+def motor_command(action: np.ndarray, side: Side, symmetric: bool = False) -> Command:
+    """The command of a ``box`` action (heading in the attacking frame, speed, kick; `symmetric`: speed
+    and kick in [-1, 1], read as (a + 1) / 2)."""
     heading = math.pi * float(action[0]) + (0.0 if side == "west" else math.pi)
+    if symmetric:
+        return Command(heading, (float(action[1]) + 1.0) / 2.0, bool(action[2] > 0.0))
     return Command(heading, float(action[1]), bool(action[2] > 0.5))
 
 
-def check_action(agent: str, action: object, kind: str) -> int | np.ndarray:
+def check_action(agent: str, action: object, kind: str, symmetric: bool = False) -> int | np.ndarray:
     """`action` as the env plays it (an int, or a float64 (3,) motor array); ValueError when it lies
     outside the agent's action space."""
     if kind == "discrete":
@@ -126,11 +167,17 @@ def check_action(agent: str, action: object, kind: str) -> int | np.ndarray:
         motor = np.asarray(action, dtype=np.float64)
     except (TypeError, ValueError):
         motor = np.full(0, np.nan)
+    lo = -1.0 if symmetric else 0.0
     if (
         motor.shape != (3,)
         or not np.isfinite(motor).all()
-        or not (-1.0 <= motor[0] <= 1.0 and 0.0 <= motor[1] <= 1.0 and 0.0 <= motor[2] <= 1.0)
+        or not (-1.0 <= motor[0] <= 1.0 and lo <= motor[1] <= 1.0 and lo <= motor[2] <= 1.0)
     ):
+        if symmetric:
+            raise ValueError(
+                f"action of {agent}: {action!r} is outside the motor Box: [heading, speed, kick], each in [-1, 1] "
+                "(symmetric_actions)"
+            )
         raise ValueError(
             f"action of {agent}: {action!r} is outside the motor Box: [heading, speed, kick] with heading in "
             "[-1, 1] (times pi), speed and kick in [0, 1]"
