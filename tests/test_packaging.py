@@ -52,3 +52,9 @@ def test_make_test_checks_the_types_after_the_format() -> None:
     lines = [line.split("/")[-1] for line in plan.splitlines()]
     assert lines.index("mypy") == lines.index("ruff format --check .") + 1
     assert lines.index("mypy") < next(i for i, line in enumerate(lines) if line.startswith("pytest"))
+
+
+def test_the_sb3_extra_is_pinned_and_kept_out_of_dev() -> None:
+    extras = tomllib.loads((ROOT / "pyproject.toml").read_text())["project"]["optional-dependencies"]
+    assert "stable-baselines3==2.9.2" in extras["sb3"]
+    assert not any(d.startswith(("stable-baselines3", "torch", "soccerlog[sb3]")) for d in extras["dev"])
