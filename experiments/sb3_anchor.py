@@ -51,7 +51,12 @@ GAMMA = 0.99  # PPO's discount per step (0.5 s); the potential shaping uses the 
 SECONDS = 200.0
 EVAL_OPPONENTS = ("null", "brian")
 TRAIN_ENVS = (("null", "west"), ("null", "east"), ("brian", "west"), ("brian", "east"))
-COMMON: dict[str, Any] = {"seconds": SECONDS, "action_kind": "discrete", "normalize_observations": True}
+COMMON: dict[str, Any] = {
+    "seconds": SECONDS,
+    "action_kind": "discrete",
+    "normalize_observations": True,
+    "flat_spaces": True,
+}
 REWARDS: dict[str, dict[str, Any]] = {
     "paper": {"weights": PAPER_WEIGHTS, "reward_scale": 0.05},
     "goals": {"weights": Weights(np.zeros(12)), "goal_weight": 1.0},

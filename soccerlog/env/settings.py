@@ -41,6 +41,7 @@ SHAPINGS: tuple[str, ...] = ("immediate", "potential")
 LEARNER_OPTION_DEFAULTS: dict[str, Any] = {
     "normalize_observations": False,
     "symmetric_actions": False,
+    "flat_spaces": False,
     "reward_scale": 1.0,
     "goal_weight": 1.0,
     "shaping": "immediate",
@@ -70,6 +71,8 @@ class EnvSettings:
       [0, 1] (goals squashed as g / (g + 10), time left as a fraction of the episode).
     - symmetric_actions: the ``box`` action space is [-1, 1] for all three motor values (speed and kick
       rescaled from [0, 1]), as Stable-Baselines3 recommends.
+    - flat_spaces: the Gymnasium env's boxes are 1-D, player after player: observations ``(n * 29,)``,
+      motor actions ``(n * 3,)`` (Stable-Baselines3 warns about a 2-D observation box).
     - reward_scale: the step reward is multiplied by this (> 0).
     - goal_weight: a goal is worth +-goal_weight instead of +-1 (in [0, 1e6]).
     - shaping: ``immediate`` (the paper's: the weighted metrics of each tick) or ``potential`` (the weighted
@@ -90,6 +93,7 @@ class EnvSettings:
     record_dir: str | None = None
     normalize_observations: bool = False
     symmetric_actions: bool = False
+    flat_spaces: bool = False
     reward_scale: float = 1.0
     goal_weight: float = 1.0
     shaping: Shaping = "immediate"
@@ -129,7 +133,7 @@ class EnvSettings:
             if not isinstance(self.record_dir, str | Path):
                 raise UserError(f"env record_dir: must be a folder path, got {self.record_dir!r}")
             object.__setattr__(self, "record_dir", str(self.record_dir))
-        for name in ("normalize_observations", "symmetric_actions"):
+        for name in ("normalize_observations", "symmetric_actions", "flat_spaces"):
             if not isinstance(getattr(self, name), bool | np.bool_):
                 raise UserError(f"env {name}: must be true or false, got {cut(repr(getattr(self, name)))}")
             object.__setattr__(self, name, bool(getattr(self, name)))

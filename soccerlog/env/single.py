@@ -6,6 +6,7 @@ player order:
 - actions: ``MultiDiscrete([5] * n)`` (``discrete``) or ``Box((n, 3))`` motor commands (``box``);
 - observations: ``Box((n, 29))`` features (``box``) or ``MultiDiscrete([1296] * n)`` states (``discrete``);
 - reward: the team's reward over the step (what each agent of the parallel environment gets);
+- with ``flat_spaces`` the boxes are 1-D, player after player: ``Box((n * 29,))`` and ``Box((n * 3,))``;
 - info: the team's step info (tick, ticks, metrics, immediate, delayed, scored, conceded, goals_for,
   goals_against); terminated at the end of the game, never truncated.
 """
@@ -46,14 +47,15 @@ class SoccerBotsEnv(gymnasium.Env[np.ndarray, np.ndarray]):
         self.settings = s
         self.render_mode = None
         n = len(self.parallel.possible_agents)
+        rows = (n,) if s.flat_spaces else (n, 1)  # np.tile reps: 1-D, player after player, or a row per player
         if s.action_kind == "discrete":
             self.action_space = spaces.MultiDiscrete([N_ACTIONS] * n)
         else:
             low, high = motor_bounds(s.symmetric_actions)
-            self.action_space = spaces.Box(np.tile(low, (n, 1)), np.tile(high, (n, 1)), dtype=np.float32)
+            self.action_space = spaces.Box(np.tile(low, rows), np.tile(high, rows), dtype=np.float32)
         if s.observation_kind == "box":
             one = feature_space(s.seconds, normalize=s.normalize_observations)
-            self.observation_space = spaces.Box(np.tile(one.low, (n, 1)), np.tile(one.high, (n, 1)), dtype=np.float32)
+            self.observation_space = spaces.Box(np.tile(one.low, rows), np.tile(one.high, rows), dtype=np.float32)
         else:
             self.observation_space = spaces.MultiDiscrete([N_STATES] * n)
 
@@ -77,8 +79,9 @@ class SoccerBotsEnv(gymnasium.Env[np.ndarray, np.ndarray]):
             per_agent = dict(zip(agents, a.tolist(), strict=True))
         else:
             a = np.asarray(action, dtype=np.float64)
-            if a.shape != (len(agents), 3):
+            if a.shape != self.action_space.shape:
                 raise ValueError(f"action {action!r} is outside {self.action_space}: one motor row per player")
+            a = a.reshape(len(agents), 3)
             per_agent = dict(zip(agents, a, strict=True))
         first = agents[0]
         observations, rewards, terminations, truncations, infos = self.parallel.step(per_agent)
@@ -87,7 +90,8 @@ class SoccerBotsEnv(gymnasium.Env[np.ndarray, np.ndarray]):
     def _stack(self, observations: dict[str, Any]) -> np.ndarray:
         rows = [observations[a] for a in self.parallel.possible_agents]
         if self.settings.observation_kind == "box":
-            return np.stack(rows).astype(np.float32)
+            stacked = np.stack(rows).astype(np.float32)
+            return stacked.reshape(-1) if self.settings.flat_spaces else stacked
         return np.array(rows, dtype=np.int64)
 
     def close(self) -> None:

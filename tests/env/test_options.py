@@ -122,6 +122,26 @@ def test_symmetric_actions_reject_a_value_outside_minus_one_one():
         env.step(dict.fromkeys(env.agents, np.array([0.0, -1.5, 0.0])))
 
 
+def test_flat_spaces_make_the_gymnasium_boxes_one_dimensional_player_after_player():
+    stacked = SoccerBotsEnv(opponent="brian", seconds=3.0, action_kind="box")
+    flat = SoccerBotsEnv(opponent="brian", seconds=3.0, action_kind="box", flat_spaces=True)
+    assert flat.observation_space.shape == (4 * 29,) and flat.action_space.shape == (4 * 3,)
+    assert np.array_equal(flat.observation_space.high, stacked.observation_space.high.reshape(-1))
+    assert np.array_equal(flat.action_space.low, stacked.action_space.low.reshape(-1))
+    a, _ = stacked.reset(seed=2)
+    b, _ = flat.reset(seed=2)
+    motors = np.array([[0.1, 1.0, 0.0], [0.5, 0.5, 1.0], [-0.9, 1.0, 1.0], [0.0, 0.2, 0.0]], np.float32)
+    for _ in range(5):
+        assert np.array_equal(a.reshape(-1), b) and flat.observation_space.contains(b)
+        a, ra, *_ = stacked.step(motors)
+        b, rb, *_ = flat.step(motors.reshape(-1))
+        assert ra == rb
+    with pytest.raises(ValueError, match="one motor row per player"):
+        flat.step(motors)  # the stacked shape is not the flat space's
+    discrete = SoccerBotsEnv(seconds=1.0, flat_spaces=True, observation_kind="discrete")
+    assert discrete.observation_space == gymnasium.spaces.MultiDiscrete([1296] * 4)
+
+
 # --------------------------------------------------------------------------------------------- reward
 def test_reward_scale_multiplies_the_step_reward():
     _, base, _ = play(attack, opponent="null", seconds=10.0, weights=PAPER_WEIGHTS)
@@ -205,6 +225,7 @@ def test_reward_options_are_recorded_in_the_log_and_relearned_with(tmp_path):
         ({"discount": 1.5}, "env discount"),
         ({"normalize_observations": 1}, "env normalize_observations: must be true or false"),
         ({"symmetric_actions": "yes"}, "env symmetric_actions: must be true or false"),
+        ({"flat_spaces": None}, "env flat_spaces: must be true or false"),
     ],
 )
 def test_bad_option_values_name_the_setting(settings, message):
@@ -221,6 +242,7 @@ def test_gymnasium_check_env_passes_with_the_options(action_kind):
         seconds=5.0,
         action_kind=action_kind,
         symmetric_actions=True,
+        flat_spaces=True,
         normalize_observations=True,
         reward_scale=0.05,
         shaping="potential",
@@ -241,6 +263,7 @@ def test_stable_baselines3_check_env_has_no_warning_with_the_options(action_kind
         seconds=5.0,
         action_kind=action_kind,
         symmetric_actions=True,
+        flat_spaces=True,
         normalize_observations=True,
         reward_scale=0.05,
     )
