@@ -15,6 +15,8 @@ Gymnasium env on three rewards, evaluated as the tabular learner is. Resumable; 
   play the same games (``soccerlog.learn.evaluate``, so through ``LearnerTeam``; the env plays the same
   game for the same actions, ``tests/env/test_agreement.py``). A model's null+brian score rate is the
   sum over the two opponents of its mean score rate per game (``reward.score_rate``).
+- Control: ``untrained``, PPO's initial network of training seed k played greedily (no step of training):
+  a greedy near-uniform policy is close to a fixed action per situation, which may score by itself.
 
 Everything lands under OUT: ``models/<reward>-k<k>.zip``, ``results.jsonl`` (one row per evaluation game),
 ``eval/`` (the reference games' logs) and ``summary.md``. Rerun to continue: what is done is read back.
@@ -109,15 +111,16 @@ class Progress(BaseCallback):
         self.goals = [0, 0, 0]
 
 
-def train(reward: str, k: int, timesteps: int, out: Path) -> Path:
-    """PPO on `reward` from training seed k (read back if saved)."""
-    path = out / "models" / f"{reward}-k{k}.zip"
+def train(reward: str, k: int, timesteps: int, out: Path, name: str | None = None) -> Path:
+    """PPO on `reward` from training seed k (read back if saved); `timesteps` 0: the untrained model."""
+    path = out / "models" / f"{name or reward}-k{k}.zip"
     if path.exists():
         return path
     path.parent.mkdir(parents=True, exist_ok=True)
     vec = DummyVecEnv([lambda o=o, s=s: make_env(reward, o, s) for o, s in TRAIN_ENVS])
     model = PPO("MlpPolicy", vec, seed=20000 + 100 * k, verbose=0, **PPO_KWARGS)
-    model.learn(total_timesteps=timesteps, callback=Progress(f"{reward} k{k}"))
+    if timesteps > 0:
+        model.learn(total_timesteps=timesteps, callback=Progress(f"{reward} k{k}"))
     tmp = path.with_name(path.stem + ".tmp.zip")
     model.save(tmp)
     tmp.replace(path)
@@ -134,7 +137,7 @@ def eval_games(k: int) -> list[tuple[str, str, int]]:
     ]
 
 
-def evaluate_model(path: Path, reward: str, k: int) -> list[dict[str, Any]]:
+def evaluate_model(path: Path, reward: str, k: int, label: str | None = None) -> list[dict[str, Any]]:
     """The model played greedily in model k's 8 evaluation games (the env of its reward: same spaces)."""
     model = PPO.load(path, device="cpu")
     rows = []
@@ -147,7 +150,7 @@ def evaluate_model(path: Path, reward: str, k: int) -> list[dict[str, Any]]:
             obs, _, done, _, info = env.step(action)
         env.close()
         own, against = info["goals_for"], info["goals_against"]
-        rows.append(_row(reward, k, opp, side, seed, own, against))
+        rows.append(_row(label or reward, k, opp, side, seed, own, against))
     return rows
 
 
@@ -247,7 +250,9 @@ def main() -> int:
         for source in REFERENCES:
             if (source, k) not in done:
                 add(evaluate_reference(source, k, out))
-    print(f"references evaluated ({time.perf_counter() - t0:.0f} s)", flush=True)
+        if ("untrained", k) not in done:  # the control: PPO's initial network, played greedily
+            add(evaluate_model(train("paper", k, 0, out, name="untrained"), "paper", k, label="untrained"))
+    print(f"references and untrained models evaluated ({time.perf_counter() - t0:.0f} s)", flush=True)
     for k in range(args.seeds):  # seed by seed, so a partial run has every reward
         for reward in args.rewards:
             if (reward, k) in done:
