@@ -37,7 +37,7 @@ from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.state import state_of
 from soccerlog.metrics import DEFAULT_PARAMS, METRIC_NAMES
 from soccerlog.recording import RecordingSink
-from soccerlog.reward import Goal, potential_shaping
+from soccerlog.reward import Goal
 from soccerlog.scoring import score_ticks_small
 from soccerlog.sim.types import Command, Observation, Side
 from soccerlog.teams import make_team
@@ -101,13 +101,12 @@ def step_reward(
     last_phi = float(immediate[-1]) if immediate.shape[0] else prev_phi
     if settings.paper_reward:
         return float((immediate + delayed).sum()), last_phi
-    goal = delayed if settings.goal_weight == 1.0 else settings.goal_weight * delayed
+    shaped, goal = settings.variant.apply(immediate, delayed, prev_phi)  # what the log's reward channel holds
+    per_tick = shaped + goal
     if settings.shaping == "potential":
-        g = settings.tick_discount
-        per_tick = potential_shaping(immediate, g, prev_phi) + goal
-        reward = float((per_tick * g ** np.arange(len(per_tick))).sum())
+        reward = float((per_tick * settings.tick_discount ** np.arange(len(per_tick))).sum())
     else:
-        reward = float((immediate + goal).sum())
+        reward = float(per_tick.sum())
     return reward * settings.reward_scale, last_phi
 
 
@@ -183,7 +182,12 @@ class Episode:
         if log_path is not None:
             extra = {"learner": learner_entry(settings), "env": {**settings.to_dict(), "episode": index}}
             self.sink = RecordingSink(
-                log_path, weights=settings.weights, weights_source="env", params=DEFAULT_PARAMS, extra_config=extra
+                log_path,
+                weights=settings.weights,
+                weights_source="env",
+                params=DEFAULT_PARAMS,
+                extra_config=extra,
+                variant=settings.variant,  # the log's rewards per tick are the env's, before the step's discount
             )
             sinks.append(self.sink)
         self.game = Game(config, sinks, teams)

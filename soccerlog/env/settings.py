@@ -25,17 +25,16 @@ import numpy as np
 from soccerlog.errors import UserError, cut
 from soccerlog.game import MAX_SEED
 from soccerlog.learn.control import LEARNER_PLAYERS
-from soccerlog.reward import Weights, load_weights
+from soccerlog.reward import SHAPINGS, RewardVariant, Weights, load_weights
 from soccerlog.sim.config import SimConfig
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import REGISTRY, team_names
 
 ActionKind = Literal["discrete", "box"]
 ObservationKind = Literal["box", "discrete"]
-Shaping = Literal["immediate", "potential"]
+Shaping = Literal["immediate", "potential"]  # reward.SHAPINGS
 ACTION_KINDS: tuple[str, ...] = ("discrete", "box")
 OBSERVATION_KINDS: tuple[str, ...] = ("box", "discrete")
-SHAPINGS: tuple[str, ...] = ("immediate", "potential")
 #: The options for standard learners (docs/env.md); at these defaults an episode, its rewards and its log are
 #: what they were before the options existed, and ``to_dict`` leaves them out.
 LEARNER_OPTION_DEFAULTS: dict[str, Any] = {
@@ -157,6 +156,12 @@ class EnvSettings:
     def tick_discount(self) -> float:
         """The discount per tick, ``discount ** (1 / decision_ticks)`` (what potential shaping uses)."""
         return float(self.discount ** (1.0 / self.decision_ticks))
+
+    @property
+    def variant(self) -> RewardVariant:
+        """The team reward's variant (``reward.RewardVariant``: goal weight, shaping, discount per tick),
+        what an episode's log is recorded and rescored with."""
+        return RewardVariant(self.goal_weight, self.shaping, self.tick_discount)
 
     @property
     def paper_reward(self) -> bool:

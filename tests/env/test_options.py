@@ -3,6 +3,7 @@ reward options (scale, goal weight, potential shaping); each checked, recorded, 
 
 from __future__ import annotations
 
+import json
 import warnings
 
 import gymnasium
@@ -11,6 +12,7 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 import recorder
+from soccerlog.cli.main import main
 from soccerlog.env import ENV_ID, FEATURE_NAMES, EnvSettings, SoccerBotsEnv, SoccerBotsParallelEnv
 from soccerlog.env.settings import LEARNER_OPTION_DEFAULTS
 from soccerlog.env.spaces import GOAL_SCALE, MARGIN_M
@@ -160,18 +162,20 @@ def test_goal_weight_makes_a_goal_worth_that_much():
 
 
 @pytest.mark.parametrize("discount", [0.99, 1.0])
-def test_potential_shaping_step_rewards_follow_the_logged_potential_and_telescope(tmp_path, discount):
-    """Each step's reward is sum_j g**j (g phi(t) - phi(t - 1) + goal) over its ticks, phi the logged
-    immediate reward per tick; over the episode the discounted step rewards telescope to g**T phi(T - 1)
-    plus the discounted goals."""
-    settings = dict(opponent="null", seconds=20.0, weights=PAPER_WEIGHTS, shaping="potential", discount=discount)
-    _, rewards, infos = play(attack, goal_weight=3.0, record_dir=str(tmp_path), **settings)
-    g = EnvSettings(**settings).tick_discount
-    assert g == pytest.approx(discount**0.1)
-    (path,) = tmp_path.glob("*.mcap")
-    logged = recorder.open(path).rewards("west")
+def test_potential_shaping_step_rewards_follow_the_potential_and_telescope(tmp_path, discount):
+    """Each step's reward is sum_j g**j (g phi(t) - phi(t - 1) + goal) over its ticks, phi the paper's
+    immediate reward per tick (logged by the same game under the default reward); over the episode the
+    discounted step rewards telescope to g**T phi(T - 1) plus the discounted goals."""
+    settings = dict(opponent="null", seconds=20.0, weights=PAPER_WEIGHTS)
+    play(attack, record_dir=str(tmp_path / "paper"), **settings)
+    (paper,) = (tmp_path / "paper").glob("*.mcap")
+    logged = recorder.open(paper).rewards("west")
     phi, goal = logged.immediate, 3.0 * logged.delayed
     assert len(phi) == 400 and (goal != 0).sum() >= 2
+    shaping = dict(shaping="potential", discount=discount, goal_weight=3.0)
+    _, rewards, infos = play(attack, **settings, **shaping)
+    g = EnvSettings(**settings, **shaping).tick_discount
+    assert g == pytest.approx(discount**0.1)
     before = np.concatenate([[0.0], phi[:-1]])
     per_tick = g * phi - before + goal
     expected, starts = [], []
@@ -184,6 +188,31 @@ def test_potential_shaping_step_rewards_follow_the_logged_potential_and_telescop
     ticks = np.arange(len(phi))
     assert discounted == pytest.approx(g ** len(phi) * phi[-1] + float((g**ticks * goal).sum()), rel=1e-9)
     assert abs(sum(rewards)) < 0.1 * abs(sum(i["immediate"] for i in infos))  # the shaping pays little net
+
+
+def test_a_variant_episode_logs_its_rewards_per_tick_and_rescore_gives_them_back(tmp_path, capsys):
+    """The log's reward channel holds the variant's per-tick reward (shaped part, goal part), the config its
+    ``reward_variant``; the step rewards are those ticks discounted to the step and scaled; ``rescore``
+    (the log's own variant by default) gives the same return."""
+    kw = dict(
+        opponent="null", seconds=20.0, weights=PAPER_WEIGHTS, shaping="potential", goal_weight=3.0, reward_scale=0.5
+    )
+    settings = EnvSettings(**kw)
+    _, rewards, infos = play(attack, record_dir=str(tmp_path), **kw)
+    (path,) = tmp_path.glob("*.mcap")
+    log = recorder.open(path)
+    assert log.config["reward_variant"] == settings.variant.to_dict()
+    assert log.config["reward_variant"]["discount_per_tick"] == settings.tick_discount
+    total = log.rewards("west").total
+    g = settings.tick_discount
+    for r, info in zip(rewards, infos, strict=True):
+        t, n = info["tick"], info["ticks"]
+        assert r == pytest.approx(0.5 * float((total[t : t + n] * g ** np.arange(n)).sum()), rel=1e-12, abs=1e-12)
+    weights = tmp_path / "paper.json"
+    weights.write_text(json.dumps(PAPER_WEIGHTS.to_dict()))
+    assert main(["rescore", "--weights", str(weights), str(path), "--json"]) == 0
+    west = next(r for r in json.loads(capsys.readouterr().out) if r["team"] == "west")
+    assert west["return"] == pytest.approx(float(total.sum()), rel=1e-12)
 
 
 def test_reward_options_are_recorded_in_the_log_and_relearned_with(tmp_path):
