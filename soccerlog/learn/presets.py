@@ -31,15 +31,15 @@ class LearnerPreset:
 
 LEARNER_PRESETS: dict[str, LearnerPreset] = {
     "paper": LearnerPreset("paper", (), 1, "schemademo", "the paper's learner: the defaults, one game v schemademo"),
-    # The best of docs/learning.md's study (offline 4.41 [3.35, 5.46] null+brian v random 2.61, p = 0.005;
-    # online, ten 600-s games: 4.08 [2.96, 5.20], p = 0.03): better than random, short of always attacking.
+    # The best the learnability study of docs/learning.md found (after the holders' fix; online, ten 600-s
+    # games, 10 policies): 4.59 [2.89, 6.30] null+brian against random 2.93 (p = 0.07) and half of always
+    # attacking 4.02: above the bar on average, not reliably better than random. No variant got further.
     "learns": LearnerPreset(
         "learns",
-        ("credit=difference", "shaping=potential"),
+        ("credit=difference",),
         10,
         "null,brian,schemademo",
-        "the study's best: difference credit, the metrics as a potential; ten 600-s games v null, brian, "
-        "schemademo in turn",
+        "the study's best: difference credit, ten 600-s games v null, brian, schemademo in turn",
     ),
 }
 
