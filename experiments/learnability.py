@@ -295,11 +295,23 @@ def save(out: Path, rows: list[dict], values: dict[tuple[str, int], dict[str, fl
     frame = pl.DataFrame(rows).select(
         "label", "k", "opponent", "side", "seed", "goals_for", "goals_against", "score_rate"
     )
+    frame = _merged(out / "results.parquet", frame)  # a run of some parts keeps the other parts' rows
     frame.write_parquet(out / "results.parquet")
     vals = pl.DataFrame([{"label": lab, "k": k, **v} for (lab, k), v in values.items()]) if values else None
     if vals is not None:
+        vals = _merged(out / "values.parquet", vals)
         vals.write_parquet(out / "values.parquet")
+    elif (out / "values.parquet").exists():
+        vals = pl.read_parquet(out / "values.parquet")
     (out / "summary.md").write_text(summary(frame, vals))
+
+
+def _merged(path: Path, new: pl.DataFrame) -> pl.DataFrame:
+    """`new` with the rows of the file at `path` whose labels `new` does not have."""
+    if not path.exists():
+        return new
+    old = pl.read_parquet(path)
+    return pl.concat([old.filter(~pl.col("label").is_in(new["label"].unique().to_list())), new], how="diagonal")
 
 
 def _fmt_ci(xs: list[float]) -> str:
