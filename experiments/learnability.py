@@ -43,6 +43,7 @@ from soccerlog.learn.offline import learn_offline, write_policy_log  # noqa: E40
 from soccerlog.learn.policy import load_policy  # noqa: E402
 from soccerlog.learn.qlearning import LearnerSettings  # noqa: E402
 from soccerlog.learn.state import N_BITS, project_states  # noqa: E402
+from soccerlog.outputs import atomic_file  # noqa: E402
 from soccerlog.pool import run_tasks  # noqa: E402
 from soccerlog.reward import PAPER_WEIGHTS, Weights  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
@@ -176,9 +177,8 @@ def _offline(args: tuple[Variant, int, str]) -> str:
     path.parent.mkdir(parents=True, exist_ok=True)
     logs = [p for p, *_ in data_paths(out, d)]
     policy = learn_offline(logs, WEIGHTS[v.weights], settings=v.learner())
-    tmp = path.with_suffix(".tmp.mcap")
-    write_policy_log(tmp, policy, variant=v.name)
-    tmp.replace(path)
+    with atomic_file(path) as tmp:
+        write_policy_log(tmp, policy, variant=v.name)
     return str(path)
 
 

@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 from enum import IntEnum
 from pathlib import Path
-from typing import Any
+from typing import Any, Literal
 
 import numpy as np
 
@@ -289,6 +289,11 @@ def potential_shaping(phi: np.ndarray, gamma_per_tick: float, prev_phi: float | 
     return gamma_per_tick * phi - before
 
 
+#: How the weighted metrics enter a reward: as the paper's immediate reward, or as a potential.
+Shaping = Literal["immediate", "potential"]
+SHAPINGS: tuple[str, ...] = ("immediate", "potential")
+
+
 @dataclass(frozen=True)
 class RewardVariant:
     """A team reward other than the paper's (docs/learning.md): a goal worth +-``goal_weight`` and, with
@@ -303,7 +308,7 @@ class RewardVariant:
     """
 
     goal_weight: float = 1.0
-    shaping: str = "immediate"
+    shaping: Shaping = "immediate"
     discount_per_tick: float = 0.9**0.1  # the learner's default: 0.9 per 10-tick decision
 
     def __post_init__(self) -> None:
@@ -338,17 +343,17 @@ class RewardVariant:
     ) -> tuple[np.ndarray, np.ndarray]:
         """(shaped, goal) parts of T ticks (first axis) from the paper's immediate and delayed rewards;
         `prev_phi` is the previous tick's immediate reward (the potential) when a game goes on in batches."""
-        shaped = immediate
+        return self.shaped(immediate, prev_phi), self.goal(delayed)
+
+    def shaped(self, immediate: np.ndarray, prev_phi: float | np.ndarray = 0.0) -> np.ndarray:
+        """The shaped part: the paper's immediate reward, or its potential-based shaping."""
         if self.shaping == "potential":
-            shaped = potential_shaping(immediate, self.discount_per_tick, prev_phi)
-        return shaped, self.goal(delayed)
+            return potential_shaping(immediate, self.discount_per_tick, prev_phi)
+        return immediate
 
     def goal(self, delayed: np.ndarray) -> np.ndarray:
         """The goal part: the paper's +-1 per goal tick times ``goal_weight``."""
         return delayed if self.goal_weight == 1.0 else self.goal_weight * delayed
-
-
-SHAPINGS: tuple[str, ...] = ("immediate", "potential")
 
 
 def total_reward(values: np.ndarray, weights: Weights, goal_by: np.ndarray, side: str) -> np.ndarray:

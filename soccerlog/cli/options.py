@@ -3,7 +3,7 @@
 from __future__ import annotations
 
 import argparse
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 from soccerlog.game import MAX_GAME_SECONDS, GameConfig, check_game_values
 from soccerlog.teams import make_team, team_names
@@ -66,9 +66,12 @@ def add_learner_options(p: argparse.ArgumentParser, *, preset: bool = True) -> N
     )
 
 
-def learner_settings_from(args: argparse.Namespace, credit: str | None = None) -> tuple[LearnerSettings, LearnerPreset]:
+def learner_settings_from(
+    args: argparse.Namespace, credit: str | None = None, **changes: Any
+) -> tuple[LearnerSettings, LearnerPreset]:
     """The learner settings of the options: `--learner-preset`'s over the defaults (with `credit`, e.g. a
-    fitness preset's), then ``--credit`` if given, then each ``--set``."""
+    fitness preset's), then ``--credit`` if given, then a command's own options (`changes`, e.g. train's
+    ``--shared-table``), then each ``--set``."""
     from dataclasses import replace
 
     from soccerlog.learn.presets import learner_preset
@@ -79,7 +82,7 @@ def learner_settings_from(args: argparse.Namespace, credit: str | None = None) -
     settings = preset.settings(base)
     if getattr(args, "credit", None) is not None:
         settings = replace(settings, credit=args.credit)
-    return settings.changed(args.learner_set), preset
+    return replace(settings, **changes).changed(args.learner_set), preset
 
 
 def add_variant_options(p: argparse.ArgumentParser, *, default_note: str) -> None:

@@ -5,16 +5,15 @@ from __future__ import annotations
 import argparse
 import functools
 import sys
-from dataclasses import replace
+from typing import Any
 
 from soccerlog.cli.logs import warnings_reported
-from soccerlog.cli.options import add_learner_options, check_team
+from soccerlog.cli.options import add_learner_options, check_team, learner_settings_from
 from soccerlog.cli.progress import Progress
 from soccerlog.errors import UserError
 from soccerlog.game import check_game_values
 from soccerlog.learn.games import sequence_paths, train
 from soccerlog.learn.policy import load_policy
-from soccerlog.learn.presets import LearnerPreset, learner_preset
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.outputs import check_output, partial_path
 from soccerlog.reward import Weights, load_weights
@@ -82,22 +81,11 @@ def _advance(bar: Progress, offset: int, done: int) -> None:
     bar.set(offset + done)
 
 
-def settings_from(args: argparse.Namespace) -> tuple[LearnerSettings, LearnerPreset]:
-    """The learner settings of `train`'s options: the preset's, then --credit, --shared-table,
-    --decision-ticks, then each --set."""
-    preset = learner_preset(args.learner_preset)
-    settings = preset.settings()
-    if args.credit is not None:
-        settings = replace(settings, credit=args.credit)
-    if args.shared_table:
-        settings = replace(settings, shared_table=True)
-    if args.decision_ticks is not None:
-        settings = replace(settings, decision_ticks=args.decision_ticks)
-    return settings.changed(args.learner_set), preset
-
-
 def run(args: argparse.Namespace) -> int:
-    settings, preset = settings_from(args)
+    table: dict[str, Any] = {"shared_table": True} if args.shared_table else {}
+    if args.decision_ticks is not None:
+        table["decision_ticks"] = args.decision_ticks
+    settings, preset = learner_settings_from(args, **table)
     opponents = [o.strip() for o in (args.opponent or preset.opponent).split(",") if o.strip()]
     games = preset.train_games if args.games is None else args.games
     if games < 1:

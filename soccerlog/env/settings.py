@@ -25,14 +25,13 @@ import numpy as np
 from soccerlog.errors import UserError, cut
 from soccerlog.game import MAX_SEED
 from soccerlog.learn.control import LEARNER_PLAYERS
-from soccerlog.reward import SHAPINGS, RewardVariant, Weights, load_weights
+from soccerlog.reward import SHAPINGS, RewardVariant, Shaping, Weights, load_weights
 from soccerlog.sim.config import SimConfig
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import REGISTRY, team_names
 
 ActionKind = Literal["discrete", "box"]
 ObservationKind = Literal["box", "discrete"]
-Shaping = Literal["immediate", "potential"]  # reward.SHAPINGS
 ACTION_KINDS: tuple[str, ...] = ("discrete", "box")
 OBSERVATION_KINDS: tuple[str, ...] = ("box", "discrete")
 #: The options for standard learners (docs/env.md); at these defaults an episode, its rewards and its log are

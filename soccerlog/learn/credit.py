@@ -22,6 +22,9 @@ functions of the logged states and goal events:
   ``gamma Phi(t) - Phi(t - 1)`` (``reward.potential_shaping``, gamma the learner's discount per tick)
   instead of the paper's ``Phi(t)``.
 
+The goal weight and the shaping are ``reward.RewardVariant``'s (``LearnerSettings.variant``), the same
+arithmetic ``record``, ``rescore`` and the environment use.
+
 ``TickRewards`` scores a game batch by batch, carrying the possession history, the last potential and
 the last toucher of the actual game and of each learner's counterfactual game, so one call over a whole
 game (offline) gives the same numbers bit for bit as one call per 200-tick batch (online).
@@ -33,7 +36,7 @@ import numpy as np
 
 from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings
 from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
-from soccerlog.reward import Goal, Weights, potential_shaping
+from soccerlog.reward import Goal, Weights
 from soccerlog.scoring import score_ticks
 from soccerlog.sim.config import SimConfig
 
@@ -93,6 +96,7 @@ class TickRewards:
         credit is `credit`'s (the default settings: the paper's reward)."""
         self.side, self.weights, self.credit, self.params = side, weights, credit, params
         self.settings = settings or LearnerSettings()
+        self.variant = self.settings.variant
         self.robots = learner_robots(side)
         self._prev_has = (False, False)
         self._prev_has_cf = [(False, False)] * N_LEARNERS
@@ -101,11 +105,9 @@ class TickRewards:
         self._toucher = -1
 
     def _shaped(self, immediate: np.ndarray, stream: int) -> np.ndarray:
-        """The shaped part of one stream (-1 the actual game, j learner j's counterfactual)."""
-        if self.settings.shaping == "immediate":
-            return immediate
-        prev = self._phi if stream < 0 else self._phi_cf[stream]
-        out = potential_shaping(immediate, self.settings.tick_discount, prev)
+        """The shaped part of one stream (-1 the actual game, j learner j's counterfactual), carrying its
+        last potential to the next batch."""
+        out = self.variant.shaped(immediate, self._phi if stream < 0 else self._phi_cf[stream])
         if immediate.shape[0]:
             if stream < 0:
                 self._phi = float(immediate[-1])
@@ -129,7 +131,7 @@ class TickRewards:
         self._prev_has = scored.metrics.last_has
         shaped = self._shaped(scored.immediate[self.side], -1)
         delayed = scored.delayed[self.side]
-        goal = delayed if s.goal_weight == 1.0 else s.goal_weight * delayed
+        goal = self.variant.goal(delayed)
         goal_tick = goal_by != Goal.NONE
         if s.goal_credit == "scorer":
             toucher = last_toucher(robot_xy[:, self.robots], ball_xy, goal_tick, self._toucher)
@@ -148,7 +150,7 @@ class TickRewards:
             raise ValueError("difference credit needs each learner's decision positions (hold_xy)")
         out = np.empty((len(shaped), N_LEARNERS))
         paper = s.shaping == "immediate" and s.goal_credit == "team"  # the goal cancels, whatever its weight
-        total = scored.total(self.side)
+        total = scored.total(self.side) if paper else None
         for j, robot in enumerate(self.robots):
             cf = robot_xy.copy()
             held = hold_xy[:, j]
@@ -156,7 +158,7 @@ class TickRewards:
             cf[use, robot] = held[use]
             cf_scored = score_ticks(cf, ball_xy, goal_by, self.weights, self.params, self._prev_has_cf[j])
             self._prev_has_cf[j] = cf_scored.metrics.last_has
-            if paper:
+            if total is not None:
                 out[:, j] = total - cf_scored.total(self.side)  # the paper's arithmetic, bit for bit
             else:
                 out[:, j] = shaped - self._shaped(cf_scored.immediate[self.side], j)

@@ -30,11 +30,10 @@ import numpy as np
 from soccerlog.errors import UserError
 from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.state import N_STATES, STATE_ENCODINGS, StateEncoding, project_states
-from soccerlog.reward import SHAPINGS
+from soccerlog.reward import SHAPINGS, RewardVariant, Shaping
 
 Credit = Literal["team", "difference"]
 CREDITS: tuple[str, ...] = ("team", "difference")
-Shaping = Literal["immediate", "potential"]  # reward.SHAPINGS
 GoalCredit = Literal["team", "scorer"]
 GOAL_CREDITS: tuple[str, ...] = ("team", "scorer")
 N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
@@ -90,6 +89,8 @@ class LearnerSettings:
             and 0.0 <= self.goal_weight <= 1e6
         ):
             raise bad("goal_weight", "must be a number in [0, 1e6]")
+        if self.shaping == "potential" and self.discount == 0.0:
+            raise bad("discount", "must be > 0 with shaping potential")
         for name, allowed in (
             ("goal_credit", GOAL_CREDITS),
             ("shaping", SHAPINGS),
@@ -118,6 +119,13 @@ class LearnerSettings:
     def tick_discount(self) -> float:
         """The discount per tick, ``discount ** (1 / decision_ticks)`` (potential shaping uses it)."""
         return float(self.discount ** (1.0 / self.decision_ticks))
+
+    @property
+    def variant(self) -> RewardVariant:
+        """The team reward's form these settings give (goal weight; shaping with the discount per tick, which
+        only a potential uses)."""
+        potential = self.shaping == "potential"
+        return RewardVariant(self.goal_weight, self.shaping, self.tick_discount if potential else 1.0)
 
     def discounts(self, n: int) -> np.ndarray:
         """``gamma**(j / D)`` for j = 0..n: the weights of a decision's n ticks and, last, its bootstrap."""
