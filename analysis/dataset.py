@@ -29,8 +29,8 @@ import polars as pl
 
 import recorder
 from recorder import schema
-from soccerlog.damage import describe_damage
-from soccerlog.reward import score_rate
+from soccerlog.logs.damage import describe_damage
+from soccerlog.scoring.reward import score_rate
 
 __all__ = [
     "CATALOG_NAME",

@@ -10,7 +10,7 @@ PATH is one of (see :func:`detect`):
 
 OUT gets ``report.md`` (figures beside it in ``OUT/figures/``) and ``report.html`` (the same, figures
 embedded as base64 PNG, tables as HTML; opens with no other file). OUT is checked before any work
-(``soccerlog.outputs.check_output_dir``); bad input is a ``UserError``.
+(``soccerlog.infra.outputs.check_output_dir``); bad input is a ``UserError``.
 
 Logs are read into frames by ``analysis.dataset`` (``open_dataset``: ``games``, ``ticks``, ``decisions``,
 ``individuals``) and the tournament's cross table by ``analysis.tables.cross_table``; the readers'
@@ -40,11 +40,11 @@ from analysis import figures
 from analysis.dataset import INDIVIDUAL_SCHEMA, Dataset, DatasetError, open_dataset
 from analysis.tables import cross_table
 from recorder import schema
-from soccerlog.errors import UserError
 from soccerlog.evolve.run import BEST_JSON
-from soccerlog.outputs import LOCK_NAME, atomic_output, check_output_dir, locked_dir, same_file
-from soccerlog.reward import load_weights
-from soccerlog.tournament import GAMES_DIR, games_frame, load_games
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import LOCK_NAME, atomic_output, check_output_dir, locked_dir, same_file
+from soccerlog.play.tournament import GAMES_DIR, games_frame, load_games
+from soccerlog.scoring.reward import load_weights
 
 KINDS = ("log", "tournament", "ga_run", "reproduction", "logs")
 REPORT_MD = "report.md"

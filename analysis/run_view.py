@@ -25,8 +25,8 @@ import rerun.blueprint as rrb
 import recorder
 from analysis import view
 from recorder.arrays import GenerationArrays, IndividualArrays
-from soccerlog.errors import UserError
-from soccerlog.metrics import METRIC_NAMES
+from soccerlog.infra.errors import UserError
+from soccerlog.scoring.metrics import METRIC_NAMES
 
 TIMELINE_GENERATION = "generation"
 RUN_LOG = "run.mcap"

@@ -46,8 +46,8 @@ import rerun.blueprint.encodings as rrbe
 
 import recorder
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
-from soccerlog.errors import UserError
-from soccerlog.metrics import DEFAULT_PARAMS, EAST_GOAL_XY, METRIC_NAMES, WEST_GOAL_XY, MetricParams
+from soccerlog.infra.errors import UserError
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, EAST_GOAL_XY, METRIC_NAMES, WEST_GOAL_XY, MetricParams
 from soccerlog.sim.config import SimConfig
 
 __all__ = [
@@ -753,7 +753,7 @@ def save_rrd(data: GameData, path: str | os.PathLike[str], *, blueprint: rrb.Blu
 def write_stream(stream: rr.BinaryStream, path: Path) -> None:
     """The encoded recording of `stream`, written to `path` by Python's file I/O: a failed write (a full disk,
     a file size limit) is an ``OSError`` here, where Rerun's own file sink only logs it (or blocks)."""
-    from soccerlog.outputs import write_bytes
+    from soccerlog.infra.outputs import write_bytes
 
     write_bytes(path, stream.read() or b"")
 
@@ -906,7 +906,7 @@ def _die_with_parent() -> None:
     ends, however it ends (killed included), so no server is left listening behind a dead command."""
     import signal
 
-    from soccerlog.signals import die_with_parent
+    from soccerlog.infra.signals import die_with_parent
 
     die_with_parent(signal.SIGTERM)
 

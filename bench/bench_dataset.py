@@ -22,9 +22,9 @@ import polars as pl
 
 from analysis import open_dataset
 from analysis.dataset import CATALOG_NAME, load_catalog, update_catalog
-from soccerlog.game import GameConfig, play_game
-from soccerlog.pool import run_tasks
-from soccerlog.recording import RecordingSink
+from soccerlog.infra.pool import run_tasks
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
 
 TEAMS = ["aik", "sibhetero", "kechze", "schemademo", "dteam", "brian", "basic", "null"]
 

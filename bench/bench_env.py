@@ -8,7 +8,7 @@ PettingZoo parallel env, random actions from a seeded generator, no recording), 
 headless with SibHeteroG in the learners' place (its goalie is the env's player 0), brian v brian
 (``bench_game.py``'s game), and the learning team playing random actions headless (``LearnerTeam``,
 the same per-tick control the env runs). Best runs and the median of the paired ratios are printed;
-on a shared machine single runs vary by 10-30%. The scoring each step does (``score_ticks_small``) is
+on a shared machine single runs vary by 10-30%. The scoring each step does (``score_few_ticks``) is
 timed against ``score_ticks`` on the same ticks.
 """
 
@@ -21,10 +21,10 @@ import time
 import numpy as np
 
 from soccerlog.env import parallel_env
-from soccerlog.game import GameConfig, play_game
 from soccerlog.learn.team import LearnerTeam
-from soccerlog.reward import Weights
-from soccerlog.scoring import score_ticks, score_ticks_small
+from soccerlog.play.game import GameConfig, play_game
+from soccerlog.scoring.reward import Weights
+from soccerlog.scoring.ticks import score_few_ticks, score_ticks
 from soccerlog.teams import make_team
 
 
@@ -65,8 +65,8 @@ def learner_run(opponent: str, seconds: float, seed: int) -> tuple[Clock, int]:
 
 
 def scoring_cost(decision_ticks: int, calls: int = 200) -> tuple[float, float]:
-    """Seconds per call of score_ticks and score_ticks_small on real game ticks, decision_ticks at a time."""
-    from soccerlog.game import Game
+    """Seconds per call of score_ticks and score_few_ticks on real game ticks, decision_ticks at a time."""
+    from soccerlog.play.game import Game
 
     game = Game(GameConfig("sibhetero", "brian", seconds=calls * decision_ticks * 0.05, seed=1))
     rows = []
@@ -78,7 +78,7 @@ def scoring_cost(decision_ticks: int, calls: int = 200) -> tuple[float, float]:
     xy, ball = table[:, 2:].reshape(-1, 10, 2), table[:, :2]
     goals, weights = np.zeros(decision_ticks, np.int8), Weights.equal()
     out = []
-    for fn in (score_ticks, score_ticks_small):
+    for fn in (score_ticks, score_few_ticks):
         t0 = time.perf_counter()
         for k in range(0, len(table), decision_ticks):
             fn(xy[k : k + decision_ticks], ball[k : k + decision_ticks], goals, weights)
@@ -122,7 +122,7 @@ def main() -> None:
             print(f"  slowdown env vs {ref:<10} ({clock}): best {best:.2f}x, median of paired runs {paired:.2f}x")
     full, small = scoring_cost(args.decision_ticks)
     print(
-        f"scoring {args.decision_ticks} ticks: score_ticks {full * 1e3:.3f} ms, score_ticks_small "
+        f"scoring {args.decision_ticks} ticks: score_ticks {full * 1e3:.3f} ms, score_few_ticks "
         f"{small * 1e3:.3f} ms ({full / small:.1f}x less)"
     )
 

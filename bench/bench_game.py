@@ -14,7 +14,7 @@ import argparse
 import statistics
 import time
 
-from soccerlog.game import GameConfig, play_game
+from soccerlog.play.game import GameConfig, play_game
 
 
 def main() -> None:

@@ -15,12 +15,12 @@ import tempfile
 import time
 from pathlib import Path
 
-from soccerlog.game import GameConfig, play_game
 from soccerlog.learn.games import train
 from soccerlog.learn.offline import learn_offline
 from soccerlog.learn.qlearning import LearnerSettings
-from soccerlog.recording import RecordingSink
-from soccerlog.reward import PAPER_WEIGHTS, Weights
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights
 
 
 def best(fn, repeats: int) -> float:

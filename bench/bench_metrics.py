@@ -10,8 +10,8 @@ from collections.abc import Callable
 
 import numpy as np
 
-from soccerlog.metrics import compute_metrics
-from soccerlog.reward import Weights, immediate_reward, immediate_rewards
+from soccerlog.scoring.metrics import compute_metrics
+from soccerlog.scoring.reward import Weights, immediate_reward, immediate_rewards
 
 TICKS = 12_000
 REPEATS = 5

@@ -18,8 +18,8 @@ import time
 from pathlib import Path
 from typing import Any
 
-from soccerlog.game import GameConfig, play_game
-from soccerlog.recording import RecordingSink
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
 
 
 class TimedSink:

@@ -16,11 +16,11 @@ from pathlib import Path
 import numpy as np
 
 import recorder
-from soccerlog.game import GameConfig, play_game
-from soccerlog.metrics import compute_metrics
-from soccerlog.recording import RecordingSink
-from soccerlog.rescore import NamedWeights, rescore_log
-from soccerlog.reward import Weights
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.logs.rescore import NamedWeights, rescore_log
+from soccerlog.play.game import GameConfig, play_game
+from soccerlog.scoring.metrics import compute_metrics
+from soccerlog.scoring.reward import Weights
 
 
 def best(fn: Callable[[], object], repeats: int = 5) -> float:

@@ -14,7 +14,7 @@ import tempfile
 import time
 from pathlib import Path
 
-from soccerlog.tournament import parse_seeds, run_tournament
+from soccerlog.play.tournament import parse_seeds, run_tournament
 
 TEAMS = ["aik", "sibhetero", "kechze", "schemademo", "dteam", "brian", "basic", "null"]
 

@@ -21,8 +21,8 @@ GOAL_S = 0.5
 
 
 def record(path: Path, seconds: float) -> None:
-    from soccerlog.game import GameConfig, play_game
-    from soccerlog.recording import RecordingSink
+    from soccerlog.logs.recording import RecordingSink
+    from soccerlog.play.game import GameConfig, play_game
 
     t0 = time.perf_counter()
     result = play_game(GameConfig("sibhetero", "kechze", seconds=seconds, seed=0), sinks=[RecordingSink(path)])

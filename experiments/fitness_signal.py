@@ -34,8 +34,8 @@ sys.path.insert(0, str(ROOT))
 
 from soccerlog.evolve.backends import LocalBackend  # noqa: E402
 from soccerlog.evolve.fitness import FitnessSettings, Individual  # noqa: E402
-from soccerlog.pool import default_workers  # noqa: E402
-from soccerlog.reward import PAPER_WEIGHTS, Weights  # noqa: E402
+from soccerlog.infra.pool import default_workers  # noqa: E402
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights  # noqa: E402
 from soccerlog.stats import icc_oneway  # noqa: E402
 
 EVAL = FitnessSettings(eval_games=2, eval_opponents=("schemademo", "null", "brian"), eval_sides=("west", "east"))

@@ -36,6 +36,8 @@ import polars as pl
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from soccerlog.infra.outputs import atomic_file  # noqa: E402
+from soccerlog.infra.pool import run_tasks  # noqa: E402
 from soccerlog.learn.actions import Action  # noqa: E402
 from soccerlog.learn.evaluate import EvalGame, evaluate  # noqa: E402
 from soccerlog.learn.games import PolicySpec, parse_policy, play_policy  # noqa: E402
@@ -43,9 +45,7 @@ from soccerlog.learn.offline import learn_offline, write_policy_log  # noqa: E40
 from soccerlog.learn.policy import load_policy  # noqa: E402
 from soccerlog.learn.qlearning import LearnerSettings  # noqa: E402
 from soccerlog.learn.state import N_BITS, project_states  # noqa: E402
-from soccerlog.outputs import atomic_file  # noqa: E402
-from soccerlog.pool import run_tasks  # noqa: E402
-from soccerlog.reward import PAPER_WEIGHTS, Weights  # noqa: E402
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
 
 OPPONENTS = ("null", "brian", "schemademo")

@@ -31,12 +31,12 @@ import polars as pl
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
+from soccerlog.infra.pool import default_workers, run_tasks  # noqa: E402
 from soccerlog.learn.evaluate import EvalGame, evaluate  # noqa: E402
 from soccerlog.learn.games import PolicySpec, parse_policy, train  # noqa: E402
 from soccerlog.learn.policy import load_policy  # noqa: E402
 from soccerlog.learn.qlearning import LearnerSettings  # noqa: E402
-from soccerlog.pool import default_workers, run_tasks  # noqa: E402
-from soccerlog.reward import PAPER_WEIGHTS, Weights  # noqa: E402
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
 
 OPPONENTS = ("null", "brian", "schemademo")

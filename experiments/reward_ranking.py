@@ -22,8 +22,8 @@ sys.path.insert(0, str(ROOT))
 
 import recorder  # noqa: E402
 from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots  # noqa: E402
-from soccerlog.reward import PAPER_WEIGHTS, Weights  # noqa: E402
-from soccerlog.scoring import goal_codes  # noqa: E402
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights  # noqa: E402
+from soccerlog.scoring.ticks import goal_codes  # noqa: E402
 
 POLICIES = ("fixed-attack", "fixed-support", "fixed-defend", "fixed-pass_closest", "fixed-pass_forward", "random")
 

@@ -46,7 +46,7 @@ from stable_baselines3.common.vec_env import DummyVecEnv  # noqa: E402
 from soccerlog.env import SoccerBotsEnv  # noqa: E402
 from soccerlog.learn.evaluate import EvalGame, evaluate  # noqa: E402
 from soccerlog.learn.games import parse_policy  # noqa: E402
-from soccerlog.reward import PAPER_WEIGHTS, Weights, score_rate  # noqa: E402
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights, score_rate  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
 
 GAMMA = 0.99  # PPO's discount per step (0.5 s); the potential shaping uses the same

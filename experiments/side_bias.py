@@ -18,10 +18,10 @@ from pathlib import Path
 ROOT = Path(__file__).resolve().parent.parent
 sys.path.insert(0, str(ROOT))
 
-from soccerlog.game import GameConfig, play_game  # noqa: E402
+from soccerlog.infra.pool import run_tasks  # noqa: E402
 from soccerlog.learn.actions import Action  # noqa: E402
 from soccerlog.learn.team import LearnerTeam  # noqa: E402
-from soccerlog.pool import run_tasks  # noqa: E402
+from soccerlog.play.game import GameConfig, play_game  # noqa: E402
 from soccerlog.sim.config import SimConfig  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
 from soccerlog.teams import make_team  # noqa: E402

@@ -35,10 +35,10 @@ sys.path.insert(0, str(ROOT))
 
 import soccerlog.learn.actions as actions  # noqa: E402
 import soccerlog.learn.control as control  # noqa: E402
-from soccerlog.game import GameConfig, play_game  # noqa: E402
+from soccerlog.infra.pool import run_tasks  # noqa: E402
 from soccerlog.learn.actions import Action  # noqa: E402
 from soccerlog.learn.team import LearnerTeam  # noqa: E402
-from soccerlog.pool import run_tasks  # noqa: E402
+from soccerlog.play.game import GameConfig, play_game  # noqa: E402
 from soccerlog.sim import world as world_module  # noqa: E402
 from soccerlog.sim.config import SimConfig  # noqa: E402
 from soccerlog.sim.types import Observation, Vec  # noqa: E402

@@ -26,7 +26,7 @@ sys.path.insert(0, str(ROOT))
 from soccerlog.evolve.backends import LocalBackend  # noqa: E402
 from soccerlog.evolve.fitness import FitnessSettings, Individual  # noqa: E402
 from soccerlog.evolve.reproduce import POLICY_SEED0  # noqa: E402
-from soccerlog.reward import load_weights  # noqa: E402
+from soccerlog.scoring.reward import load_weights  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
 
 

@@ -97,8 +97,8 @@ ROBOT_ORDER = "0..4 = west players 0..4, 5..9 = east players 0..4"
 
 DEFAULT_TICK_NS = 50_000_000
 
-# The metrics' names and the possession states as soccerlog.metrics defines them (recorder does not import the
-# simulator's packages; tests/test_metrics.py checks the two lists agree).
+# The metrics' names and the possession states as soccerlog.scoring.metrics defines them (recorder does not import the
+# simulator's packages; tests/scoring/test_metrics.py checks the two lists agree).
 METRIC_NAMES: tuple[str, ...] = (
     "ballVicinityOccupancy",
     "ownGoalVicinityOccupancy",

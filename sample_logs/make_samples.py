@@ -21,17 +21,17 @@ from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.reproduce import ReproduceSettings, reproduce
 from soccerlog.evolve.run import EvolveSettings, evolve
-from soccerlog.game import GameConfig, play_game
 from soccerlog.learn.games import parse_policy, play_policy, train
-from soccerlog.metrics import MetricParams
-from soccerlog.recording import RecordingSink
-from soccerlog.reward import PAPER_WEIGHTS, Weights
-from soccerlog.tournament import run_tournament
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
+from soccerlog.play.tournament import run_tournament
+from soccerlog.scoring.metrics import MetricParams
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights
 
 HERE = Path(__file__).parent
 WEIGHTS = {"equal": Weights.equal(), "paper": PAPER_WEIGHTS}
 
-# Scripted games at the top level (tests/test_rescore.py replays every one through rescore):
+# Scripted games at the top level (tests/logs/test_rescore.py replays every one through rescore):
 # name -> (west, east, seconds, seed, weights name, metric params)
 SAMPLES = {
     "brian-null-30s": ("brian", "null", 30.0, 0, "equal", MetricParams()),

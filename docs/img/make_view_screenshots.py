@@ -41,8 +41,8 @@ def main() -> None:
         tmp = Path(tmp_name)
         log = args.log
         if log is None:
-            from soccerlog.game import GameConfig, play_game
-            from soccerlog.recording import RecordingSink
+            from soccerlog.logs.recording import RecordingSink
+            from soccerlog.play.game import GameConfig, play_game
 
             log = tmp / "game.mcap"
             play_game(GameConfig("sibhetero", "kechze", seconds=600.0, seed=0), sinks=[RecordingSink(log)])

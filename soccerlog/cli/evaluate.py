@@ -9,13 +9,13 @@ from pathlib import Path
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import check_team
 from soccerlog.cli.progress import Progress
-from soccerlog.errors import UserError
-from soccerlog.game import check_game_values
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import check_output_dir, locked_dir
+from soccerlog.infra.pool import default_workers
 from soccerlog.learn.actions import ACTION_NAMES
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS, evaluate, schedule, summarise, total
 from soccerlog.learn.games import parse_policy
-from soccerlog.outputs import check_output_dir, locked_dir
-from soccerlog.pool import default_workers
+from soccerlog.play.game import check_game_values
 
 
 def register(sub: argparse._SubParsersAction) -> None:

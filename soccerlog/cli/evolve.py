@@ -8,12 +8,12 @@ from dataclasses import replace
 
 from soccerlog.cli.options import add_learner_options, learner_settings_from
 from soccerlog.cli.progress import Phases
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings, evolve
-from soccerlog.pool import default_workers
-from soccerlog.signals import terminate_as_interrupt
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.pool import default_workers
+from soccerlog.infra.signals import terminate_as_interrupt
 
 
 def add_fitness_options(p: argparse.ArgumentParser) -> None:

@@ -8,9 +8,9 @@ from pathlib import Path
 
 import recorder
 from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnings_reported
-from soccerlog.damage import describe_damage
-from soccerlog.errors import UserError
-from soccerlog.outputs import atomic_output, check_output, write_frame
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_output, check_output, write_frame
+from soccerlog.logs.damage import describe_damage
 
 FORMATS = {".parquet": "parquet", ".pq": "parquet", ".csv": "csv"}
 

@@ -8,8 +8,8 @@ from pathlib import Path
 
 from analysis.dataset import CATALOG_NAME, DatasetError, load_catalog, open_dataset, update_catalog
 from soccerlog.cli.logs import warnings_reported
-from soccerlog.errors import UserError
-from soccerlog.outputs import atomic_output, check_output, write_frame
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_output, check_output, write_frame
 
 
 def register(sub: argparse._SubParsersAction) -> None:

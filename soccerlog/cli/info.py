@@ -9,8 +9,8 @@ from typing import Any
 
 import recorder
 from soccerlog.cli.logs import NOT_GAMES, add_strict_option, log_kind, open_log, warnings_reported
-from soccerlog.damage import describe_damage
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
+from soccerlog.logs.damage import describe_damage
 
 
 def register(sub: argparse._SubParsersAction) -> None:

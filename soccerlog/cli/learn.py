@@ -6,11 +6,11 @@ import argparse
 
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import add_learner_options
+from soccerlog.infra.outputs import atomic_output, check_output
 from soccerlog.learn.offline import learn_offline, write_policy_log
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS
-from soccerlog.outputs import atomic_output, check_output
-from soccerlog.reward import load_weights
+from soccerlog.scoring.reward import load_weights
 
 
 def register(sub: argparse._SubParsersAction) -> None:

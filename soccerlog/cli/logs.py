@@ -10,7 +10,7 @@ from collections.abc import Iterator
 from contextlib import contextmanager
 
 import recorder
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 
 
 def add_strict_option(p: argparse.ArgumentParser) -> None:

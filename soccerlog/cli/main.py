@@ -29,7 +29,7 @@ from collections.abc import Callable, Sequence
 from typing import NoReturn, TextIO
 
 from soccerlog import __version__
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 
 # One entry per subcommand module in soccerlog/cli/, in the order `--help` lists them.
 COMMANDS: tuple[str, ...] = (

@@ -5,13 +5,13 @@ from __future__ import annotations
 import argparse
 from typing import TYPE_CHECKING, Any
 
-from soccerlog.game import MAX_GAME_SECONDS, GameConfig, check_game_values
+from soccerlog.play.game import MAX_GAME_SECONDS, GameConfig, check_game_values
 from soccerlog.teams import make_team, team_names
 
 if TYPE_CHECKING:
     from soccerlog.learn.presets import LearnerPreset
     from soccerlog.learn.qlearning import LearnerSettings
-    from soccerlog.reward import RewardVariant
+    from soccerlog.scoring.reward import RewardVariant
 
 
 def add_game_options(p: argparse.ArgumentParser, west: str, east: str) -> None:
@@ -106,7 +106,7 @@ def add_variant_options(p: argparse.ArgumentParser, *, default_note: str) -> Non
 
 def variant_from(args: argparse.Namespace) -> RewardVariant | None:
     """The variant the options name, or None when they name none."""
-    from soccerlog.reward import RewardVariant
+    from soccerlog.scoring.reward import RewardVariant
 
     if args.goal_weight is None and args.shaping is None and args.shaping_discount is None:
         return None

@@ -6,7 +6,7 @@ import argparse
 import json
 
 from soccerlog.cli.options import add_game_options, game_config_from
-from soccerlog.game import play_game
+from soccerlog.play.game import play_game
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -7,11 +7,11 @@ import sys
 
 from soccerlog.cli.options import add_game_options, add_variant_options, game_config_from, variant_from
 from soccerlog.cli.progress import Progress
-from soccerlog.game import play_game
-from soccerlog.outputs import check_output, partial_path
-from soccerlog.recording import RecordingSink
-from soccerlog.reward import Weights, load_weights
-from soccerlog.signals import StopRequest
+from soccerlog.infra.outputs import check_output, partial_path
+from soccerlog.infra.signals import StopRequest
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import play_game
+from soccerlog.scoring.reward import Weights, load_weights
 
 
 def register(sub: argparse._SubParsersAction) -> None:

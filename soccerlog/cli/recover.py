@@ -5,8 +5,8 @@ from __future__ import annotations
 import argparse
 
 from soccerlog.cli.logs import open_log, warnings_reported
-from soccerlog.outputs import atomic_output, check_output
-from soccerlog.recover import recover_log
+from soccerlog.infra.outputs import atomic_output, check_output
+from soccerlog.logs.recover import recover_log
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -8,13 +8,13 @@ from dataclasses import replace
 from soccerlog.cli.evolve import add_run_options, with_learner
 from soccerlog.cli.options import add_learner_options
 from soccerlog.cli.progress import Phases
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import PRESETS
 from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce
 from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings
-from soccerlog.game import check_game_values
-from soccerlog.signals import terminate_as_interrupt
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.signals import terminate_as_interrupt
+from soccerlog.play.game import check_game_values
 
 
 def _describe(name: str) -> str:

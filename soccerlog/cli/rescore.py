@@ -11,11 +11,11 @@ import polars as pl
 
 from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnings_reported
 from soccerlog.cli.options import add_variant_options, variant_from
-from soccerlog.errors import UserError
-from soccerlog.metrics import MetricParams
-from soccerlog.outputs import atomic_output, check_output, write_frame
-from soccerlog.rescore import Rescored, load_weight_sets, rescore_log, write_rescored_log
-from soccerlog.reward import SIDES
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_output, check_output, write_frame
+from soccerlog.logs.rescore import Rescored, load_weight_sets, rescore_log, write_rescored_log
+from soccerlog.scoring.metrics import MetricParams
+from soccerlog.scoring.reward import SIDES
 
 SCORE_RATE_HELP = (
     "The score rate is the paper's Equation 3 from the team's goals for (s_own) and against (s_opp): "

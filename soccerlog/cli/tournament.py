@@ -7,11 +7,10 @@ import sys
 from pathlib import Path
 
 from soccerlog.cli.progress import Progress
-from soccerlog.errors import UserError
-from soccerlog.game import MAX_GAME_SECONDS, check_game_values
-from soccerlog.outputs import check_output_dir
-from soccerlog.teams import team_names
-from soccerlog.tournament import (
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import check_output_dir
+from soccerlog.play.game import MAX_GAME_SECONDS, check_game_values
+from soccerlog.play.tournament import (
     GAMES_DIR,
     GAMES_PARQUET,
     LOGS_DIR,
@@ -23,6 +22,7 @@ from soccerlog.tournament import (
     run_tournament,
     schedule,
 )
+from soccerlog.teams import team_names
 
 
 def register(sub: argparse._SubParsersAction) -> None:

@@ -10,14 +10,14 @@ from typing import Any
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import add_learner_options, check_team, learner_settings_from
 from soccerlog.cli.progress import Progress
-from soccerlog.errors import UserError
-from soccerlog.game import check_game_values
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import check_output, partial_path
+from soccerlog.infra.signals import StopRequest
 from soccerlog.learn.games import sequence_paths, train
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
-from soccerlog.outputs import check_output, partial_path
-from soccerlog.reward import Weights, load_weights
-from soccerlog.signals import StopRequest
+from soccerlog.play.game import check_game_values
+from soccerlog.scoring.reward import Weights, load_weights
 from soccerlog.sim.config import SimConfig
 
 

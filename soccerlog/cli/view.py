@@ -8,9 +8,9 @@ import time
 from pathlib import Path
 
 from soccerlog.cli.logs import add_strict_option, warnings_reported
-from soccerlog.errors import UserError
-from soccerlog.outputs import atomic_output, check_output
-from soccerlog.signals import terminate_as_interrupt
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_output, check_output
+from soccerlog.infra.signals import terminate_as_interrupt
 
 
 def register(sub: argparse._SubParsersAction) -> None:

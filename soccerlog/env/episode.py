@@ -1,6 +1,6 @@
 """One episode: a game driven a decision at a time, scored step by step, optionally recorded.
 
-The game is ``soccerlog.game.Game``, the loop ``play_game`` runs: the same decision order and the same
+The game is ``soccerlog.play.game.Game``, the loop ``play_game`` runs: the same decision order and the same
 generators (``game.game_rngs`` of the episode's seed), so an episode equals the game ``play_game`` plays
 with a learning team taking the same actions. The controlled team is ``ExternalTeam``: each tick it plays
 the agents' current actions through ``soccerlog.learn.control.LearnerControl`` (the per-tick control the
@@ -8,7 +8,7 @@ learning team uses). A step plays ``decision_ticks`` ticks, or fewer when a goal
 step ends with the goal's tick, so the next decision is taken at the kick-off placement, as the learning
 team decides (``LearnerTeam``).
 
-Rewards come from the step's ticks through ``scoring.score_ticks_small`` (bit for bit
+Rewards come from the step's ticks through ``scoring.score_few_ticks`` (bit for bit
 ``scoring.score_ticks``, what recording and rescoring use), the possession history carried from step to
 step: a step's reward is the sum of the team's total reward (immediate + delayed) over its ticks.
 
@@ -29,16 +29,16 @@ from typing import Any
 import numpy as np
 
 from recorder.arrays import DecisionArrays
-from soccerlog.game import Game, GameConfig, GameResult
 from soccerlog.learn.actions import ACTION_NAMES
 from soccerlog.learn.control import LearnerControl
 from soccerlog.learn.games import LEARNER_NAME
 from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.state import state_of
-from soccerlog.metrics import DEFAULT_PARAMS, METRIC_NAMES
-from soccerlog.recording import RecordingSink
-from soccerlog.reward import Goal
-from soccerlog.scoring import score_ticks_small
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import Game, GameConfig, GameResult
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, METRIC_NAMES
+from soccerlog.scoring.reward import Goal
+from soccerlog.scoring.ticks import score_few_ticks
 from soccerlog.sim.types import Command, Observation, Side
 from soccerlog.teams import make_team
 
@@ -265,7 +265,7 @@ class Episode:
         for tick, side in goals:
             codes[tick - decided] = _WEST if side == "west" else _EAST
         side = self.side
-        scored = score_ticks_small(
+        scored = score_few_ticks(
             table[:, 2:].reshape(n, 10, 2),
             table[:, :2],
             codes,

@@ -16,7 +16,7 @@ import numpy as np
 from gymnasium import spaces
 from pettingzoo import ParallelEnv
 
-from soccerlog.game import MAX_SEED
+from soccerlog.play.game import MAX_SEED
 from soccerlog.sim.types import Command
 
 from .episode import Episode, StepResult, episode_path, free_episode_index, next_episode_index

@@ -8,7 +8,7 @@
 >>> EnvSettings(weights={"nope": 1.0})
 Traceback (most recent call last):
 ...
-soccerlog.errors.UserError: env weights: unknown key 'nope'; known: ballVicinityOccupancy, ...
+soccerlog.infra.errors.UserError: env weights: unknown key 'nope'; known: ballVicinityOccupancy, ...
 """
 
 from __future__ import annotations
@@ -22,10 +22,10 @@ from typing import Any, Literal
 
 import numpy as np
 
-from soccerlog.errors import UserError, cut
-from soccerlog.game import MAX_SEED
+from soccerlog.infra.errors import UserError, cut
 from soccerlog.learn.control import LEARNER_PLAYERS
-from soccerlog.reward import SHAPINGS, RewardVariant, Shaping, Weights, load_weights
+from soccerlog.play.game import MAX_SEED
+from soccerlog.scoring.reward import SHAPINGS, RewardVariant, Shaping, Weights, load_weights
 from soccerlog.sim.config import SimConfig
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import REGISTRY, team_names

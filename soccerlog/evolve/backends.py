@@ -15,10 +15,10 @@ from collections.abc import Callable, Sequence
 from dataclasses import replace
 from typing import Protocol
 
-from soccerlog.errors import UserError
 from soccerlog.evolve.fitness import Individual, IndividualResult, evaluate_individual, read_individual, with_run
-from soccerlog.outputs import atomic_write_bytes
-from soccerlog.pool import run_tasks
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_write_bytes
+from soccerlog.infra.pool import run_tasks
 
 RAY_CONNECT_TIMEOUT_S = 10.0
 

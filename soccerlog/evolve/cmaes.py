@@ -14,7 +14,7 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from soccerlog.metrics import N_METRICS
+from soccerlog.scoring.metrics import N_METRICS
 
 
 @dataclass(frozen=True)

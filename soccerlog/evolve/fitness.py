@@ -27,13 +27,13 @@ import numpy as np
 
 import recorder
 from recorder import open_quietly
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import partial_path
 from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, sequence_paths, train
 from soccerlog.learn.policy import Policy, policy_from_log
 from soccerlog.learn.qlearning import CREDITS, Credit, LearnerSettings
-from soccerlog.outputs import partial_path
-from soccerlog.reward import Weights
+from soccerlog.scoring.reward import Weights
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import make_team
 

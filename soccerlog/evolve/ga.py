@@ -28,8 +28,8 @@ from dataclasses import asdict, dataclass
 
 import numpy as np
 
-from soccerlog.errors import UserError
-from soccerlog.metrics import N_METRICS
+from soccerlog.infra.errors import UserError
+from soccerlog.scoring.metrics import N_METRICS
 
 
 @dataclass(frozen=True)

@@ -30,14 +30,14 @@ from typing import Any
 import numpy as np
 import polars as pl
 
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult
 from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, check_settings_dir, evolve
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
-from soccerlog.metrics import METRIC_NAMES
-from soccerlog.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
-from soccerlog.reward import PAPER_WEIGHTS, Weights, load_weights
+from soccerlog.scoring.metrics import METRIC_NAMES
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
 
 #: The paper's Table 1 (one draw per cell).

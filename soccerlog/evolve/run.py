@@ -28,14 +28,14 @@ import recorder
 from recorder import schema
 from recorder.arrays import GenerationArrays, IndividualArrays
 from soccerlog import __version__
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.cmaes import CMAES, CMASettings
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed, read_individual
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
-from soccerlog.game import MAX_SEED
-from soccerlog.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
-from soccerlog.reward import Weights
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
+from soccerlog.play.game import MAX_SEED
+from soccerlog.scoring.reward import Weights
 
 SETTINGS_JSON = "settings.json"
 RUN_LOG = "run.mcap"

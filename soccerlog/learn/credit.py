@@ -35,9 +35,9 @@ from __future__ import annotations
 import numpy as np
 
 from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings
-from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
-from soccerlog.reward import Goal, Weights
-from soccerlog.scoring import score_ticks
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.scoring.reward import Goal, Weights
+from soccerlog.scoring.ticks import score_ticks
 from soccerlog.sim.config import SimConfig
 
 _SIM = SimConfig()

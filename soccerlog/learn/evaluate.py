@@ -18,12 +18,12 @@ from typing import Any
 
 import recorder
 from recorder import open_quietly
-from soccerlog.errors import UserError
-from soccerlog.game import MAX_SEED
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import same_file
+from soccerlog.infra.pool import run_tasks
 from soccerlog.learn.games import PolicySpec, play_policy
-from soccerlog.outputs import same_file
-from soccerlog.pool import run_tasks
-from soccerlog.reward import score_rate
+from soccerlog.play.game import MAX_SEED
+from soccerlog.scoring.reward import score_rate
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.stats import mean_ci
 

@@ -15,15 +15,15 @@ from pathlib import Path
 from typing import Any
 
 import recorder
-from soccerlog.errors import UserError
-from soccerlog.game import GameConfig, GameResult, play_game
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.actions import ACTION_NAMES, action_by_name
 from soccerlog.learn.policy import Policy, load_policy, policy_from_log
 from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.team import LearnerTeam, Mode
-from soccerlog.metrics import DEFAULT_PARAMS
-from soccerlog.recording import RecordingSink
-from soccerlog.reward import Weights
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, GameResult, play_game
+from soccerlog.scoring.metrics import DEFAULT_PARAMS
+from soccerlog.scoring.reward import Weights
 from soccerlog.sim.types import Side
 from soccerlog.teams import make_team
 
@@ -114,7 +114,7 @@ def play_learner_game(
 ) -> GameResult:
     """Play and record one game of `team` (on `side`) against the scripted `opponent`; `extra_config`
     adds entries to the log's config (e.g. a GA run's ``evolve`` entry); `force` replaces an existing log
-    (or an earlier run's unfinished ``.partial``) at `path`, see ``soccerlog.outputs``."""
+    (or an earlier run's unfinished ``.partial``) at `path`, see ``soccerlog.infra.outputs``."""
     west, east = (LEARNER_NAME, opponent) if side == "west" else (opponent, LEARNER_NAME)
     config = GameConfig(west, east, seconds=seconds, seed=seed)
     other = make_team(opponent)

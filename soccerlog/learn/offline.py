@@ -29,14 +29,14 @@ import numpy as np
 
 import recorder
 from recorder import schema
-from soccerlog.damage import describe_damage
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name, policy_sides
 from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings, QTables, apply_updates, decision_return
-from soccerlog.metrics import MetricParams
-from soccerlog.reward import Weights
-from soccerlog.scoring import goal_codes
+from soccerlog.logs.damage import describe_damage
+from soccerlog.scoring.metrics import MetricParams
+from soccerlog.scoring.reward import Weights
+from soccerlog.scoring.ticks import goal_codes
 
 
 def learner_side(log: recorder.Log) -> str:

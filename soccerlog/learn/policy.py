@@ -19,11 +19,11 @@ from typing import Any
 import numpy as np
 
 import recorder
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.qlearning import LearnerSettings, QTables
 from soccerlog.learn.state import N_STATES
-from soccerlog.reward import Weights
+from soccerlog.scoring.reward import Weights
 
 MEDIA_TYPE = "application/x-npz"
 _SNAPSHOT = re.compile(r"^learner/(west|east)/policy@(\d+)s\.npz$")

@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.qlearning import LearnerSettings
 
 

@@ -27,10 +27,10 @@ from typing import Any, Literal
 
 import numpy as np
 
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.state import N_STATES, STATE_ENCODINGS, StateEncoding, project_states
-from soccerlog.reward import SHAPINGS, RewardVariant, Shaping
+from soccerlog.scoring.reward import SHAPINGS, RewardVariant, Shaping
 
 Credit = Literal["team", "difference"]
 CREDITS: tuple[str, ...] = ("team", "difference")

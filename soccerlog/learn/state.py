@@ -31,7 +31,7 @@ from typing import Literal, NamedTuple
 
 import numpy as np
 
-from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.sim.types import Observation, Vec
 from soccerlog.teams.geometry import extend
 

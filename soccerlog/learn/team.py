@@ -36,16 +36,16 @@ from typing import Literal, Protocol
 import numpy as np
 
 from recorder.arrays import DecisionArrays
-from soccerlog.game import GameConfig, GameResult, TickRecord
 from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.control import LearnerControl
 from soccerlog.learn.credit import TickRewards, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name
 from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, apply_updates, choose, decision_return
 from soccerlog.learn.state import project_state, state_of
-from soccerlog.metrics import DEFAULT_PARAMS, MetricParams
-from soccerlog.reward import Weights
-from soccerlog.scoring import goal_codes
+from soccerlog.play.game import GameConfig, GameResult, TickRecord
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.scoring.reward import Weights
+from soccerlog.scoring.ticks import goal_codes
 from soccerlog.sim.types import Command, Observation, Side
 from soccerlog.sim.world import World
 

@@ -4,7 +4,7 @@ from __future__ import annotations
 
 from collections.abc import Callable
 
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.teams.aik import AIKHomoG
 from soccerlog.teams.base import Team
 from soccerlog.teams.basic import BasicTeam

@@ -11,8 +11,8 @@ import pyarrow as pa
 import pytest
 from rerun.chunk import RrdReader
 
-from soccerlog.game import GameConfig, play_game
-from soccerlog.recording import RecordingSink
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
 
 
 @dataclass
@@ -81,7 +81,7 @@ def game_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
 def train_log(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """A real 30 s training game of the learning team (west) against schemademo: decisions, Q-tables."""
     from soccerlog.learn.games import train
-    from soccerlog.reward import Weights
+    from soccerlog.scoring.reward import Weights
 
     path = tmp_path_factory.mktemp("train") / "train.mcap"
     train(Weights.equal(), path=path, seconds=30.0, seed=0, background=False)

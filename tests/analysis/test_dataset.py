@@ -18,11 +18,11 @@ from analysis.tables import cross_table
 from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.run import EvolveSettings, evolve
-from soccerlog.game import GameConfig, play_game
 from soccerlog.learn.games import train
-from soccerlog.recording import RecordingSink
-from soccerlog.reward import Weights, score_rate
-from soccerlog.tournament import cross_stats, load_games, records_from_logs, render_table, run_tournament
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
+from soccerlog.play.tournament import cross_stats, load_games, records_from_logs, render_table, run_tournament
+from soccerlog.scoring.reward import Weights, score_rate
 
 SAMPLES = Path(__file__).resolve().parents[2] / "sample_logs"
 GA = EvolveSettings(population=2, generations=2, seed=5, fitness=FitnessSettings(train_seconds=5.0, eval_seconds=5.0))

@@ -15,8 +15,8 @@ import recorder
 from analysis import figures
 from recorder.schema import METRIC_NAMES, sim_time_s
 from soccerlog.evolve.reproduce import per_policy
+from soccerlog.play.tournament import GameRecord, cross_stats, standings
 from soccerlog.sim.config import SimConfig
-from soccerlog.tournament import GameRecord, cross_stats, standings
 
 
 def written(path: Path) -> bool:

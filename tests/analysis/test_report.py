@@ -17,7 +17,7 @@ from analysis import figures
 from analysis.report import build_report, detect, markdown_to_html
 from recorder.schema import sim_time_s
 from soccerlog.cli.main import main
-from soccerlog.tournament import GameRecord, rebuild, save_game
+from soccerlog.play.tournament import GameRecord, rebuild, save_game
 
 
 def run_report(path: Path, out: Path, *extra: str) -> int:
@@ -226,7 +226,7 @@ def test_markdown_to_html_tables_and_paragraphs():
 
 
 def test_unwritable_or_busy_output_is_refused_before_the_work(tmp_path, game_log, capsys, make_unwritable):
-    from soccerlog.outputs import locked_dir
+    from soccerlog.infra.outputs import locked_dir
 
     busy = tmp_path / "busy"
     with locked_dir(busy):

@@ -12,7 +12,7 @@ import pytest
 import recorder
 from analysis import view
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
-from soccerlog.metrics import METRIC_NAMES, compute_metrics, convex_hull_area_m2
+from soccerlog.scoring.metrics import METRIC_NAMES, compute_metrics, convex_hull_area_m2
 from tests.analysis.conftest import Rrd, points, scalars
 
 SIDES = ("west", "east")
@@ -325,7 +325,7 @@ def test_damaged_log_views_up_to_the_damage_with_the_readers_warning(game_log: P
 
 
 def test_open_log_errors_are_user_errors(tmp_path: Path) -> None:
-    from soccerlog.errors import UserError
+    from soccerlog.infra.errors import UserError
 
     with pytest.raises(UserError, match="no such"):
         view.open_log(tmp_path / "missing.mcap")

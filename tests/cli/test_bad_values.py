@@ -10,10 +10,10 @@ from pathlib import Path
 import pytest
 
 from soccerlog.cli.main import main
-from soccerlog.errors import UserError
-from soccerlog.metrics import MetricParams
-from soccerlog.rescore import NamedWeights, rescore_log
-from soccerlog.reward import MAX_WEIGHT_SUM, Weights
+from soccerlog.infra.errors import UserError
+from soccerlog.logs.rescore import NamedWeights, rescore_log
+from soccerlog.scoring.metrics import MetricParams
+from soccerlog.scoring.reward import MAX_WEIGHT_SUM, Weights
 
 ROOT = Path(__file__).parent.parent.parent
 SAMPLE = ROOT / "sample_logs" / "brian-null-30s.mcap"

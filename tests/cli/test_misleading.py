@@ -13,8 +13,8 @@ import pytest
 
 import recorder
 from soccerlog.cli.main import main
-from soccerlog.outputs import LOCK_NAME, partial_path
-from soccerlog.reward import METRIC_NAMES
+from soccerlog.infra.outputs import LOCK_NAME, partial_path
+from soccerlog.scoring.reward import METRIC_NAMES
 
 ROOT = Path(__file__).parent.parent.parent
 SAMPLES = ROOT / "sample_logs"
@@ -156,7 +156,7 @@ def test_rescore_says_what_it_wrote(tmp_path: Path, capsys: pytest.CaptureFixtur
 def test_train_says_where_the_ticks_are_after_a_failed_write(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from soccerlog.recording import _BatchWriter
+    from soccerlog.logs.recording import _BatchWriter
 
     def full_disk(self: _BatchWriter, batch: object) -> None:
         raise OSError(28, "No space left on device")

@@ -12,7 +12,7 @@ from pathlib import Path
 import pytest
 
 from soccerlog.cli.main import main
-from soccerlog.outputs import lock_partial, partial_path
+from soccerlog.infra.outputs import lock_partial, partial_path
 
 ROOT = Path(__file__).parent.parent.parent
 SAMPLE = ROOT / "sample_logs" / "brian-null-30s.mcap"

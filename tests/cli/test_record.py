@@ -16,10 +16,10 @@ import pytest
 
 import recorder
 from soccerlog.cli.main import main
-from soccerlog.game import GameConfig, TickRecord, play_game
-from soccerlog.outputs import partial_path
-from soccerlog.recording import background_writing_available
-from soccerlog.reward import PAPER_WEIGHTS, SIDES, Weights
+from soccerlog.infra.outputs import partial_path
+from soccerlog.logs.recording import background_writing_available
+from soccerlog.play.game import GameConfig, TickRecord, play_game
+from soccerlog.scoring.reward import PAPER_WEIGHTS, SIDES, Weights
 
 ROOT = Path(__file__).parent.parent.parent
 
@@ -251,7 +251,7 @@ def test_two_recordings_to_the_same_output_second_fails_clearly(
 def test_a_failing_disk_is_a_one_line_error(
     tmp_path: Path, monkeypatch: pytest.MonkeyPatch, capsys: pytest.CaptureFixture[str]
 ) -> None:
-    from soccerlog.recording import _BatchWriter
+    from soccerlog.logs.recording import _BatchWriter
 
     def full_disk(self: _BatchWriter, batch: object) -> None:
         raise OSError(28, "No space left on device")

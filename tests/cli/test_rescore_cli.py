@@ -13,7 +13,7 @@ from mcap.writer import Writer
 
 import recorder
 from soccerlog.cli.main import main
-from soccerlog.reward import PAPER_WEIGHTS, SIDES, Weights
+from soccerlog.scoring.reward import PAPER_WEIGHTS, SIDES, Weights
 
 ROOT = Path(__file__).parent.parent.parent
 SAMPLE = ROOT / "sample_logs" / "brian-null-30s.mcap"
@@ -128,8 +128,8 @@ def test_bad_logs_one_line_exit_2(tmp_path: Path, capsys: pytest.CaptureFixture[
 @pytest.fixture(scope="module")
 def two_one(tmp_path_factory: pytest.TempPathFactory) -> Path:
     """kechze v aik, seed 1, 90 s: 2-1, a result with goals on both sides and a winner."""
-    from soccerlog.game import GameConfig, play_game
-    from soccerlog.recording import RecordingSink
+    from soccerlog.logs.recording import RecordingSink
+    from soccerlog.play.game import GameConfig, play_game
 
     path = tmp_path_factory.mktemp("rescore") / "kechze-aik-2-1.mcap"
     result = play_game(GameConfig("kechze", "aik", seconds=90.0, seed=1), sinks=[RecordingSink(path)])

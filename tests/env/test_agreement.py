@@ -7,11 +7,11 @@ import pytest
 
 import recorder
 from soccerlog.env import SoccerBotsParallelEnv
-from soccerlog.game import GameConfig, play_game
 from soccerlog.learn.actions import Action
 from soccerlog.learn.games import parse_policy, play_policy
 from soccerlog.learn.team import LearnerTeam
-from soccerlog.recording import RecordingSink
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
 from soccerlog.teams import make_team
 
 DECISION_COLUMNS = ("tick", "robot", "state", "action", "x", "y")

@@ -9,7 +9,7 @@ import pytest
 
 import soccerlog.env
 from soccerlog.env import ENV_ID, EnvSettings, SoccerBotsEnv, SoccerBotsParallelEnv
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 
 
 def test_unknown_opponent_lists_the_known_teams():

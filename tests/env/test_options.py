@@ -16,9 +16,9 @@ from soccerlog.cli.main import main
 from soccerlog.env import ENV_ID, FEATURE_NAMES, EnvSettings, SoccerBotsEnv, SoccerBotsParallelEnv
 from soccerlog.env.settings import LEARNER_OPTION_DEFAULTS
 from soccerlog.env.spaces import GOAL_SCALE, MARGIN_M
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.offline import log_settings
-from soccerlog.reward import PAPER_WEIGHTS, Weights
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights
 from soccerlog.sim.config import SimConfig
 
 NAMES = list(FEATURE_NAMES)

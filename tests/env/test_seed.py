@@ -92,7 +92,7 @@ def test_seeds_past_int64_are_refused_by_reset_and_settings() -> None:
     import pytest
 
     from soccerlog.env import EnvSettings, parallel_env
-    from soccerlog.errors import UserError
+    from soccerlog.infra.errors import UserError
 
     env = parallel_env()
     for seed in (2**63, 2**64, -1):

@@ -6,9 +6,9 @@ import socket
 
 import pytest
 
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import LocalBackend, _check_address, make_backend
-from soccerlog.outputs import atomic_write_bytes
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_write_bytes
 
 
 def test_an_address_must_be_host_and_port():

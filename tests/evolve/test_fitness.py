@@ -11,7 +11,6 @@ from pathlib import Path
 import pytest
 
 import recorder
-from soccerlog.errors import UserError
 from soccerlog.evolve.fitness import (
     PRESETS,
     FitnessSettings,
@@ -22,9 +21,10 @@ from soccerlog.evolve.fitness import (
     read_individual,
     with_run,
 )
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.evaluate import EvalResult, read_result
 from soccerlog.learn.policy import policy_from_log
-from soccerlog.reward import Weights
+from soccerlog.scoring.reward import Weights
 
 FIT = FitnessSettings(
     train_seconds=5.0,

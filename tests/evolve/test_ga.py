@@ -7,7 +7,6 @@ import math
 import numpy as np
 import pytest
 
-from soccerlog.errors import UserError
 from soccerlog.evolve.cmaes import CMAES, CMASettings
 from soccerlog.evolve.ga import (
     GASettings,
@@ -18,6 +17,7 @@ from soccerlog.evolve.ga import (
     select_parent,
     selection_weights,
 )
+from soccerlog.infra.errors import UserError
 
 
 def _within(freq: np.ndarray, p: np.ndarray, n: int, z: float = 4.5) -> bool:

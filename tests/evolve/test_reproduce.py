@@ -11,13 +11,13 @@ from scipy import stats as sp
 
 import recorder
 from soccerlog.cli.main import main
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce, results_frame, table1
 from soccerlog.evolve.run import EvolveSettings
-from soccerlog.metrics import METRIC_NAMES
-from soccerlog.reward import score_rate
+from soccerlog.infra.errors import UserError
+from soccerlog.scoring.metrics import METRIC_NAMES
+from soccerlog.scoring.reward import score_rate
 
 TINY = ReproduceSettings(
     EvolveSettings(population=2, generations=1, fitness=FitnessSettings(train_seconds=20.0, eval_seconds=10.0)),

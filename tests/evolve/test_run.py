@@ -14,11 +14,11 @@ import numpy as np
 import pytest
 
 import recorder
-from soccerlog.errors import UserError
 from soccerlog.evolve.backends import LocalBackend, RayBackend
 from soccerlog.evolve.fitness import FitnessSettings, Individual, individual_seed, read_individual
 from soccerlog.evolve.run import EvolveSettings, evolve, load_run
-from soccerlog.outputs import check_output_dir
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import check_output_dir
 
 FIT = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
 SMALL = EvolveSettings(population=4, generations=2, seed=3, fitness=FIT)

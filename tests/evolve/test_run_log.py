@@ -8,7 +8,6 @@ import numpy as np
 import pytest
 
 import recorder
-from soccerlog.errors import UserError
 from soccerlog.evolve.fitness import FitnessSettings, IndividualResult
 from soccerlog.evolve.run import (
     EvolveSettings,
@@ -19,6 +18,7 @@ from soccerlog.evolve.run import (
     load_run,
     write_run_log,
 )
+from soccerlog.infra.errors import UserError
 
 SETTINGS = EvolveSettings(population=3, generations=3, seed=5, fitness=FitnessSettings(train_seconds=5.0))
 

@@ -5,7 +5,7 @@
 Every ordered pair of the eight scripted teams (64 games, self-play included) is played for `--seconds` with one
 seed. Each tick's commands, state (`World.snapshot()`), score and events are fed, as exact bytes (floats
 as IEEE doubles), into one running hash per game; the file keeps the running digest every `--every`
-ticks and at the end, and the final score. `tests/test_golden.py` replays the games and compares, so the
+ticks and at the end, and the final score. `tests/play/test_golden.py` replays the games and compares, so the
 first differing checkpoint says within which `--every` ticks a game first changed.
 
 Regenerate it only for a change that is *meant* to alter games, and say so in the commit.
@@ -21,7 +21,7 @@ from concurrent.futures import ProcessPoolExecutor
 from pathlib import Path
 from typing import Any
 
-from soccerlog.game import GameConfig, GameResult, TickRecord, play_game
+from soccerlog.play.game import GameConfig, GameResult, TickRecord, play_game
 from soccerlog.sim.world import World
 
 HERE = Path(__file__).parent

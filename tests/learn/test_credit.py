@@ -6,8 +6,8 @@ from __future__ import annotations
 import numpy as np
 
 from soccerlog.learn.credit import TickRewards, hold_positions
-from soccerlog.reward import PAPER_WEIGHTS, Goal, Weights
-from soccerlog.scoring import score_ticks
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Goal, Weights
+from soccerlog.scoring.ticks import score_ticks
 
 
 def _ticks(n: int, seed: int = 0):

@@ -9,7 +9,7 @@ from pathlib import Path
 import pytest
 
 import recorder
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.evaluate import EvalResult, evaluate, schedule, summarise, total
 from soccerlog.learn.games import parse_policy
 

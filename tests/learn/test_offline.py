@@ -10,7 +10,7 @@ import pytest
 import recorder
 from soccerlog.cli.main import main
 from soccerlog.learn.offline import learn_offline
-from soccerlog.reward import load_weights
+from soccerlog.scoring.reward import load_weights
 
 ROOT = Path(__file__).parent.parent.parent
 TRAIN = ROOT / "sample_logs" / "learning" / "train-paper-schemademo-60s.mcap"

@@ -5,7 +5,7 @@ from __future__ import annotations
 import numpy as np
 import pytest
 
-from soccerlog.errors import UserError
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.qlearning import LearnerSettings, QTables, apply_updates, choose, decision_return
 
 

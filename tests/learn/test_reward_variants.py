@@ -10,8 +10,8 @@ from hypothesis import strategies as st
 
 from soccerlog.learn.credit import TOUCH_M, TickRewards, last_toucher
 from soccerlog.learn.qlearning import LearnerSettings
-from soccerlog.reward import PAPER_WEIGHTS, Goal, potential_shaping
-from soccerlog.scoring import score_ticks
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Goal, potential_shaping
+from soccerlog.scoring.ticks import score_ticks
 from tests.learn.test_credit import _hold, _ticks
 
 
@@ -104,7 +104,7 @@ def test_with_difference_credit_the_team_goal_cancels_and_the_scorer_goal_does_n
 
 
 def test_bad_variant_settings_are_user_errors_naming_the_setting():
-    from soccerlog.errors import UserError
+    from soccerlog.infra.errors import UserError
 
     for kwargs, name in (
         ({"goal_weight": -1.0}, "goal_weight"),
@@ -128,7 +128,7 @@ def test_settings_round_trip_through_assignments_and_the_paper_config_is_unchang
 
 
 def test_set_assignments_are_parsed_and_checked():
-    from soccerlog.errors import UserError
+    from soccerlog.infra.errors import UserError
 
     s = LearnerSettings().changed(["learning_rate=0.05", "shared_table=true", "discount=1"])
     assert (s.learning_rate, s.shared_table, s.discount) == (0.05, True, 1.0)

@@ -6,14 +6,14 @@ import numpy as np
 import pytest
 
 import recorder
-from soccerlog.game import GameConfig, play_game
 from soccerlog.learn.actions import Action
 from soccerlog.learn.games import PolicySpec, parse_policy, play_policy, train
 from soccerlog.learn.offline import learn_offline
 from soccerlog.learn.policy import load_policy
 from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.team import LearnerTeam
-from soccerlog.reward import PAPER_WEIGHTS, Weights
+from soccerlog.play.game import GameConfig, play_game
+from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights
 from soccerlog.sim.config import SimConfig
 from soccerlog.teams import make_team
 

@@ -1,0 +1,448 @@
+"""Recording a game: a game sink that buffers ticks, scores each batch and writes it through the log layer.
+
+Every batch of ticks (10 s of simulated time by default) is turned into arrays, scored with
+`scoring.score_ticks` (the same function `rescore` calls on logged states), written and flushed to the
+file as chunks, so a crash loses at most the batch being collected (10 s of game). Where processes can
+fork, the scoring and writing run in a child process fed through a pipe (the game loop only collects
+rows); the bytes of the log do not depend on where they were written.
+
+The log follows the output rules of `soccerlog.infra.outputs`: it is written as ``OUT.partial`` (locked by the
+game process, so a second recording to the same output fails at once) and renamed onto ``OUT`` when the
+game ends and the log is finished, also after a clean interruption. A killed recording leaves
+``OUT.partial``, readable up to its last batch (``soccerlog info``, ``soccerlog recover``).
+"""
+
+from __future__ import annotations
+
+import atexit
+import contextlib
+import functools
+import importlib.metadata
+import multiprocessing
+import os
+import signal
+from dataclasses import dataclass, field
+from itertools import chain
+from multiprocessing.connection import Connection
+from pathlib import Path
+from typing import Any
+from weakref import WeakSet
+
+import numpy as np
+
+import recorder
+from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
+from soccerlog import __version__
+from soccerlog.infra.outputs import OutputLock, check_output, commit, lock_partial, partial_path
+from soccerlog.play.game import GameConfig, GameResult, TickRecord
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.scoring.reward import SIDES, RewardVariant, Weights
+from soccerlog.scoring.ticks import goal_codes, score_ticks
+from soccerlog.sim.world import World
+
+PACKAGES = ("soccerlog", "numpy", "pymunk", "mcap", "protobuf", "rerun-sdk", "polars")
+
+
+def package_versions() -> dict[str, str]:
+    """Versions of the packages that shape a log, for its metadata."""
+    out = {}
+    for name in PACKAGES:
+        try:
+            out[name] = importlib.metadata.version(name)
+        except importlib.metadata.PackageNotFoundError:
+            out[name] = "unknown"
+    return out
+
+
+def game_log_config(
+    config: GameConfig, weights: Weights, weights_source: str, params: MetricParams, extra: dict[str, Any]
+) -> dict[str, Any]:
+    """The config stored in a game log's metadata (JSON-ready)."""
+    return {
+        "soccerlog_version": __version__,
+        "game": {
+            "west": config.west,
+            "east": config.east,
+            "seed": config.seed,
+            "seconds": config.seconds,
+            "ticks": config.ticks,
+            "tick_s": config.sim.tick_s,
+        },
+        "sim": config.sim.to_dict(),
+        "metric_params": params.to_dict(),
+        "weights": weights.to_dict(),
+        "weights_source": weights_source,
+        "packages": package_versions(),
+        **extra,
+    }
+
+
+@dataclass(frozen=True, eq=False)
+class _Batch:
+    """One batch of ticks as arrays, with the events of its ticks: what the scorer and writer get."""
+
+    ticks: np.ndarray  # (N,) int64
+    state: np.ndarray  # (N, 54) float64: World.snapshot rows
+    commands: np.ndarray  # (N, 10, 5) float64: heading, speed, kick, action, state
+    scores: np.ndarray  # (N, 2) int64
+    events: list[Event]  # the events of these ticks (goals included)
+    decisions: DecisionArrays | None = None  # learners' decisions completed since the last batch
+    attachments: tuple[tuple[str, bytes, str], ...] = ()  # (name, data, media type), e.g. policy snapshots
+
+
+class _BatchWriter:
+    """Scores each batch (`scoring.score_ticks`, the function `rescore` calls) and writes it to the log."""
+
+    def __init__(
+        self,
+        path: str | Path,
+        log_config: dict[str, Any],
+        tick_ns: int,
+        weights: Weights,
+        params: MetricParams,
+        variant: RewardVariant | None = None,
+    ) -> None:
+        self._writer = recorder.LogWriter(path, config=log_config, tick_ns=tick_ns)
+        self._weights, self._params = weights, params
+        self._variant = variant if variant is not None and not variant.is_paper else None
+        self._phi = dict.fromkeys(SIDES, 0.0)
+        self._prev_has = (False, False)
+
+    def write(self, b: _Batch) -> None:
+        w = self._writer
+        if len(b.ticks):
+            self._write_ticks(b)
+        if b.decisions is not None:
+            w.write_decisions(b.decisions)
+        for name, data, media_type in b.attachments:
+            w.attach(name, data, media_type)
+        w.flush()
+
+    def _write_ticks(self, b: _Batch) -> None:
+        w = self._writer
+        for e in b.events:
+            w.write_event(e)
+        robots = b.state[:, 4:].reshape(len(b.ticks), 10, 5)
+        w.write_states(
+            StateArrays(
+                tick=b.ticks,
+                ball_xy=b.state[:, 0:2],
+                ball_vxy=b.state[:, 2:4],
+                robot_xy=robots[:, :, 0:2],
+                robot_heading_rad=robots[:, :, 2],
+                robot_vxy=robots[:, :, 3:5],
+                score=b.scores,
+            )
+        )
+        c = b.commands
+        w.write_actions(
+            ActionArrays(
+                tick=b.ticks,
+                heading_rad=c[:, :, 0],
+                speed=c[:, :, 1],
+                kick=c[:, :, 2] != 0.0,
+                action=c[:, :, 3].astype(np.int32),
+                state=c[:, :, 4].astype(np.int64),
+            )
+        )
+        goals = [(e.tick, str(e.detail["side"])) for e in b.events if e.kind == "goal"]
+        scored = score_ticks(
+            robots[:, :, 0:2], b.state[:, 0:2], goal_codes(b.ticks, goals), self._weights, self._params, self._prev_has
+        )
+        self._prev_has = scored.metrics.last_has
+        for side in SIDES:
+            values, possession = scored.metrics.values(side), scored.metrics.possession(side)
+            w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
+            immediate, delayed, total = scored.immediate[side], scored.delayed[side], scored.total(side)
+            if self._variant is not None:  # the immediate channel holds the shaped part, delayed the goal part
+                immediate, delayed = self._variant.apply(immediate, delayed, self._phi[side])
+                self._phi[side] = float(scored.immediate[side][-1])
+                total = immediate + delayed
+            w.write_rewards(side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=total))
+
+    def close(self, end_event: Event | None) -> None:
+        try:
+            if end_event is not None:
+                self._writer.write_event(end_event)
+        finally:
+            self._writer.close()
+
+
+def _writer_process(conn: Connection, parent_end: Connection, args: tuple[Any, ...]) -> None:
+    """A forked writer: batches in, the log out. It answers "ready" (or an error) once the file is open,
+    and "closed" (or an error) when told to close; after an error it finishes the file as far as it got.
+    When the game process dies without closing, the pipe ends and the file is left as a crash leaves it:
+    unfinished, readable up to the last batch. It leaves by `os._exit`: nothing inherited from the game
+    process (atexit handlers, standard streams, other threads' locks) is run or touched."""
+    parent_end.close()  # our copy of the game's end: the pipe must end when the game process does
+    signal.signal(signal.SIGINT, signal.SIG_IGN)  # Ctrl-C reaches the whole process group: the game
+    signal.signal(signal.SIGTERM, signal.SIG_IGN)  # process stops cooperatively and then closes us
+    code = 1
+    try:
+        code = _serve(conn, args)
+    finally:
+        os._exit(code)
+
+
+def _serve(conn: Connection, args: tuple[Any, ...]) -> int:
+    try:
+        bw = _BatchWriter(*args)
+    except Exception as exc:  # noqa: BLE001 - reported to the game process, which raises it
+        conn.send(("error", exc))
+        return 1
+    conn.send(("ready", None))
+    try:
+        while True:
+            try:
+                kind, payload = conn.recv()
+            except EOFError:
+                return 1  # the game process is gone: leave the log unfinished, as after a crash
+            if kind == "batch":
+                bw.write(payload)
+            else:
+                bw.close(payload)
+                conn.send(("closed", None))
+                return 0
+    except Exception as exc:  # noqa: BLE001
+        with contextlib.suppress(Exception):
+            bw.close(None)
+        conn.send(("error", exc))
+        return 1
+
+
+class _BackgroundWriter:
+    """A `_BatchWriter` in a forked process, so scoring, encoding and compressing run on another core.
+
+    The first error the writer reports is raised in the game process (at the next batch or at close);
+    after it, batches are dropped and closing only reaps the process, so the error is not masked.
+    """
+
+    def __init__(self, *args: Any) -> None:
+        ctx = multiprocessing.get_context("fork")
+        self._conn, child = ctx.Pipe()
+        self._failed = False
+        self._process = ctx.Process(target=_writer_process, args=(child, self._conn, args), name="soccerlog-writer")
+        self._process.start()
+        child.close()
+        try:
+            self._reply("ready")
+        except BaseException:
+            self._end()
+            raise
+
+    def _reply(self, expected: str | None) -> None:
+        """Take the writer's next message: `expected`, or an error, which is raised (None: only an error)."""
+        try:
+            kind, payload = self._conn.recv()
+        except EOFError:
+            kind, payload = "error", RecordingError("the log writer process ended unexpectedly")
+        if kind == "error":
+            self._failed = True
+            raise payload
+        assert expected is not None and kind == expected, kind
+
+    @property
+    def failed(self) -> bool:
+        return self._failed
+
+    def write(self, batch: _Batch) -> None:
+        if self._failed:
+            return
+        if self._conn.poll():  # only an error (or the pipe's end) can be waiting
+            self._reply(None)
+        try:
+            self._conn.send(("batch", batch))
+        except OSError:  # a broken pipe: the writer is gone; say why if it did
+            self._reply(None)
+
+    def close(self, end_event: Event | None) -> None:
+        try:
+            if not self._failed:
+                with contextlib.suppress(OSError):  # a broken pipe: the reply says what ended the writer
+                    self._conn.send(("close", end_event))
+                self._reply("closed")
+        finally:
+            self._end()
+
+    def _end(self) -> None:
+        self._conn.close()
+        self._process.join()
+
+
+class RecordingError(OSError):
+    """The log could not be written: the writer process ended without saying why."""
+
+
+def background_writing_available() -> bool:
+    """Whether batches can be written in a forked process (POSIX); elsewhere they are written in-process."""
+    return "fork" in multiprocessing.get_all_start_methods()
+
+
+_OPEN_SINKS: WeakSet[RecordingSink] = WeakSet()
+
+
+def _finish_open_sinks() -> None:
+    """At interpreter exit: write and finish the logs of sinks whose game never ended (no game_end)."""
+    for sink in list(_OPEN_SINKS):
+        with contextlib.suppress(Exception):
+            sink.abandon()
+
+
+@functools.cache
+def _register_exit_hook() -> None:
+    atexit.register(_finish_open_sinks)
+
+
+@dataclass(eq=False)
+class RecordingSink:
+    """A `game.Sink` that writes the game to an MCAP log at `path` (as `path`.partial until it is finished;
+    an existing `path` is refused unless `force`, see `soccerlog.infra.outputs`).
+
+    Each batch of `batch_ticks` ticks (10 s of game) is scored, written and flushed; a crash loses at
+    most the batch being collected. With `background` (the default where processes can fork) the scoring
+    and writing run in a separate process, off the game loop; the log is byte for byte the same.
+
+    >>> from soccerlog.play.game import play_game
+    >>> import tempfile, os
+    >>> path = os.path.join(tempfile.mkdtemp(), "g.mcap")
+    >>> _ = play_game(GameConfig("brian", "null", seconds=2.0), sinks=[RecordingSink(path)])
+    >>> recorder.open(path).n_ticks
+    40
+    """
+
+    path: str | Path
+    weights: Weights = field(default_factory=Weights.equal)
+    weights_source: str = "equal"
+    params: MetricParams = DEFAULT_PARAMS
+    batch_ticks: int = 200
+    extra_config: dict[str, Any] = field(default_factory=dict)
+    background: bool = field(default_factory=background_writing_available)
+    force: bool = False
+    variant: RewardVariant | None = None  # the rewards written: the paper's unless given
+    _lock: OutputLock | None = None
+    _failed: bool = False
+    _writer: _BatchWriter | _BackgroundWriter | None = None
+    _rows: list[tuple[float, ...]] = field(default_factory=list)
+    _commands: list[tuple[Any, ...]] = field(default_factory=list)
+    _ticks: list[int] = field(default_factory=list)
+    _scores: list[tuple[int, int]] = field(default_factory=list)
+    _events: list[Event] = field(default_factory=list)
+    _decisions: list[DecisionArrays] = field(default_factory=list)
+    _attachments: list[tuple[str, bytes, str]] = field(default_factory=list)
+
+    def write_decisions(self, decisions: DecisionArrays) -> None:
+        """Queue a learner's completed decisions for the next batch (a learner team calls this)."""
+        self._decisions.append(decisions)
+
+    def attach(self, name: str, data: bytes, media_type: str) -> None:
+        """Queue an attachment (a policy snapshot) for the next batch."""
+        self._attachments.append((name, bytes(data), media_type))
+
+    def start(self, config: GameConfig, world: World) -> None:
+        self._config = config
+        extra = dict(self.extra_config)
+        if self.variant is not None and not self.variant.is_paper:
+            extra["reward_variant"] = self.variant.to_dict()
+        log_config = game_log_config(config, self.weights, self.weights_source, self.params, extra)
+        check_output(self.path, force=self.force)
+        partial = partial_path(self.path)
+        self._lock = lock_partial(self.path, force=self.force)
+        args = (partial, log_config, round(config.sim.tick_s * 1e9), self.weights, self.params, self.variant)
+        try:
+            self._writer = _BackgroundWriter(*args) if self.background else _BatchWriter(*args)
+        except BaseException:
+            self._lock.release()
+            with contextlib.suppress(OSError):
+                partial.unlink()
+            raise
+        _register_exit_hook()  # after the writer process started, so it runs before multiprocessing's own
+        _OPEN_SINKS.add(self)
+
+    def tick(self, record: TickRecord) -> None:
+        self._ticks.append(record.tick)
+        self._rows.append(record.state)
+        self._commands.append(record.commands)
+        self._scores.append(record.score)
+        for e in record.events:
+            self._events.append(Event(e.tick, e.kind, dict(e.detail)))
+        if len(self._ticks) >= self.batch_ticks:
+            self._flush(self._writer)
+
+    def end(self, result: GameResult) -> None:
+        self._finish(result)
+
+    def abandon(self) -> None:
+        """Write what is buffered and finish the log without a game end (a game that was never ended)."""
+        self._finish(None)
+
+    def _finish(self, result: GameResult | None) -> None:
+        writer, self._writer = self._writer, None
+        if writer is None:
+            return
+        _OPEN_SINKS.discard(self)
+        end_event = None
+        flushed = False
+        try:
+            if self._failed:  # the error was raised already; close what the writer has
+                return
+            self._flush(writer)
+            if result is not None:
+                detail: dict[str, str | int | float] = {
+                    "reason": "complete" if result.ticks == self._config.ticks else "interrupted",
+                    "ticks": result.ticks,
+                    "west": result.score_west,
+                    "east": result.score_east,
+                }
+                end_event = Event(max(result.ticks - 1, 0), "game_end", detail)
+            flushed = True
+        finally:
+            try:
+                writer.close(end_event)
+                if flushed and not self._failed:  # every tick written: the log takes its name (else .partial)
+                    commit(partial_path(self.path), self.path)
+            finally:
+                if self._lock is not None:
+                    self._lock.release()
+
+    def _flush(self, writer: _BatchWriter | _BackgroundWriter | None) -> None:
+        if writer is None or not (self._ticks or self._decisions or self._attachments):
+            return
+        # Take the buffers first: a flush cut short (an exception, Ctrl-C) loses its own batch only.
+        rows, commands, scores, tick_list, events = self._rows, self._commands, self._scores, self._ticks, self._events
+        self._ticks, self._rows, self._commands, self._scores, self._events = [], [], [], [], []
+        decisions, self._decisions = self._decisions, []
+        attachments, self._attachments = tuple(self._attachments), []
+        merged = None
+        if decisions:
+            merged = DecisionArrays.concat(decisions)
+            merged = merged.select(np.lexsort((merged.robot, merged.tick)))
+        n = len(tick_list)
+        if n:
+            width = len(rows[0])
+            # fromiter: 5x faster than np.array on (nested) tuples
+            state = np.fromiter(chain.from_iterable(rows), dtype=np.float64, count=n * width).reshape(n, width)
+            flat = chain.from_iterable(chain.from_iterable(commands))
+            cmds = np.fromiter(flat, dtype=np.float64, count=n * 10 * 5).reshape(n, 10, 5)
+        else:  # only decisions or attachments (a learner's last ones, at the end)
+            state, cmds = np.zeros((0, 54)), np.zeros((0, 10, 5))
+        try:
+            self._write(
+                writer,
+                _Batch(
+                    ticks=np.array(tick_list, dtype=np.int64),
+                    state=state,
+                    commands=cmds,
+                    scores=np.array(scores, dtype=np.int64).reshape(n, 2),
+                    events=events,
+                    decisions=merged,
+                    attachments=attachments,
+                ),
+            )
+        except BaseException:
+            self._failed = True  # the log misses this batch: it is not finished cleanly, whatever comes next
+            raise
+
+    def _write(self, writer: _BatchWriter | _BackgroundWriter, batch: _Batch) -> None:
+        writer.write(batch)
+        if getattr(writer, "failed", False):  # a background writer that failed earlier drops batches
+            raise RecordingError("the log writer failed earlier; this batch was not written")

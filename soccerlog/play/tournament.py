@@ -1,0 +1,417 @@
+"""A round-robin tournament of scripted teams: the schedule, games in a process pool, resume, the table.
+
+Every ordered pair of distinct teams plays once per seed, so each pairing is played with both side
+assignments. Each game is recorded as an MCAP log, DIR/logs/<west>__<east>__<seed>.mcap (unless `logs` is
+off: ``--no-logs``), and each finished game is written at once as one small JSON file under DIR/games/
+(written to a temporary name, then renamed, so a file is either whole or absent); `games.parquet` and
+`table.md` are rebuilt from every game file present. A run that is interrupted or killed therefore resumes
+by skipping the games already in DIR/games/ (and, with logs, in DIR/logs/). The same table is rebuilt from
+the logs alone by ``records_from_logs``.
+"""
+
+from __future__ import annotations
+
+import json
+import math
+import os
+import time
+from collections.abc import Callable, Iterable, Sequence
+from dataclasses import asdict, dataclass
+from pathlib import Path
+
+import polars as pl
+
+import recorder
+from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
+from soccerlog.infra.pool import default_workers, run_tasks
+from soccerlog.infra.signals import interrupts_held
+from soccerlog.play.game import MAX_SEED, GameConfig, play_game
+from soccerlog.teams import make_team
+
+GAMES_DIR = "games"
+LOGS_DIR = "logs"
+GAMES_PARQUET = "games.parquet"
+TABLE_MD = "table.md"
+POINTS_WIN, POINTS_DRAW = 3, 1
+#: The most seeds one tournament takes (56 games per seed for 8 teams): more would not fit in memory or time.
+MAX_SEEDS = 100_000
+
+
+@dataclass(frozen=True)
+class Fixture:
+    """One game of the schedule."""
+
+    west: str
+    east: str
+    seed: int
+
+    @property
+    def key(self) -> str:
+        return f"{self.west}__{self.east}__{self.seed}"
+
+
+@dataclass(frozen=True)
+class GameRecord:
+    """The result of one game, as stored in DIR/games/<key>.json and as a row of games.parquet."""
+
+    west: str
+    east: str
+    seed: int
+    seconds: float
+    goals_west: int
+    goals_east: int
+    ticks: int
+    wall_s: float
+
+    @property
+    def fixture(self) -> Fixture:
+        return Fixture(self.west, self.east, self.seed)
+
+
+# ------------------------------------------------------------------------------------------ schedule
+def parse_seeds(text: str) -> list[int]:
+    """Seeds from "1-5" (inclusive range), "1,3,7" or a mix ("1-3,7"); sorted, without repeats. Each seed
+    is in 0..MAX_SEED (2**63 - 1, the int64 of the games table), at most MAX_SEEDS of them (checked before a
+    range is expanded).
+
+    >>> parse_seeds("1-3,7")
+    [1, 2, 3, 7]
+    """
+    seeds: set[int] = set()
+    for part in text.split(","):
+        part = part.strip()
+        try:
+            if "-" in part:
+                lo_text, hi_text = part.split("-", 1)
+                lo, hi = int(lo_text), int(hi_text)
+            else:
+                lo = hi = int(part)
+        except ValueError:
+            raise UserError(f"--seeds takes ranges and lists such as 1-5 or 1,3,7; got {text!r}") from None
+        if lo > hi:
+            raise UserError(f"--seeds range {part!r} runs backwards")
+        if lo < 0 or hi > MAX_SEED:
+            raise UserError(f"--seeds must be in 0..{MAX_SEED} (2**63 - 1), got {part!r}")
+        if hi - lo + 1 + len(seeds) > MAX_SEEDS:
+            raise UserError(f"--seeds {text!r} gives more than {MAX_SEEDS} seeds")
+        seeds.update(range(lo, hi + 1))
+    return sorted(seeds)
+
+
+def parse_teams(text: str) -> list[str]:
+    """Team names from "a,b,c"; each must be known, at least two, no repeats."""
+    names = [t.strip() for t in text.split(",") if t.strip()]
+    for name in names:
+        make_team(name)  # unknown names are UserErrors listing the known ones
+    if len(set(names)) != len(names):
+        raise UserError(f"--teams lists a team twice: {text!r}")
+    if len(names) < 2:
+        raise UserError(f"--teams needs at least two teams, got {text!r}")
+    return names
+
+
+def schedule(teams: Sequence[str], seeds: Sequence[int]) -> list[Fixture]:
+    """Every ordered pair of distinct teams for every seed (so each team plays both sides).
+
+    >>> [f.key for f in schedule(["a", "b"], [1])]
+    ['a__b__1', 'b__a__1']
+    """
+    return [Fixture(w, e, s) for s in seeds for w in teams for e in teams if w != e]
+
+
+# ------------------------------------------------------------------------------------------- playing
+def log_path(logs_dir: Path, fixture: Fixture) -> Path:
+    """Where the log of a game of the schedule goes."""
+    return logs_dir / f"{fixture.key}.mcap"
+
+
+def play_fixture(fixture: Fixture, seconds: float, logs_dir: Path | None = None) -> GameRecord:
+    """Play one game of the schedule (this runs in a worker process), recorded in `logs_dir` when given
+    (in this process: pool workers cannot fork a writer; an unfinished log of a killed run is replaced)."""
+    start = time.perf_counter()
+    sinks = []
+    if logs_dir is not None:
+        from soccerlog.logs.recording import RecordingSink  # the recorder's writer, only where games are recorded
+
+        logs_dir.mkdir(parents=True, exist_ok=True)
+        extra = {"tournament": {"fixture": fixture.key}}
+        sinks.append(RecordingSink(log_path(logs_dir, fixture), background=False, force=True, extra_config=extra))
+    config = GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed)
+    result = play_game(config, sinks=sinks)
+    return GameRecord(
+        fixture.west,
+        fixture.east,
+        fixture.seed,
+        seconds,
+        result.score_west,
+        result.score_east,
+        result.ticks,
+        time.perf_counter() - start,
+    )
+
+
+def _play_star(args: tuple[Fixture, float, Path | None]) -> GameRecord:
+    return play_fixture(*args)
+
+
+def run_fixtures(
+    fixtures: Sequence[Fixture],
+    seconds: float,
+    workers: int,
+    on_result: Callable[[GameRecord], None],
+    logs_dir: Path | None = None,
+) -> None:
+    """Play `fixtures`, `workers` at a time (in this process when 1; ``soccerlog.infra.pool``), calling
+    `on_result` as each ends; each game is recorded in `logs_dir` when given.
+
+    On KeyboardInterrupt the pool is terminated (games under way are dropped) and the interrupt re-raised.
+    """
+    run_tasks(_play_star, [(f, seconds, logs_dir) for f in fixtures], workers, on_result)
+
+
+# -------------------------------------------------------------------------------------------- storage
+def save_game(out_dir: Path, record: GameRecord) -> None:
+    games = out_dir / GAMES_DIR
+    games.mkdir(parents=True, exist_ok=True)
+    atomic_write_text(games / f"{record.fixture.key}.json", json.dumps(asdict(record), sort_keys=True) + "\n")
+
+
+def load_games(out_dir: Path) -> list[GameRecord]:
+    """Every game stored under DIR/games/, sorted by (seed, west, east); damaged files are UserErrors."""
+    games = out_dir / GAMES_DIR
+    records = []
+    for path in sorted(games.glob("*.json")) if games.is_dir() else []:
+        try:
+            records.append(GameRecord(**json.loads(path.read_text(encoding="utf-8"))))
+        except (ValueError, TypeError) as exc:
+            raise UserError(f"{path} is not a game record ({exc}); delete it to replay that game") from None
+    return sorted(records, key=lambda r: (r.seed, r.west, r.east))
+
+
+def games_frame(records: Iterable[GameRecord]) -> pl.DataFrame:
+    rows = [asdict(r) for r in records]
+    schema = {
+        "west": pl.Utf8,
+        "east": pl.Utf8,
+        "seed": pl.Int64,
+        "seconds": pl.Float64,
+        "goals_west": pl.Int64,
+        "goals_east": pl.Int64,
+        "ticks": pl.Int64,
+        "wall_s": pl.Float64,
+    }
+    return pl.DataFrame(rows, schema=schema)
+
+
+# ---------------------------------------------------------------------------------------------- table
+@dataclass
+class PairStats:
+    """One team against one other, over all games between them (both sides, all seeds)."""
+
+    games: int = 0
+    goal_diff: int = 0
+    wins: int = 0
+    draws: int = 0
+    losses: int = 0
+
+    def add(self, own: int, other: int) -> None:
+        self.games += 1
+        self.goal_diff += own - other
+        self.wins += own > other
+        self.draws += own == other
+        self.losses += own < other
+
+    @property
+    def points(self) -> int:
+        return POINTS_WIN * self.wins + POINTS_DRAW * self.draws
+
+
+def cross_stats(records: Iterable[GameRecord]) -> dict[str, dict[str, PairStats]]:
+    """stats[a][b]: team a's record against team b."""
+    stats: dict[str, dict[str, PairStats]] = {}
+    for r in records:
+        stats.setdefault(r.west, {}).setdefault(r.east, PairStats()).add(r.goals_west, r.goals_east)
+        stats.setdefault(r.east, {}).setdefault(r.west, PairStats()).add(r.goals_east, r.goals_west)
+    return stats
+
+
+def standings(stats: dict[str, dict[str, PairStats]]) -> list[tuple[str, float, PairStats]]:
+    """(team, points per game, totals) best first; ties by goal difference per game, then name."""
+    rows = []
+    for team, against in stats.items():
+        total = PairStats()
+        for s in against.values():
+            total.games += s.games
+            total.goal_diff += s.goal_diff
+            total.wins += s.wins
+            total.draws += s.draws
+            total.losses += s.losses
+        ppg = total.points / total.games if total.games else 0.0
+        rows.append((team, ppg, total))
+    return sorted(rows, key=lambda r: (-r[1], -(r[2].goal_diff / max(r[2].games, 1)), r[0]))
+
+
+def render_table(records: Sequence[GameRecord]) -> str:
+    """The cross table as Markdown: per pair the mean goal difference (row minus column) over both side
+    assignments and all seeds, with wins-draws-losses of the row team; then points per game."""
+    stats = cross_stats(records)
+    order = [team for team, _, _ in standings(stats)]
+    seeds = sorted({r.seed for r in records})
+    seconds = sorted({r.seconds for r in records})
+    lines = [
+        "# Tournament cross table",
+        "",
+        f"{len(records)} games; seeds {', '.join(map(str, seeds)) or '-'}; "
+        f"game length {', '.join(f'{s:g}' for s in seconds) or '-'} s. "
+        "Each cell: the row team's mean goal difference against the column team over both side assignments "
+        "and all seeds, then its wins-draws-losses. Points per game: 3 for a win, 1 for a draw.",
+        "",
+        "| team | " + " | ".join(order) + " | points/game | W-D-L | goals/game for-against |",
+        "|---|" + "---|" * len(order) + "---|---|---|",
+    ]
+    for team, ppg, total in standings(stats):
+        cells = []
+        for other in order:
+            s = stats[team].get(other)
+            if other == team or s is None:
+                cells.append("")
+            else:
+                cells.append(f"{s.goal_diff / s.games:+.1f} ({s.wins}-{s.draws}-{s.losses})")
+        gf = sum(r.goals_west for r in records if r.west == team) + sum(r.goals_east for r in records if r.east == team)
+        ga = gf - total.goal_diff
+        per = max(total.games, 1)
+        lines.append(
+            f"| {team} | " + " | ".join(cells) + f" | {ppg:.2f} | {total.wins}-{total.draws}-{total.losses} "
+            f"| {gf / per:.1f}-{ga / per:.1f} |"
+        )
+    if records:
+        n = len(records)
+        west = sum(r.goals_west for r in records) / n
+        east = sum(r.goals_east for r in records) / n
+        lines += ["", f"Goals per game: {west + east:.2f} ({west:.2f} by the west side, {east:.2f} by the east side)."]
+    return "\n".join(lines) + "\n"
+
+
+def rebuild(out_dir: Path) -> list[GameRecord]:
+    """Rewrite games.parquet and table.md from every game stored in DIR; return the records."""
+    records = load_games(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    with atomic_file(out_dir / GAMES_PARQUET) as tmp:
+        write_frame(games_frame(records), tmp, "parquet")
+    atomic_write_text(out_dir / TABLE_MD, render_table(records))
+    return records
+
+
+def _rebuild_uninterrupted(out_dir: Path) -> None:
+    """rebuild() with Ctrl-C held off (only possible in the main thread), so a second one cannot cut it."""
+    with interrupts_held():
+        rebuild(out_dir)
+
+
+# ----------------------------------------------------------------------------------------- tournament
+@dataclass(frozen=True)
+class TournamentReport:
+    scheduled: int
+    already_done: int
+    played: int
+    wall_s: float
+
+
+def pending(
+    fixtures: Sequence[Fixture], out_dir: Path, seconds: float, logs: bool = False
+) -> tuple[list[Fixture], int]:
+    """The fixtures not yet stored in DIR (with `logs`: or whose log is missing), and how many were; games
+    of another length are a UserError."""
+    done: set[Fixture] = set()
+    for r in load_games(out_dir):
+        if not math.isclose(r.seconds, seconds):
+            raise UserError(
+                f"{out_dir} already holds games of {r.seconds:g} s; use --seconds {r.seconds:g} or another -o"
+            )
+        if not logs or log_path(out_dir / LOGS_DIR, r.fixture).is_file():
+            done.add(r.fixture)
+    todo = [f for f in fixtures if f not in done]
+    return todo, len(fixtures) - len(todo)
+
+
+def run_tournament(
+    teams: Sequence[str],
+    seeds: Sequence[int],
+    seconds: float,
+    out_dir: Path,
+    workers: int | None = None,
+    on_result: Callable[[GameRecord], None] | None = None,
+    logs: bool = True,
+) -> TournamentReport:
+    """Play every game of the schedule not yet in `out_dir`, store each as it ends, rebuild the outputs.
+
+    On KeyboardInterrupt the games finished so far stay stored, the outputs are rebuilt from them and the
+    interrupt is re-raised. `out_dir` is locked for the run (`outputs.locked_dir`): a second tournament
+    writing to it fails at once with a UserError. With `logs`, every game is recorded in DIR/logs/ (a game
+    stored without its log is played again).
+    """
+    fixtures = schedule(teams, seeds)
+    with locked_dir(out_dir):
+        return _run_locked(fixtures, seconds, out_dir, workers, on_result, logs)
+
+
+def _run_locked(
+    fixtures: list[Fixture],
+    seconds: float,
+    out_dir: Path,
+    workers: int | None,
+    on_result: Callable[[GameRecord], None] | None,
+    logs: bool,
+) -> TournamentReport:
+    todo, done_before = pending(fixtures, out_dir, seconds, logs)
+    played = 0
+
+    def store(record: GameRecord) -> None:
+        nonlocal played
+        save_game(out_dir, record)
+        played += 1
+        if on_result is not None:
+            on_result(record)
+
+    start = time.perf_counter()
+    try:
+        run_fixtures(todo, seconds, workers or default_workers(), store, out_dir / LOGS_DIR if logs else None)
+    finally:
+        _rebuild_uninterrupted(out_dir)
+    return TournamentReport(len(fixtures), done_before, played, time.perf_counter() - start)
+
+
+# ---------------------------------------------------------------------------------------- from logs
+def record_from_log(path: str | os.PathLike[str]) -> GameRecord | None:
+    """The game record of a finished tournament game log (teams, seed, length and the score of its
+    ``game_end`` event; ``wall_s`` is not in a log: 0), or None for a log that did not end."""
+    log = recorder.open_quietly(path)
+    game = log.config.get("game") or {}
+    end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
+    if end is None:
+        return None
+    return GameRecord(
+        str(game["west"]),
+        str(game["east"]),
+        int(game["seed"]),
+        float(game["seconds"]),
+        int(end.detail["west"]),
+        int(end.detail["east"]),
+        int(end.detail["ticks"]),
+        0.0,
+    )
+
+
+def records_from_logs(out_dir: Path) -> list[GameRecord]:
+    """The records of every finished game log in DIR/logs/, sorted as ``load_games`` sorts: the table
+    (``render_table``) rebuilt from the logs alone. A file that is no log is a UserError."""
+    records = []
+    for path in sorted((out_dir / LOGS_DIR).glob("*.mcap")):
+        try:
+            record = record_from_log(path)
+        except (recorder.LogError, KeyError, TypeError, ValueError) as exc:
+            raise UserError(f"{path} is not a tournament game log ({exc})") from None
+        if record is not None:
+            records.append(record)
+    return sorted(records, key=lambda r: (r.seed, r.west, r.east))

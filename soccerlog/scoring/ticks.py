@@ -1,0 +1,93 @@
+"""Metrics and rewards of a run of ticks, from states: the one function the recorder and `rescore` share.
+
+States are in the log's robot order (index 0..4 west players, 5..9 east players); `goal_by` holds one
+`reward.Goal` code per tick (who scored in that tick).
+"""
+
+from __future__ import annotations
+
+from collections.abc import Iterable, Sequence
+from dataclasses import dataclass
+
+import numpy as np
+
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams, TeamMetrics, compute_metrics
+from soccerlog.scoring.metrics_few_ticks import compute_metrics_few_ticks
+from soccerlog.scoring.reward import SIDES, Goal, Weights, delayed_reward, immediate_reward
+
+
+@dataclass(frozen=True, eq=False)
+class ScoredTicks:
+    """Metrics of both perspectives and each side's immediate, delayed and total reward, per tick."""
+
+    metrics: TeamMetrics
+    immediate: dict[str, np.ndarray]
+    delayed: dict[str, np.ndarray]
+
+    def total(self, side: str) -> np.ndarray:
+        return self.immediate[side] + self.delayed[side]
+
+
+def goal_codes(ticks: np.ndarray, goals: Iterable[tuple[int, str]]) -> np.ndarray:
+    """(T,) int8 `Goal` codes for `ticks` from (tick, scoring side) pairs.
+
+    >>> goal_codes(np.arange(4), [(2, "east")]).tolist()
+    [0, 0, 2, 0]
+    """
+    ticks = np.asarray(ticks)
+    codes = np.zeros(ticks.shape[0], dtype=np.int8)
+    if ticks.size:
+        first = int(ticks[0])
+        for tick, side in goals:
+            k = tick - first
+            if 0 <= k < codes.shape[0] and ticks[k] == tick:
+                codes[k] = Goal.WEST if side == "west" else Goal.EAST
+    return codes
+
+
+def score_ticks(
+    robot_xy: np.ndarray,
+    ball_xy: np.ndarray,
+    goal_by: np.ndarray,
+    weights: Weights,
+    params: MetricParams = DEFAULT_PARAMS,
+    prev_has: tuple[bool, bool] = (False, False),
+) -> ScoredTicks:
+    """Metrics and rewards of T ticks: robot_xy (T, 10, 2), ball_xy (T, 2), goal_by (T,).
+
+    Pass the previous batch's `metrics.last_has` as `prev_has` to continue a game batch by batch.
+    """
+    metrics = compute_metrics(robot_xy[:, :5], robot_xy[:, 5:], ball_xy, params, prev_has)
+    immediate = {side: immediate_reward(metrics.values(side), weights) for side in SIDES}
+    delayed = {side: delayed_reward(goal_by, side) for side in SIDES}
+    return ScoredTicks(metrics, immediate, delayed)
+
+
+_WEST, _EAST = int(Goal.WEST), int(Goal.EAST)
+
+
+def score_few_ticks(
+    robot_xy: np.ndarray,
+    ball_xy: np.ndarray,
+    goal_by: np.ndarray,
+    weights: Weights,
+    params: MetricParams = DEFAULT_PARAMS,
+    prev_has: tuple[bool, bool] = (False, False),
+    sides: Sequence[str] = SIDES,
+) -> ScoredTicks:
+    """``score_ticks`` bit for bit, at a fraction of its fixed cost for a few ticks (an environment step):
+    the metrics through ``metrics_few_ticks.compute_metrics_few_ticks``, the rewards with the same operations in
+    the same order as ``reward.immediate_reward`` and ``reward.delayed_reward``; rewards of `sides` only
+    (both by default)."""
+    metrics = compute_metrics_few_ticks(robot_xy, ball_xy, params, prev_has)
+    codes = np.asarray(goal_by)
+    if codes.shape != (metrics.west.shape[0],):
+        raise ValueError(f"goal_by must have shape (T,) with T = len(ball_xy), got {codes.shape}")
+    w = weights.vector
+    immediate, delayed = {}, {}
+    for side in sides:
+        own, opp = (_WEST, _EAST) if side == "west" else (_EAST, _WEST)
+        terms = np.concatenate([np.zeros((len(codes), 1)), metrics.values(side) * w], axis=1)  # 0.0, w_i * m_i
+        immediate[side] = np.add.accumulate(terms, axis=1)[:, -1]  # summed left to right (accumulate is serial)
+        delayed[side] = (codes == own).astype(np.float64) - (codes == opp)
+    return ScoredTicks(metrics, immediate, delayed)

@@ -1,0 +1,500 @@
+"""The tournament: schedule, seeds, storage and resume, the cross table, the CLI."""
+
+from __future__ import annotations
+
+import contextlib
+import json
+import multiprocessing
+import os
+import resource
+import signal
+import subprocess
+import sys
+import time
+from collections.abc import Iterator
+from pathlib import Path
+
+import polars as pl
+import pytest
+
+from soccerlog.cli.main import main
+from soccerlog.infra.errors import UserError
+from soccerlog.play.tournament import (
+    MAX_SEEDS,
+    GameRecord,
+    cross_stats,
+    load_games,
+    parse_seeds,
+    parse_teams,
+    render_table,
+    run_fixtures,
+    run_tournament,
+    schedule,
+    standings,
+)
+
+SHORT_S = 1.0  # for the storage and resume tests, whose results do not matter
+# 20-s games of aik, brian and null, seed 1: wins, a draw and goals on both sides (golden results below)
+TEAMS, SEEDS, GAME_S = ["aik", "brian", "null"], [1], 20.0
+RESULTS = {
+    ("aik", "brian"): (1, 0),
+    ("aik", "null"): (1, 0),
+    ("brian", "aik"): (0, 1),
+    ("brian", "null"): (1, 0),
+    ("null", "aik"): (0, 2),
+    ("null", "brian"): (0, 0),
+}
+TABLE_ROWS = [
+    "| team | aik | brian | null | points/game | W-D-L | goals/game for-against |",
+    "| aik |  | +1.0 (2-0-0) | +1.5 (2-0-0) | 3.00 | 4-0-0 | 1.2-0.0 |",
+    "| brian | -1.0 (0-0-2) |  | +0.5 (1-1-0) | 1.00 | 1-1-2 | 0.2-0.5 |",
+    "| null | -1.5 (0-0-2) | -0.5 (0-1-1) |  | 0.25 | 0-1-3 | 0.0-1.0 |",
+]
+
+
+def test_parse_seeds_ranges_and_lists():
+    assert parse_seeds("1-5") == [1, 2, 3, 4, 5]
+    assert parse_seeds("1,3,7") == [1, 3, 7]
+    assert parse_seeds("7, 1-2,2") == [1, 2, 7]
+    for bad in ("", "a", "5-2", "1-", "-3"):
+        with pytest.raises(UserError):
+            parse_seeds(bad)
+
+
+@pytest.mark.parametrize(
+    ("text", "says"),
+    [
+        ("9223372036854775808", "0..9223372036854775807"),  # 2**63: no int64 column holds it
+        ("0-9223372036854775807", "more than 100000 seeds"),  # refused before the range is expanded
+        ("1-100000,100001", "more than 100000 seeds"),
+    ],
+)
+def test_seeds_the_generator_or_the_table_cannot_take_are_refused_up_front(text: str, says: str) -> None:
+    start = time.perf_counter()
+    with memory_capped(), pytest.raises(UserError, match=says):  # a check that failed would expand 2**63 seeds
+        parse_seeds(text)
+    assert time.perf_counter() - start < 1.0  # nothing was expanded
+    assert len(parse_seeds(f"0-{MAX_SEEDS - 1}")) == MAX_SEEDS
+    assert parse_seeds("99990-100000") == list(range(99990, 100001))  # a few large seeds are fine
+
+
+@pytest.mark.parametrize(
+    ("text", "message"),
+    [
+        ("x", "--seeds takes ranges and lists such as 1-5 or 1,3,7; got 'x'"),
+        ("1-2-3", "--seeds takes ranges and lists such as 1-5 or 1,3,7; got '1-2-3'"),
+        ("1, 5-2", "--seeds range '5-2' runs backwards"),
+    ],
+)
+def test_bad_seeds_say_what_is_wrong(text: str, message: str) -> None:
+    with pytest.raises(UserError) as err:
+        parse_seeds(text)
+    assert str(err.value) == message
+
+
+def test_bad_teams_say_what_is_wrong() -> None:
+    for text, message in (
+        ("null,brian,null", "--teams lists a team twice: 'null,brian,null'"),
+        ("null", "--teams needs at least two teams, got 'null'"),
+    ):
+        with pytest.raises(UserError) as err:
+            parse_teams(text)
+        assert str(err.value) == message
+
+
+def test_parse_teams_checks_names():
+    assert parse_teams("null, brian") == ["null", "brian"]
+    for bad in ("null", "null,null", "null,nosuch"):
+        with pytest.raises(UserError):
+            parse_teams(bad)
+
+
+def test_schedule_plays_every_ordered_pair_for_each_seed():
+    fixtures = schedule(["a", "b", "c"], [1, 2])
+    assert len(fixtures) == 3 * 2 * 2
+    assert {(f.west, f.east) for f in fixtures} == {(w, e) for w in "abc" for e in "abc" if w != e}
+    assert len({f.key for f in fixtures}) == len(fixtures)
+
+
+def rec(west, east, gw, ge, seed=1):
+    return GameRecord(west, east, seed, 600.0, gw, ge, 12000, 1.0)
+
+
+def test_cross_table_and_standings_from_hand_made_results():
+    records = [
+        rec("a", "b", 3, 1),
+        rec("b", "a", 2, 2),
+        rec("a", "c", 1, 0),
+        rec("c", "a", 0, 0),
+        rec("b", "c", 0, 1),
+        rec("c", "b", 1, 1),
+    ]
+    stats = cross_stats(records)
+    ab = stats["a"]["b"]
+    assert (ab.games, ab.goal_diff, ab.wins, ab.draws, ab.losses) == (2, 2, 1, 1, 0)
+    assert stats["b"]["a"].goal_diff == -2
+    order = standings(stats)
+    assert [t for t, _, _ in order] == ["a", "c", "b"]
+    assert order[0][1] == pytest.approx((3 + 1 + 3 + 1) / 4)
+    table = render_table(records)
+    assert "| team | a | c | b |" in table  # columns in standings order
+    assert "| a |  | +0.5 (1-1-0) | +1.0 (1-1-0) | 2.00 | 2-2-0 | 1.5-0.8 |" in table
+    assert "| c | -0.5 (0-1-1) |  | +0.5 (1-1-0) | 1.25 | 1-2-1 | 0.5-0.5 |" in table
+    assert "| b | -1.0 (0-1-1) | -0.5 (0-1-1) |  | 0.50 | 0-2-2 | 1.0-1.8 |" in table
+    assert "Goals per game: 2.00 (1.17 by the west side, 0.83 by the east side)." in table
+
+
+def test_tournament_writes_games_and_table_and_resumes_without_replaying(tmp_path):
+    out = tmp_path / "t"
+    report = run_tournament(["null", "brian"], [1], SHORT_S, out, workers=1)
+    assert (report.scheduled, report.already_done, report.played) == (2, 0, 2)
+    frame = pl.read_parquet(out / "games.parquet")
+    assert frame.columns[:7] == ["west", "east", "seed", "seconds", "goals_west", "goals_east", "ticks"]
+    assert frame.height == 2 and set(frame["ticks"]) == {20}
+    assert "# Tournament cross table" in (out / "table.md").read_text()
+    again = run_tournament(["null", "brian"], [1], SHORT_S, out, workers=1)
+    assert again.played == 0 and again.already_done == 2
+    more = run_tournament(["null", "brian"], [1, 2], SHORT_S, out, workers=1)
+    assert more.played == 2 and more.already_done == 2
+    assert pl.read_parquet(out / "games.parquet").height == 4
+
+
+def test_an_interrupted_tournament_leaves_a_consistent_directory_and_resumes(tmp_path):
+    out = tmp_path / "t"
+    seen = []
+
+    def stop_after_two(record):
+        seen.append(record)
+        if len(seen) == 2:
+            raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_tournament(["null", "basic", "brian"], [1], SHORT_S, out, workers=1, on_result=stop_after_two)
+    assert len(load_games(out)) == 2
+    assert pl.read_parquet(out / "games.parquet").height == 2
+    assert "2 games" in (out / "table.md").read_text()
+    assert not list(out.rglob(".*tmp*"))
+    report = run_tournament(["null", "basic", "brian"], [1], SHORT_S, out, workers=1)
+    assert (report.already_done, report.played) == (2, 4)
+    assert len(load_games(out)) == 6
+
+
+def test_games_of_another_length_are_refused(tmp_path):
+    out = tmp_path / "t"
+    run_tournament(["null", "brian"], [1], SHORT_S, out, workers=1)
+    with pytest.raises(UserError, match="1 s"):
+        run_tournament(["null", "brian"], [1], 2.0, out, workers=1)
+
+
+def test_a_damaged_game_file_is_a_user_error(tmp_path):
+    out = tmp_path / "t"
+    (out / "games").mkdir(parents=True)
+    (out / "games" / "null__brian__1.json").write_text("{not json")
+    with pytest.raises(UserError, match="delete it"):
+        load_games(out)
+
+
+@contextlib.contextmanager
+def memory_capped(extra_bytes: int = 1 << 30) -> Iterator[None]:
+    """Cap this process's address space at what it uses plus `extra_bytes` for the block (Linux), so code that
+    would exhaust the machine's memory fails with MemoryError instead."""
+    soft, hard = resource.getrlimit(resource.RLIMIT_AS)
+    used = int(Path("/proc/self/statm").read_text().split()[0]) * os.sysconf("SC_PAGE_SIZE")
+    cap = used + extra_bytes if hard == resource.RLIM_INFINITY else min(used + extra_bytes, hard)
+    resource.setrlimit(resource.RLIMIT_AS, (cap, hard))
+    try:
+        yield
+    finally:
+        resource.setrlimit(resource.RLIMIT_AS, (soft, hard))
+
+
+def _results(out: Path) -> dict[tuple[str, str], tuple[int, int]]:
+    return {(r.west, r.east): (r.goals_west, r.goals_east) for r in load_games(out)}
+
+
+@pytest.fixture(scope="module")
+def played(tmp_path_factory: pytest.TempPathFactory) -> tuple[Path, Path]:
+    """The same 6-game tournament played in this process and in a pool of two workers."""
+    one = tmp_path_factory.mktemp("one") / "t"
+    two = tmp_path_factory.mktemp("two") / "t"
+    assert run_tournament(TEAMS, SEEDS, GAME_S, one, workers=1).played == 6
+    assert run_tournament(TEAMS, SEEDS, GAME_S, two, workers=2).played == 6
+    return one, two
+
+
+@pytest.mark.slow
+def test_games_have_real_results_and_the_pool_gives_the_same(played: tuple[Path, Path]) -> None:
+    one, two = played
+    assert _results(one) == RESULTS  # wins both ways, a draw, goals by both sides
+    assert _results(two) == RESULTS
+
+
+@pytest.mark.slow
+def test_games_table_holds_the_goals_of_every_game(played: tuple[Path, Path]) -> None:
+    for out in played:
+        frame = pl.read_parquet(out / "games.parquet").sort("west", "east")
+        got = {(w, e): (gw, ge) for w, e, gw, ge in frame.select("west", "east", "goals_west", "goals_east").rows()}
+        assert got == RESULTS
+        assert set(frame["ticks"]) == {400} and set(frame["seconds"]) == {GAME_S}
+
+
+@pytest.mark.slow
+def test_points_and_cross_table_from_real_results(played: tuple[Path, Path]) -> None:
+    for out in played:
+        table = (out / "table.md").read_text()
+        for row in TABLE_ROWS:
+            assert row in table
+        assert "Goals per game: 1.00 (0.50 by the west side, 0.50 by the east side)." in table
+        order = standings(cross_stats(load_games(out)))
+        assert [(t, ppg, s.wins, s.draws, s.losses, s.goal_diff) for t, ppg, s in order] == [
+            ("aik", 3.0, 4, 0, 0, 5),
+            ("brian", 1.0, 1, 1, 2, -1),
+            ("null", 0.25, 0, 1, 3, -4),
+        ]
+
+
+def test_workers_leave_ctrl_c_to_the_parent() -> None:
+    from soccerlog.infra.signals import worker_signals
+
+    previous = signal.getsignal(signal.SIGINT), signal.getsignal(signal.SIGTERM)
+    try:
+        worker_signals()
+        assert signal.getsignal(signal.SIGINT) is signal.SIG_IGN
+        assert signal.getsignal(signal.SIGTERM) is signal.SIG_DFL  # the pool's terminate ends it silently
+    finally:
+        signal.signal(signal.SIGINT, previous[0])
+        signal.signal(signal.SIGTERM, previous[1])
+
+
+def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch) -> None:
+    """Ctrl-C while the pool plays: the pool is terminated (games under way dropped, not waited for)."""
+    import multiprocessing.pool
+
+    terminated = []
+    real_terminate = multiprocessing.pool.Pool.terminate
+
+    def terminate(pool: multiprocessing.pool.Pool) -> None:
+        terminated.append(len(multiprocessing.active_children()))
+        real_terminate(pool)
+
+    monkeypatch.setattr(multiprocessing.pool.Pool, "terminate", terminate)
+    fixtures = schedule(TEAMS, [1, 2, 3, 4])  # 24 games
+    seen = []
+
+    def interrupt(record: GameRecord) -> None:
+        seen.append(record)
+        raise KeyboardInterrupt
+
+    with pytest.raises(KeyboardInterrupt):
+        run_fixtures(fixtures, 30.0, 2, interrupt)
+    assert len(seen) == 1
+    assert terminated == [2]  # the pool's two workers were running games when it was terminated
+    assert multiprocessing.active_children() == []  # and they were stopped and joined
+
+
+@pytest.mark.slow
+def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resumable_folder(tmp_path: Path) -> None:
+    out = tmp_path / "t"
+    cmd = [
+        sys.executable,
+        "-m",
+        "soccerlog.cli.main",
+        "tournament",
+        "--teams",
+        ",".join(TEAMS),
+        "--seeds",
+        "1-3",
+        "--seconds",
+        "120",
+        "--workers",
+        "2",
+        "-o",
+        str(out),
+    ]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
+    deadline = time.monotonic() + 120
+    while len(list((out / "games").glob("*.json"))) < 2 and time.monotonic() < deadline:
+        time.sleep(0.1)
+    workers = [int(p) for p in Path(f"/proc/{proc.pid}/task/{proc.pid}/children").read_text().split()]
+    os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal: the parent and every worker
+    _, err = proc.communicate(timeout=60)
+    assert proc.returncode == 130, err
+    lines = [line for line in err.splitlines() if "interrupted" in line]
+    assert len(lines) == 1 and "run the same command again to resume" in lines[0] and "Traceback" not in err
+    assert all(
+        not Path(f"/proc/{pid}").exists() or "State:\tZ" in Path(f"/proc/{pid}/status").read_text() for pid in workers
+    )
+    stored = load_games(out)
+    assert 2 <= len(stored) < 18 and pl.read_parquet(out / "games.parquet").height == len(stored)
+    assert f"{len(stored)} games" in (out / "table.md").read_text()
+
+
+def test_cli_tournament(tmp_path, capsys):
+    out = tmp_path / "t"
+    argv = ["tournament", "--teams", "null,brian", "--seeds", "1,2", "--seconds", "1", "--workers", "1", "-o", str(out)]
+    assert main(argv) == 0
+    assert "4 games played" in capsys.readouterr().out
+    stored = sorted(p.name for p in (out / "games").glob("*.json"))
+    assert stored[0] == "brian__null__1.json"
+    assert json.loads((out / "games" / stored[0]).read_text())["ticks"] == 20
+    assert main(argv) == 0
+    assert "0 games played, 4 already" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    "args",
+    [
+        ["--teams", "null,nosuch"],
+        ["--teams", "null"],
+        ["--teams", "null,brian", "--seeds", "x"],
+        ["--teams", "null,brian", "--seconds", "0"],
+        ["--teams", "null,brian", "--workers", "0"],
+    ],
+)
+def test_cli_bad_input_is_one_line_and_exit_2(tmp_path, capsys, args):
+    assert main(["tournament", *args, "-o", str(tmp_path / "t")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and err[0].startswith("soccerlog tournament: error:")
+
+
+def test_cli_interrupt_prints_one_line_and_exits_130(tmp_path, capsys, monkeypatch):
+    import soccerlog.cli.tournament as cli
+
+    def interrupted(*args, **kwargs):
+        raise KeyboardInterrupt
+
+    monkeypatch.setattr(cli, "run_tournament", interrupted)
+    assert main(["tournament", "--teams", "null,brian", "--seconds", "1", "-o", str(tmp_path / "t")]) == 130
+    err = [line for line in capsys.readouterr().err.splitlines() if "interrupted" in line]
+    assert len(err) == 1 and "run the same command again to resume" in err[0]
+
+
+def test_a_fixture_plays_into_a_full_game_record() -> None:
+    from soccerlog.play.tournament import Fixture, play_fixture
+
+    record = play_fixture(Fixture("aik", "null", 1), 20.0)
+    assert (record.west, record.east, record.seed, record.seconds) == ("aik", "null", 1, 20.0)
+    assert (record.goals_west, record.goals_east, record.ticks) == (*RESULTS[("aik", "null")], 400)
+    assert record.wall_s > 0 and record.fixture == Fixture("aik", "null", 1)
+    assert Fixture("aik", "null", 1).key == "aik__null__1"
+
+
+def test_stored_games_round_trip_sorted_and_damage_is_named(tmp_path: Path) -> None:
+    from soccerlog.play.tournament import games_frame, save_game
+
+    records = [rec("b", "a", 1, 0, seed=2), rec("a", "b", 2, 2, seed=1), rec("b", "a", 0, 3, seed=1)]
+    for r in records:
+        save_game(tmp_path, r)
+    stored = tmp_path / "games" / "a__b__1.json"
+    assert json.loads(stored.read_text()) == {
+        "west": "a",
+        "east": "b",
+        "seed": 1,
+        "seconds": 600.0,
+        "goals_west": 2,
+        "goals_east": 2,
+        "ticks": 12000,
+        "wall_s": 1.0,
+    }
+    assert stored.read_text().endswith("\n") and list(json.loads(stored.read_text())) == sorted(
+        json.loads(stored.read_text())
+    )
+    assert [(r.seed, r.west) for r in load_games(tmp_path)] == [(1, "a"), (1, "b"), (2, "b")]
+    frame = games_frame(load_games(tmp_path))
+    assert frame.schema == {
+        "west": pl.Utf8,
+        "east": pl.Utf8,
+        "seed": pl.Int64,
+        "seconds": pl.Float64,
+        "goals_west": pl.Int64,
+        "goals_east": pl.Int64,
+        "ticks": pl.Int64,
+        "wall_s": pl.Float64,
+    }
+    assert games_frame([]).height == 0 and games_frame([]).width == 8
+    (tmp_path / "games" / "x__y__1.json").write_text('{"west": "x"}')  # valid JSON, not a record
+    with pytest.raises(UserError, match=r"x__y__1\.json is not a game record .*; delete it to replay that game"):
+        load_games(tmp_path)
+    assert load_games(tmp_path / "nothing-here") == []
+
+
+def test_an_empty_tournament_folder_rebuilds_an_empty_table(tmp_path: Path) -> None:
+    from soccerlog.play.tournament import rebuild, save_game
+
+    out = tmp_path / "runs" / "t"  # folders made as needed
+    assert rebuild(out) == []
+    table = (out / "table.md").read_text()
+    assert "0 games; seeds -; game length - s." in table and "Goals per game" not in table
+    assert pl.read_parquet(out / "games.parquet").height == 0
+    assert sorted(p.name for p in out.iterdir()) == ["games.parquet", "table.md"]
+    save_game(tmp_path / "other" / "t", rec("a", "b", 1, 0))
+    assert (tmp_path / "other" / "t" / "games" / "a__b__1.json").is_file()
+
+
+def test_one_worker_plays_in_this_process_and_reports_each_game(
+    tmp_path: Path, monkeypatch: pytest.MonkeyPatch
+) -> None:
+    import soccerlog.infra.pool
+
+    def no_pool(method: str) -> None:
+        raise AssertionError("a process pool was started for one worker")
+
+    monkeypatch.setattr(soccerlog.infra.pool.multiprocessing, "get_context", no_pool)
+    reported: list[GameRecord] = []
+    start = time.perf_counter()
+    report = run_tournament(["null", "brian"], [1], SHORT_S, tmp_path / "t", workers=1, on_result=reported.append)
+    elapsed = time.perf_counter() - start
+    assert sorted(reported, key=lambda r: (r.seed, r.west)) == load_games(tmp_path / "t")
+    assert 0 < report.wall_s <= elapsed
+
+
+def test_rebuild_holds_off_ctrl_c_and_gives_it_back(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
+    import threading
+
+    import soccerlog.play.tournament as t
+
+    seen = []
+    monkeypatch.setattr(t, "rebuild", lambda out: seen.append((out, signal.getsignal(signal.SIGINT))))
+    before = signal.getsignal(signal.SIGINT)
+    t._rebuild_uninterrupted(tmp_path)
+    assert seen == [(tmp_path, signal.SIG_IGN)] and signal.getsignal(signal.SIGINT) is before
+    thread = threading.Thread(target=t._rebuild_uninterrupted, args=(tmp_path,))  # not the main thread
+    thread.start()
+    thread.join()
+    assert seen[1] == (tmp_path, before)
+
+
+def test_standings_break_ties_by_goal_difference_then_name() -> None:
+    records = [rec("a", "x", 1, 0), rec("x", "c", 0, 3), rec("b", "y", 1, 0)]
+    rows = standings(cross_stats(records))
+    # c, a, b: 3 points a game; c by goal difference (+3), a before b by name (+1 each); then y (-1 a
+    # game) before x (-2 a game), both without points
+    assert [(t, ppg) for t, ppg, _ in rows] == [("c", 3.0), ("a", 3.0), ("b", 3.0), ("y", 0.0), ("x", 0.0)]
+    assert [s.points for _, _, s in rows] == [3, 3, 3, 0, 0]
+
+
+def test_the_cross_table_text_in_full() -> None:
+    """Every line of table.md, for results of two seeds and two lengths with a team that played once."""
+    records = [
+        rec("a", "x", 1, 0),
+        rec("x", "c", 0, 3),
+        rec("b", "y", 1, 0),
+        GameRecord("a", "y", 2, 300.0, 2, 2, 6000, 1.0),
+    ]
+    assert render_table(records) == (
+        "# Tournament cross table\n"
+        "\n"
+        "4 games; seeds 1, 2; game length 300, 600 s. Each cell: the row team's mean goal difference against the "
+        "column team over both side assignments and all seeds, then its wins-draws-losses. Points per game: 3 for "
+        "a win, 1 for a draw.\n"
+        "\n"
+        "| team | c | b | a | y | x | points/game | W-D-L | goals/game for-against |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
+        "| c |  |  |  |  | +3.0 (1-0-0) | 3.00 | 1-0-0 | 3.0-0.0 |\n"
+        "| b |  |  |  | +1.0 (1-0-0) |  | 3.00 | 1-0-0 | 1.0-0.0 |\n"
+        "| a |  |  |  | +0.0 (0-1-0) | +1.0 (1-0-0) | 2.00 | 1-1-0 | 1.5-1.0 |\n"
+        "| y |  | -1.0 (0-0-1) | +0.0 (0-1-0) |  |  | 0.50 | 0-1-1 | 1.0-1.5 |\n"
+        "| x | -3.0 (0-0-1) |  | -1.0 (0-0-1) |  |  | 0.00 | 0-0-2 | 0.0-2.0 |\n"
+        "\n"
+        "Goals per game: 2.25 (1.00 by the west side, 1.25 by the east side).\n"
+    )
