@@ -15,9 +15,11 @@ from soccerlog.infra.outputs import check_output_dir
 from soccerlog.infra.pool import run_tasks
 
 # A parent that holds a folder lock (as evolve, tournament and report do) while two workers run long tasks;
-# each worker writes its pid to DIR/pids/ first.
+# each worker writes its pid to DIR/pids/ first. A parent stuck for 50 s prints every thread's stack and exits
+# (so a hang fails with where it hung, not a bare timeout).
 PARENT = """
-import os, sys, time
+import faulthandler, os, sys, time
+faulthandler.dump_traceback_later(50, exit=True)
 from pathlib import Path
 from soccerlog.infra.outputs import locked_dir
 from soccerlog.infra.pool import run_tasks
