@@ -31,7 +31,15 @@ def main() -> None:
     fitness = FitnessSettings()
     pop = make_optimizer(EvolveSettings(population=args.evals)).ask()
     inds = [
-        Individual(str(tmp / "evals"), 0, i, tuple(map(float, pop[i])), 1000 + i, fitness, "bench")
+        Individual(
+            run_dir=str(tmp / "evals"),
+            generation=0,
+            index=i,
+            weights=tuple(map(float, pop[i])),
+            seed=1000 + i,
+            fitness=fitness,
+            run_name="bench",
+        )
         for i in range(args.evals)
     ]
     t0 = time.perf_counter()

@@ -74,13 +74,13 @@ def main() -> int:
             for k in range(args.seeds):
                 inds.append(
                     Individual(
-                        str(out),
-                        v,
-                        k,
-                        tuple(map(float, w)),
-                        70_000 + 1000 * v + 10 * k,
-                        fitness,
-                        "signal",
+                        run_dir=str(out),
+                        generation=v,
+                        index=k,
+                        weights=tuple(map(float, w)),
+                        seed=70_000 + 1000 * v + 10 * k,
+                        fitness=fitness,
+                        run_name="signal",
                         folder_name=f"{credit}-{name}",
                     )
                 )

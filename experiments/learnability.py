@@ -160,7 +160,13 @@ def _play_data(args: tuple[str, str, str, int]) -> str:
 
 def eval_games(label: str, k: int, out: Path) -> list[EvalGame]:
     return [
-        EvalGame(opp, side, seed, EVAL_SECONDS, str(out / "eval" / label / f"{opp}-{side}-s{seed}.mcap"))
+        EvalGame(
+            opponent=opp,
+            side=side,
+            seed=seed,
+            seconds=EVAL_SECONDS,
+            path=str(out / "eval" / label / f"{opp}-{side}-s{seed}.mcap"),
+        )
         for opp in EVAL_OPPONENTS
         for side in ("west", "east")
         for seed in (5000 + 2 * k, 5000 + 2 * k + 1)

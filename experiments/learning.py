@@ -90,7 +90,13 @@ def _train(args: tuple[Training, Path]) -> str:
 def eval_games(label: str, k: int, out: Path) -> list[EvalGame]:
     seed = 1000 + k
     return [
-        EvalGame(opp, side, seed, EVAL_SECONDS, str(out / "eval" / f"{label}-vs-{opp}-{side}-s{seed}.mcap"))
+        EvalGame(
+            opponent=opp,
+            side=side,
+            seed=seed,
+            seconds=EVAL_SECONDS,
+            path=str(out / "eval" / f"{label}-vs-{opp}-{side}-s{seed}.mcap"),
+        )
         for opp in OPPONENTS
         for side in ("west", "east")
     ]

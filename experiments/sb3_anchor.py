@@ -158,7 +158,9 @@ def evaluate_reference(source: str, k: int, out: Path) -> list[dict[str, Any]]:
     spec = parse_policy(source)
     label = source.replace(":", "-")
     games = [
-        EvalGame(o, s, seed, SECONDS, str(out / "eval" / label / f"{o}-{s}-s{seed}.mcap"))
+        EvalGame(
+            opponent=o, side=s, seed=seed, seconds=SECONDS, path=str(out / "eval" / label / f"{o}-{s}-s{seed}.mcap")
+        )
         for o, s, seed in eval_games(k)
     ]  # type: ignore[arg-type]
     Path(games[0].path).parent.mkdir(parents=True, exist_ok=True)

@@ -48,7 +48,16 @@ def main() -> int:
     fitness = FitnessSettings(**f)
     w = tuple(float(x) for x in load_weights(args.weights).vector)
     inds = [
-        Individual(str(args.output), 0, k, w, POLICY_SEED0 + 100 * k, fitness, "table1_of", folder_name="learned")
+        Individual(
+            run_dir=str(args.output),
+            generation=0,
+            index=k,
+            weights=w,
+            seed=POLICY_SEED0 + 100 * k,
+            fitness=fitness,
+            run_name="table1_of",
+            folder_name="learned",
+        )
         for k in range(s["policies"])
     ]
     done = LocalBackend(args.workers).map(inds, lambda r: print(f"  policy {r.index} done", flush=True))

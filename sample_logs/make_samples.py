@@ -87,7 +87,9 @@ def _build(root: Path) -> None:
     run = evolve(root / GA_RUN, EvolveSettings(population=3, generations=2, seed=3, fitness=fitness), LocalBackend(1))
     print(f"{GA_RUN}/: fitness {[r.fitness for g in run.generations for r in g.results]}")
     settings = ReproduceSettings(
-        EvolveSettings(population=2, generations=1, fitness=FitnessSettings(train_seconds=5.0, eval_seconds=5.0)),
+        evolve=EvolveSettings(
+            population=2, generations=1, fitness=FitnessSettings(train_seconds=5.0, eval_seconds=5.0)
+        ),
         ga_runs=1,
         policies=2,
         eval_games=1,

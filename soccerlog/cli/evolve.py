@@ -150,7 +150,13 @@ def progress(
 def run(args: argparse.Namespace) -> int:
     if args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
-    settings = EvolveSettings(args.optimizer, args.population, args.generations, args.seed, fitness_from(args))
+    settings = EvolveSettings(
+        optimizer=args.optimizer,
+        population=args.population,
+        generations=args.generations,
+        seed=args.seed,
+        fitness=fitness_from(args),
+    )
     backend = make_backend(args.workers, args.ray)
     start, result, close = progress(args.quiet, settings)
     try:

@@ -101,8 +101,16 @@ def run(args: argparse.Namespace) -> int:
         settings = quick(fitness, args.preset)
         settings = replace(settings, evolve=replace(settings.evolve, optimizer=args.optimizer))
     else:
-        evolve = EvolveSettings(args.optimizer, args.population, args.generations, 0, fitness)
-        settings = ReproduceSettings(evolve, args.ga_runs, args.policies, args.eval_games, preset=args.preset)
+        evolve = EvolveSettings(
+            optimizer=args.optimizer, population=args.population, generations=args.generations, fitness=fitness
+        )
+        settings = ReproduceSettings(
+            evolve=evolve,
+            ga_runs=args.ga_runs,
+            policies=args.policies,
+            eval_games=args.eval_games,
+            preset=args.preset,
+        )
     settings = with_lengths(settings, args.train_seconds, args.eval_seconds)
     backend = make_backend(args.workers, args.ray)
     phases = Phases("reproduce", "item", quiet=args.quiet)

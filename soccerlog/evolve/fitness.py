@@ -38,7 +38,7 @@ from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import make_team
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class FitnessSettings:
     """How one weight vector is scored. The defaults are the paper's reading (method.md): one 600-s training
     game against SchemaDemo, then one 200-s evaluation game, the learners west, credit team."""
@@ -120,9 +120,9 @@ def individual_seed(run_seed: int, generation: int, index: int) -> int:
     return int(np.random.SeedSequence([run_seed, generation, index]).generate_state(1, np.uint32)[0] >> 1)
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class Individual:
-    """One fitness evaluation to do: where its files go and what decides its games."""
+    """One fitness evaluation to do: where its files go and what decides its games (built by keyword)."""
 
     run_dir: str
     generation: int
@@ -165,14 +165,17 @@ class Individual:
             for side in f.eval_sides:
                 for k in range(f.eval_games):
                     path = self.folder / f"{self.stem}-eval-{opp}-{side}-{k}.mcap"
-                    out.append(EvalGame(opp, side, self.seed + 1 + k, f.eval_seconds, str(path)))
+                    game = EvalGame(
+                        opponent=opp, side=side, seed=self.seed + 1 + k, seconds=f.eval_seconds, path=str(path)
+                    )
+                    out.append(game)
         return out
 
     def paths(self) -> list[Path]:
         return self.train_paths() + [Path(g.path) for g in self.eval_games()]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class IndividualResult:
     generation: int
     index: int
@@ -225,7 +228,15 @@ def read_individual(ind: Individual) -> IndividualResult | None:
 
 def _result(ind: Individual, results: list[EvalResult], replayed: bool) -> IndividualResult:
     fitness = float(np.mean([r.score_rate for r in results]))
-    return IndividualResult(ind.generation, ind.index, ind.weights, ind.seed, fitness, tuple(results), replayed)
+    return IndividualResult(
+        generation=ind.generation,
+        index=ind.index,
+        weights=ind.weights,
+        seed=ind.seed,
+        fitness=fitness,
+        games=tuple(results),
+        replayed=replayed,
+    )
 
 
 def evaluate_individual(ind: Individual) -> IndividualResult:

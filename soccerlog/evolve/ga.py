@@ -32,7 +32,7 @@ from soccerlog.infra.errors import UserError
 from soccerlog.scoring.metrics import N_METRICS
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class GASettings:
     """The GA's settings; the defaults are the paper's where it gives them (see the module docs)."""
 

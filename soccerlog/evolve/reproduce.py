@@ -10,6 +10,15 @@ Layout of DIR::
     results.parquet            one row per evaluation game
     table1.md, table2.md       the paper's tables with confidence intervals
 
+The steps, in the order ``_reproduce`` takes them (each reads back what is already complete):
+
+1. GA runs 0..R-1 (``evolve``), run r in ``ga-r/`` from run seed r.
+2. The weight sets: equal weights, then each GA run's best (its ``best.json``).
+3. Table 1's policies (``table_policies``): for each weight set, ``policies`` individuals trained under
+   it and evaluated against each opponent on both sides (``play_in_order``).
+4. results.parquet (``game_rows``: one row per evaluation game), then Table 1 (``table1``) and Table 2
+   (``table2``).
+
 Every policy k of every weight set trains from the same training seed (so equal and learned meet the
 same training games) and plays the same evaluation games. Statistics (Table 1): a policy's score rate
 against an opponent is the mean over its evaluation games (both sides x eval games); a cell is the mean
@@ -51,7 +60,7 @@ PAPER_TOTAL = (-17.93, 53.807)
 POLICY_SEED0 = 50_000
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class ReproduceSettings:
     """The experiment: `ga_runs` GA runs of `evolve` (seed r each), then `policies` policies per weight set,
     each with `eval_games` games per opponent and side of `eval_seconds`."""
@@ -95,7 +104,7 @@ def quick(preset_fitness: FitnessSettings, preset: str) -> ReproduceSettings:
     """A small budget for trying it out and for tests: a few minutes on a 2-core machine."""
     f = replace(preset_fitness, train_seconds=60.0, eval_seconds=min(preset_fitness.eval_seconds, 30.0), eval_games=1)
     return ReproduceSettings(
-        EvolveSettings(population=6, generations=2, fitness=f),
+        evolve=EvolveSettings(population=6, generations=2, fitness=f),
         ga_runs=2,
         policies=3,
         eval_games=1,
@@ -126,13 +135,52 @@ def results_frame(rows: list[dict[str, Any]]) -> pl.DataFrame:
     return pl.DataFrame(rows, schema=RESULTS_SCHEMA)
 
 
-@dataclass
+@dataclass(kw_only=True)
 class Reproduction:
     settings: ReproduceSettings
     runs: list[RunResult]
     results: pl.DataFrame  # one row per evaluation game
     table1: str
     table2: str
+
+
+@dataclass(frozen=True)
+class GARun:
+    """GA run `index` of the reproduction: its folder and its settings (the run seed is the index)."""
+
+    index: int
+    folder: Path
+    settings: EvolveSettings
+
+
+@dataclass(frozen=True)
+class WeightSet:
+    """Weights that Table 1's policies train under: equal (``run`` None) or GA run `run`'s best. `label`
+    names the policies' folder under ``policies/`` and their rows' ``weights`` in results.parquet."""
+
+    label: str
+    run: int | None
+    weights: Weights
+
+
+@dataclass(frozen=True)
+class TablePolicy:
+    """Policy `individual.index` of a weight set: the individual that trains and evaluates it."""
+
+    weight_set: WeightSet
+    individual: Individual
+
+
+@dataclass(frozen=True)
+class AnnounceGeneration:
+    """A GA run's ``on_generation_start``: each of its generations as a stage of `on_stage`."""
+
+    on_stage: Callable[[str, int], None]
+    run: GARun
+
+    def __call__(self, generation: int, to_play: int) -> None:
+        run, g = self.run, generation
+        self.on_stage(f"GA run {run.index} ({run.folder.name}/), generation {g} (g{g:02d}/)", run.settings.population)
 
 
 def reproduce(
@@ -156,65 +204,91 @@ def _reproduce(
     on_stage: Callable[[str, int], None] | None,
     on_result: Callable[[IndividualResult], None] | None,
 ) -> Reproduction:
-    runs = []
-    for r in range(settings.ga_runs):
-        s = replace(settings.evolve, seed=r)
-        start = None
-        if on_stage is not None:
-
-            def start(g: int, n: int, r: int = r, s: EvolveSettings = s) -> None:
-                on_stage(f"GA run {r} (ga-{r}/), generation {g} (g{g:02d}/)", s.population)
-
-        runs.append(evolve(out / f"ga-{r}", s, backend, start, on_result))
-    weight_sets: dict[str, Weights] = {"equal": Weights.equal()}
-    for r in range(settings.ga_runs):
-        weight_sets[f"ga-{r}"] = load_weights(out / f"ga-{r}" / BEST_JSON)
-    fitness = settings.policy_fitness()
-    policies = [
-        Individual(
-            str(out / "policies"),
-            0,
-            k,
-            tuple(float(x) for x in w.vector),
-            POLICY_SEED0 + 100 * k,
-            fitness,
-            out.name,
-            folder_name=label,
-        )
-        for label, w in weight_sets.items()
-        for k in range(settings.policies)
+    """The experiment in its steps (each resumes from the logs already there)."""
+    # 1. The GA runs: run r evolves in ga-r/ from run seed r.
+    ga_runs = [
+        GARun(index=r, folder=out / f"ga-{r}", settings=replace(settings.evolve, seed=r))
+        for r in range(settings.ga_runs)
     ]
+    runs = []
+    for run in ga_runs:
+        start = AnnounceGeneration(on_stage, run) if on_stage is not None else None
+        runs.append(evolve(run.folder, run.settings, backend, start, on_result))
+    # 2. The weight sets: equal weights, then each GA run's best.
+    weight_sets = [WeightSet(label="equal", run=None, weights=Weights.equal())]
+    for run in ga_runs:
+        weights = load_weights(run.folder / BEST_JSON)
+        weight_sets.append(WeightSet(label=run.folder.name, run=run.index, weights=weights))
+    # 3. Table 1's policies, each trained and then evaluated against the opponents on both sides.
+    policies = table_policies(out, settings, weight_sets)
     if on_stage:
         on_stage("Table 1 policies", len(policies))
-    played = backend.map(policies, on_result or (lambda r: None))
-    by_key = {(Path(r.games[0].path).parent.name, r.index): r for r in played}
-    rows = []
-    for ind in policies:
-        res = by_key[(ind.folder_name, ind.index)]
-        for game in res.games:
-            rows.append(
-                {
-                    "weights": ind.folder_name,
-                    "run": None if ind.folder_name == "equal" else int(ind.folder_name.split("-")[1]),
-                    "policy": ind.index,
-                    "train_seed": ind.seed,
-                    "opponent": game.opponent,
-                    "side": game.side,
-                    "seed": game.seed,
-                    "goals_for": game.goals_for,
-                    "goals_against": game.goals_against,
-                    "score_rate": game.score_rate,
-                    "log": str(Path(game.path).relative_to(out)),
-                }
-            )
-    results = results_frame(rows)
+    played = play_in_order(backend, [p.individual for p in policies], on_result)
+    # 4. One row per evaluation game, and the tables.
+    results = results_frame([row for p, r in zip(policies, played, strict=True) for row in game_rows(p, r, out)])
     with atomic_file(out / "results.parquet") as tmp:
         write_frame(results, tmp, "parquet")
     t1 = table1(results, settings)
-    t2 = table2({k: v for k, v in weight_sets.items() if k != "equal"})
+    t2 = table2({ws.label: ws.weights for ws in weight_sets if ws.run is not None})
     for name, text in (("table1.md", t1), ("table2.md", t2)):
         atomic_write_text(out / name, text)
-    return Reproduction(settings, runs, results, t1, t2)
+    return Reproduction(settings=settings, runs=runs, results=results, table1=t1, table2=t2)
+
+
+def table_policies(out: Path, settings: ReproduceSettings, weight_sets: list[WeightSet]) -> list[TablePolicy]:
+    """`settings.policies` policies per weight set, in ``out/policies/<label>/``; policy k of every weight set
+    trains from the same seed, so equal and learned weights meet the same training games."""
+    fitness = settings.policy_fitness()
+    return [
+        TablePolicy(
+            weight_set=ws,
+            individual=Individual(
+                run_dir=str(out / "policies"),
+                generation=0,
+                index=k,
+                weights=tuple(float(x) for x in ws.weights.vector),
+                seed=POLICY_SEED0 + 100 * k,
+                fitness=fitness,
+                run_name=out.name,
+                folder_name=ws.label,
+            ),
+        )
+        for ws in weight_sets
+        for k in range(settings.policies)
+    ]
+
+
+def play_in_order(
+    backend: Backend,
+    individuals: list[Individual],
+    on_result: Callable[[IndividualResult], None] | None,
+) -> list[IndividualResult]:
+    """Each individual's result, in the order of `individuals` (the backend hands them back as they finish;
+    each is matched by its first evaluation log, a path its individual chose)."""
+    done = backend.map(individuals, on_result or (lambda r: None))
+    by_log = {r.games[0].path: r for r in done}
+    return [by_log[ind.eval_games()[0].path] for ind in individuals]
+
+
+def game_rows(policy: TablePolicy, result: IndividualResult, out: Path) -> list[dict[str, Any]]:
+    """results.parquet's rows of one policy's evaluation games (log paths relative to `out`)."""
+    ind = policy.individual
+    return [
+        {
+            "weights": policy.weight_set.label,
+            "run": policy.weight_set.run,
+            "policy": ind.index,
+            "train_seed": ind.seed,
+            "opponent": game.opponent,
+            "side": game.side,
+            "seed": game.seed,
+            "goals_for": game.goals_for,
+            "goals_against": game.goals_against,
+            "score_rate": game.score_rate,
+            "log": str(Path(game.path).relative_to(out)),
+        }
+        for game in result.games
+    ]
 
 
 def per_policy(results: pl.DataFrame) -> pl.DataFrame:

@@ -43,7 +43,7 @@ BEST_JSON = "best.json"
 OPTIMIZERS = ("ga", "cma")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class EvolveSettings:
     """What defines a run: the same settings give the same run, wherever its fitness is evaluated."""
 
@@ -226,13 +226,13 @@ def _evolve(
         population = opt.ask()
         inds = [
             Individual(
-                str(run_dir),
-                g,
-                i,
-                tuple(float(x) for x in population[i]),
-                individual_seed(settings.seed, g, i),
-                settings.fitness,
-                run_dir.name,
+                run_dir=str(run_dir),
+                generation=g,
+                index=i,
+                weights=tuple(float(x) for x in population[i]),
+                seed=individual_seed(settings.seed, g, i),
+                fitness=settings.fitness,
+                run_name=run_dir.name,
             )
             for i in range(len(population))
         ]

@@ -88,6 +88,7 @@ class TickRewards:
         self,
         side: str,
         weights: Weights,
+        *,
         credit: Credit = "team",
         params: MetricParams = DEFAULT_PARAMS,
         settings: LearnerSettings | None = None,

@@ -30,7 +30,7 @@ from soccerlog.stats import mean_ci
 DEFAULT_OPPONENTS: tuple[str, ...] = ("null", "brian", "kechze", "sibhetero")
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class EvalGame:
     """One evaluation game: the opponent, the learner's side, the seed and the log it is recorded in."""
 
@@ -41,7 +41,7 @@ class EvalGame:
     path: str
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class EvalResult:
     """The outcome of one evaluation game, from the learner's side."""
 
@@ -73,7 +73,13 @@ def schedule(
         )
     out = Path(out_dir)
     return [
-        EvalGame(opp, side, seed + g, seconds, str(out / f"{label}-vs-{opp}-{side}-s{seed + g}.mcap"))
+        EvalGame(
+            opponent=opp,
+            side=side,
+            seed=seed + g,
+            seconds=seconds,
+            path=str(out / f"{label}-vs-{opp}-{side}-s{seed + g}.mcap"),
+        )
         for opp in opponents
         for side in SIDES
         for g in range(games)
@@ -113,7 +119,15 @@ def read_result(
     west, east = int(end.detail["west"]), int(end.detail["east"])
     own, opp = (west, east) if side == "west" else (east, west)
     opponent = g.get("east" if side == "west" else "west")
-    return EvalResult(str(opponent), side, int(g.get("seed", 0)), own, opp, int(end.detail["ticks"]), str(path))
+    return EvalResult(
+        opponent=str(opponent),
+        side=side,
+        seed=int(g.get("seed", 0)),
+        goals_for=own,
+        goals_against=opp,
+        ticks=int(end.detail["ticks"]),
+        path=str(path),
+    )
 
 
 def other_configuration(game: EvalGame, fingerprint: str) -> str | None:
@@ -190,7 +204,7 @@ def evaluate(
     return [done[g.path] for g in games]
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class OpponentSummary:
     mean: float
     ci95: tuple[float, float]

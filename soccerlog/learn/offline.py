@@ -83,7 +83,7 @@ def replay_updates(
         sel = learner == j
         hold[:, j] = hold_positions(ticks, decisions.tick[sel], np.stack([decisions.x[sel], decisions.y[sel]], 1))
     params = MetricParams.from_dict(log.config["metric_params"]) if "metric_params" in log.config else MetricParams()
-    scorer = TickRewards(side, weights, settings.credit, params, settings)
+    scorer = TickRewards(side, weights, credit=settings.credit, params=params, settings=settings)
     rewards = scorer.add(states.robot_xy, states.ball_xy, goal_codes(ticks, goals), hold)
     last = int(ticks[-1])
     d = settings.decision_ticks

@@ -15,7 +15,7 @@ from soccerlog.infra.errors import UserError
 from soccerlog.learn.qlearning import LearnerSettings
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LearnerPreset:
     """Learner settings (as assignments), training games per policy and the training opponent."""
 
@@ -30,16 +30,22 @@ class LearnerPreset:
 
 
 LEARNER_PRESETS: dict[str, LearnerPreset] = {
-    "paper": LearnerPreset("paper", (), 1, "schemademo", "the paper's learner: the defaults, one game v schemademo"),
+    "paper": LearnerPreset(
+        name="paper",
+        assignments=(),
+        train_games=1,
+        opponent="schemademo",
+        description="the paper's learner: the defaults, one game v schemademo",
+    ),
     # The best the learnability study of docs/learning.md found (after the holders' fix; online, ten 600-s
     # games, 10 policies): 4.59 [2.89, 6.30] null+brian against random 2.93 (p = 0.07) and half of always
     # attacking 4.02: above the bar on average, not reliably better than random. No variant got further.
     "learns": LearnerPreset(
-        "learns",
-        ("credit=difference",),
-        10,
-        "null,brian,schemademo",
-        "the study's best: difference credit, ten 600-s games v null, brian, schemademo in turn",
+        name="learns",
+        assignments=("credit=difference",),
+        train_games=10,
+        opponent="null,brian,schemademo",
+        description="the study's best: difference credit, ten 600-s games v null, brian, schemademo in turn",
     ),
 }
 

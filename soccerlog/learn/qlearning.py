@@ -39,7 +39,7 @@ GOAL_CREDITS: tuple[str, ...] = ("team", "scorer")
 N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
 
 
-@dataclass(frozen=True)
+@dataclass(frozen=True, kw_only=True)
 class LearnerSettings:
     """Every setting of the learner, stored in the config of every log it plays in.
 

@@ -135,7 +135,9 @@ class LearnerTeam:
         self._buf_goals: list[tuple[int, str]] = []
         self._rewards = np.zeros((0, N_LEARNERS))
         self._rewards_tick0 = 0
-        self._scorer = self.rewards or TickRewards(side, self.weights, self.settings.credit, self.params, self.settings)
+        self._scorer = self.rewards or TickRewards(
+            side, self.weights, credit=self.settings.credit, params=self.params, settings=self.settings
+        )
         self._trained_before = self.policy.trained_ticks  # the epsilon schedule goes on over training games
 
     def act(self, observations: Sequence[Observation]) -> list[Command]:
@@ -199,7 +201,14 @@ class LearnerTeam:
     def current_policy(self) -> Policy:
         """The tables as they are now, with their settings and weights."""
         p = self.policy
-        return Policy(p.settings, self.tables, p.weights, p.decisions, p.sources, p.trained_ticks)
+        return Policy(
+            settings=p.settings,
+            tables=self.tables,
+            weights=p.weights,
+            decisions=p.decisions,
+            sources=p.sources,
+            trained_ticks=p.trained_ticks,
+        )
 
     # ------------------------------------------------------------------------------------ batches
     def _close_batch(self, final: bool) -> None:

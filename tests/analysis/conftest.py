@@ -113,7 +113,7 @@ def reproduction(tmp_path_factory: pytest.TempPathFactory) -> Path:
     out = tmp_path_factory.mktemp("repro") / "r"
     fit = FitnessSettings(train_seconds=20.0, eval_seconds=10.0)
     settings = ReproduceSettings(
-        EvolveSettings(population=2, generations=1, fitness=fit),
+        evolve=EvolveSettings(population=2, generations=1, fitness=fit),
         ga_runs=2,
         policies=2,
         eval_games=1,

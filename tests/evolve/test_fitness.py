@@ -4,6 +4,7 @@ logs' policy fingerprint) or played again. Short games, in this process."""
 
 from __future__ import annotations
 
+import inspect
 import shutil
 from dataclasses import replace
 from pathlib import Path
@@ -15,6 +16,7 @@ from soccerlog.evolve.fitness import (
     PRESETS,
     FitnessSettings,
     Individual,
+    IndividualResult,
     _result,
     evaluate_individual,
     individual_seed,
@@ -39,7 +41,9 @@ OTHER = (1.0, -2.0, 0.5, 3.0, -1.0, 0.0, 2.0, -0.5, 1.5, -3.0, 0.25, 1.0)
 
 
 def _ind(run_dir: Path, weights: tuple[float, ...] = EQUAL, seed: int = 1234) -> Individual:
-    return Individual(str(run_dir), 2, 5, weights, seed, FIT, "run")
+    return Individual(
+        run_dir=str(run_dir), generation=2, index=5, weights=weights, seed=seed, fitness=FIT, run_name="run"
+    )
 
 
 @pytest.fixture(scope="module")
@@ -51,7 +55,15 @@ def played(tmp_path_factory):
 
 
 def _game(opponent: str, side: str, own: int, opp: int) -> EvalResult:
-    return EvalResult(opponent, side, 7, own, opp, 100, f"{opponent}-{side}.mcap")
+    return EvalResult(
+        opponent=opponent,
+        side=side,
+        seed=7,
+        goals_for=own,
+        goals_against=opp,
+        ticks=100,
+        path=f"{opponent}-{side}.mcap",
+    )
 
 
 def test_fitness_is_the_mean_score_rate_over_all_evaluation_games(tmp_path):
@@ -187,3 +199,14 @@ def test_an_evaluation_log_is_read_back_only_for_its_own_game_and_policy(played)
         assert read_result(g.path, other, fingerprint) is None, other
     assert read_result(g.path, g, "0" * 64) is None
     assert read_result(str(Path(g.path).with_name("missing.mcap")), g) is None
+
+
+def test_the_constructors_of_many_fields_take_keywords_only():
+    from soccerlog.evolve.ga import GASettings
+    from soccerlog.evolve.run import EvolveSettings
+
+    for cls in (Individual, IndividualResult, FitnessSettings, EvolveSettings, GASettings):
+        kinds = {p.kind for p in inspect.signature(cls).parameters.values()}
+        assert kinds == {inspect.Parameter.KEYWORD_ONLY}, cls
+    with pytest.raises(TypeError):
+        Individual("run", 2, 5, EQUAL, 1234, FIT, "run")  # type: ignore[misc]

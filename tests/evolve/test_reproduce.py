@@ -12,15 +12,16 @@ from scipy import stats as sp
 import recorder
 from soccerlog.cli.main import main
 from soccerlog.evolve.backends import LocalBackend
-from soccerlog.evolve.fitness import FitnessSettings
-from soccerlog.evolve.reproduce import ReproduceSettings, quick, reproduce, results_frame, table1
+from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult, individual_seed
+from soccerlog.evolve.reproduce import POLICY_SEED0, ReproduceSettings, quick, reproduce, results_frame, table1
 from soccerlog.evolve.run import EvolveSettings
 from soccerlog.infra.errors import UserError
+from soccerlog.learn.evaluate import EvalResult
 from soccerlog.scoring.metrics import METRIC_NAMES
 from soccerlog.scoring.reward import score_rate
 
 TINY = ReproduceSettings(
-    EvolveSettings(population=2, generations=1, fitness=FitnessSettings(train_seconds=20.0, eval_seconds=10.0)),
+    evolve=EvolveSettings(population=2, generations=1, fitness=FitnessSettings(train_seconds=20.0, eval_seconds=10.0)),
     ga_runs=1,
     policies=2,
     eval_games=1,
@@ -211,3 +212,83 @@ def test_the_quick_budget():
     assert (q.evolve.population, q.evolve.generations, q.ga_runs, q.policies) == (6, 2, 2, 3)
     assert (q.eval_games, q.eval_seconds, q.preset) == (1, 60.0, "signal")
     assert quick(FitnessSettings(eval_seconds=10.0), "paper").evolve.fitness.eval_seconds == 10.0  # the shorter
+
+
+class _Unplayed:
+    """A backend that plays no game: an individual's fitness is its first weight, and each of its evaluation
+    games is won index-0 (so a row shows whose it is). Results come back in reverse order, as a backend may
+    finish them."""
+
+    def __init__(self) -> None:
+        self.batches: list[list[Individual]] = []
+
+    def map(self, individuals, on_result):
+        self.batches.append(list(individuals))
+        out = []
+        for ind in reversed(individuals):
+            games = tuple(
+                EvalResult(
+                    opponent=g.opponent,
+                    side=g.side,
+                    seed=g.seed,
+                    goals_for=ind.index,
+                    goals_against=0,
+                    ticks=1,
+                    path=g.path,
+                )
+                for g in ind.eval_games()
+            )
+            r = IndividualResult(
+                generation=ind.generation,
+                index=ind.index,
+                weights=ind.weights,
+                seed=ind.seed,
+                fitness=ind.weights[0],
+                games=games,
+                replayed=True,
+            )
+            on_result(r)
+            out.append(r)
+        return out
+
+    def close(self) -> None:
+        pass
+
+
+def test_each_step_carries_its_run_and_policy_as_data(tmp_path):
+    settings = replace(TINY, ga_runs=3, evolve=replace(TINY.evolve, population=3))
+    stages: list[tuple[str, int]] = []
+    backend = _Unplayed()
+    rep = reproduce(tmp_path / "r", settings, backend, lambda name, n: stages.append((name, n)))
+    # each GA run announces itself (no late binding of the loop's run), then the policies
+    assert stages == [(f"GA run {r} (ga-{r}/), generation 0 (g00/)", 3) for r in range(3)] + [("Table 1 policies", 8)]
+    runs, policies = backend.batches[:3], backend.batches[3]
+    assert [[ind.seed for ind in batch] for batch in runs] == [
+        [individual_seed(r, 0, i) for i in range(3)] for r in range(3)
+    ]
+    # policy k of GA run r's weight set trains under run r's best weights, from policy k's seed
+    by_set = {ind.folder_name: [] for ind in policies}
+    for ind in policies:
+        by_set[ind.folder_name].append(ind)
+    assert list(by_set) == ["equal", "ga-0", "ga-1", "ga-2"]
+    for r in range(3):
+        assert [ind.weights for ind in by_set[f"ga-{r}"]] == [tuple(rep.runs[r].best_weights.vector)] * 2
+    assert [ind.seed for ind in policies] == [POLICY_SEED0, POLICY_SEED0 + 100] * 4
+    # every row is its own policy's (results come back out of order): the run index, the policy, its logs
+    frame = rep.results
+    assert frame.select("weights", "run").unique(maintain_order=True).rows() == [
+        ("equal", None),
+        ("ga-0", 0),
+        ("ga-1", 1),
+        ("ga-2", 2),
+    ]
+    assert frame.height == 4 * 2 * 4 * 2
+    for row in frame.iter_rows(named=True):
+        assert row["goals_for"] == row["policy"] and row["train_seed"] == POLICY_SEED0 + 100 * row["policy"]
+        prefix = f"policies/{row['weights']}/p{row['policy']:02d}-eval-{row['opponent']}-{row['side']}-"
+        assert row["log"].startswith(prefix)
+
+
+def test_the_settings_are_given_by_keyword():
+    with pytest.raises(TypeError):
+        ReproduceSettings(TINY.evolve, 1, 2)  # type: ignore[misc]

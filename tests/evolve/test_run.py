@@ -53,7 +53,15 @@ def test_run_directory_holds_every_log_the_run_log_and_best(reference):
     assert result.played == 8 and len(result.generations) == 2
     for g in result.generations:
         for r in g.results:
-            ind = Individual(str(run_dir), g.number, r.index, r.weights, r.seed, FIT, "run")
+            ind = Individual(
+                run_dir=str(run_dir),
+                generation=g.number,
+                index=r.index,
+                weights=r.weights,
+                seed=r.seed,
+                fitness=FIT,
+                run_name="run",
+            )
             assert all(p.exists() for p in ind.paths())
             log = recorder.open(ind.train_path)
             assert log.config["evolve"] == {"run": "run", "generation": g.number, "index": r.index, "role": "train"}
@@ -102,7 +110,9 @@ def test_a_file_that_is_no_run_directory(tmp_path):
 def test_an_unfinished_individual_is_played_again(reference, tmp_path):
     run_dir, result = reference
     r = result.generations[0].results[1]
-    ind = Individual(str(run_dir), 0, 1, r.weights, r.seed, FIT, "run")
+    ind = Individual(
+        run_dir=str(run_dir), generation=0, index=1, weights=r.weights, seed=r.seed, fitness=FIT, run_name="run"
+    )
     assert read_individual(ind) is not None
     eval_log = Path(ind.eval_games()[0].path)
     data = eval_log.read_bytes()

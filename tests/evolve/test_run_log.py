@@ -25,7 +25,15 @@ SETTINGS = EvolveSettings(population=3, generations=3, seed=5, fitness=FitnessSe
 
 def _gen(number: int, fitness: list[float]) -> Generation:
     results = [
-        IndividualResult(number, i, tuple(float(10 * number + i + k) for k in range(12)), 100 * number + i, f, (), True)
+        IndividualResult(
+            generation=number,
+            index=i,
+            weights=tuple(float(10 * number + i + k) for k in range(12)),
+            seed=100 * number + i,
+            fitness=f,
+            games=(),
+            replayed=True,
+        )
         for i, f in enumerate(fitness)
     ]
     return Generation(number, results)

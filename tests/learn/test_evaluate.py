@@ -3,6 +3,7 @@ wins, draws, losses and goals; the total; the schedule of games and seeds."""
 
 from __future__ import annotations
 
+import inspect
 import math
 from pathlib import Path
 
@@ -15,7 +16,7 @@ from soccerlog.learn.games import parse_policy
 
 
 def _r(opponent: str, own: int, opp: int, side: str = "west") -> EvalResult:
-    return EvalResult(opponent, side, 0, own, opp, 1000, "x.mcap")
+    return EvalResult(opponent=opponent, side=side, seed=0, goals_for=own, goals_against=opp, ticks=1000, path="x.mcap")
 
 
 def test_summary_mean_interval_and_record_per_opponent():
@@ -81,3 +82,16 @@ def test_evaluate_plays_each_game_in_this_process_then_reads_it_back(tmp_path):
         evaluate(other, games[:1])
     assert evaluate(other, games[:1], force=True)[0].path == games[0].path  # ... or replaced, not read back
     assert recorder.open(games[0].path).config["learner"]["west"]["fixed_action"] == "defend"
+
+
+def test_the_constructors_of_many_fields_take_keywords_only():
+    from soccerlog.learn.credit import TickRewards
+    from soccerlog.learn.evaluate import EvalGame, OpponentSummary
+    from soccerlog.learn.presets import LearnerPreset
+    from soccerlog.learn.qlearning import LearnerSettings
+
+    for cls in (EvalGame, EvalResult, OpponentSummary, LearnerPreset, LearnerSettings):
+        kinds = {p.kind for p in inspect.signature(cls).parameters.values()}
+        assert kinds == {inspect.Parameter.KEYWORD_ONLY}, cls
+    rewards = inspect.signature(TickRewards).parameters
+    assert [name for name, p in rewards.items() if p.kind != inspect.Parameter.KEYWORD_ONLY] == ["side", "weights"]

@@ -16,7 +16,7 @@ from tests.learn.test_credit import _hold, _ticks
 
 
 def _rewards(settings: LearnerSettings, robot_xy, ball, goals, hold=None, side="west"):
-    return TickRewards(side, PAPER_WEIGHTS, settings.credit, settings=settings).add(robot_xy, ball, goals, hold)
+    return TickRewards(side, PAPER_WEIGHTS, credit=settings.credit, settings=settings).add(robot_xy, ball, goals, hold)
 
 
 def test_goal_weight_scales_the_goal_only():
@@ -50,8 +50,8 @@ def test_potential_and_scorer_variants_stream_bit_for_bit(seed, credit, goal_wei
     robot_xy, ball, goals = _ticks(120, seed=seed)
     hold = _hold(robot_xy, 10)
     s = LearnerSettings(credit=credit, shaping="potential", goal_credit="scorer", goal_weight=goal_weight)
-    whole = TickRewards("east", PAPER_WEIGHTS, credit, settings=s).add(robot_xy, ball, goals, hold)
-    stream = TickRewards("east", PAPER_WEIGHTS, credit, settings=s)
+    whole = TickRewards("east", PAPER_WEIGHTS, credit=credit, settings=s).add(robot_xy, ball, goals, hold)
+    stream = TickRewards("east", PAPER_WEIGHTS, credit=credit, settings=s)
     parts = [
         stream.add(robot_xy[k : k + 40], ball[k : k + 40], goals[k : k + 40], hold[k : k + 40]) for k in (0, 40, 80)
     ]
