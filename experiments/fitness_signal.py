@@ -1,6 +1,7 @@
 """Does the GA's fitness tell weight vectors apart? The intraclass correlation of docs/experiment.md.
 
     .venv/bin/python experiments/fitness_signal.py -o runs/signal [--seeds 8] [--random 4] [--workers 2]
+        [--learner-preset paper|learns]
 
 Weight vectors: equal, the paper's Table 2 and --random vectors uniform in the GA's initial range
 [-2, 2] (seeded); each trained --seeds times (600 s against schemademo, distinct training seeds), with
@@ -15,7 +16,9 @@ score rate of its games):
 - all-12: every game.
 
 For each credit setting and variant: ICC(1) of fitness grouped by weight vector (repeats = training
-seeds), its F test, and the variance between and within vectors. Everything is resumable (an
+seeds), its F test, and the variance between and within vectors. With ``--learner-preset learns`` every
+policy is trained as that preset trains (its credit, settings, training games and opponents: ten 600-s games
+against null, brian and schemademo in turn), so only its credit is measured. Everything is resumable (an
 individual's complete logs are read back). Writes OUT/signal.parquet and OUT/signal.md.
 """
 
@@ -24,6 +27,7 @@ from __future__ import annotations
 import argparse
 import sys
 import time
+from dataclasses import replace
 from pathlib import Path
 
 import numpy as np
@@ -35,6 +39,7 @@ sys.path.insert(0, str(ROOT))
 from soccerlog.evolve.backends import LocalBackend  # noqa: E402
 from soccerlog.evolve.fitness import FitnessSettings, Individual  # noqa: E402
 from soccerlog.infra.pool import default_workers  # noqa: E402
+from soccerlog.learn.presets import LEARNER_PRESETS, learner_preset  # noqa: E402
 from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights  # noqa: E402
 from soccerlog.stats import icc_oneway  # noqa: E402
 
@@ -62,14 +67,25 @@ def main() -> int:
     p.add_argument("--seeds", type=int, default=8)
     p.add_argument("--random", type=int, default=4)
     p.add_argument("--workers", type=int, default=default_workers())
+    p.add_argument("--learner-preset", choices=list(LEARNER_PRESETS), default="paper")
     args = p.parse_args()
     out = args.output
     out.mkdir(parents=True, exist_ok=True)
+    preset = learner_preset(args.learner_preset)
+    settings = preset.settings()
+    credits = ("team", "difference") if preset.name == "paper" else (settings.credit,)
     inds = []
-    for credit in ("team", "difference"):
+    for credit in credits:
         fitness = FitnessSettings(
             eval_games=EVAL.eval_games, eval_opponents=EVAL.eval_opponents, eval_sides=EVAL.eval_sides, credit=credit
         )
+        if preset.name != "paper":  # as `evolve --learner-preset` trains (soccerlog/cli/evolve.py: with_learner)
+            fitness = replace(
+                fitness,
+                learner=settings.assignments(leave_out=["credit"]),
+                train_games=preset.train_games,
+                opponent=preset.opponent,
+            )
         for v, (name, w) in enumerate(vectors(args.random).items()):
             for k in range(args.seeds):
                 inds.append(
