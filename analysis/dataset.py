@@ -30,6 +30,7 @@ import polars as pl
 import recorder
 from recorder import schema
 from soccerlog.logs.damage import describe_damage
+from soccerlog.logs.folders import RUN_LOG
 from soccerlog.scoring.reward import score_rate
 
 __all__ = [
@@ -600,10 +601,8 @@ class Dataset:
     def individuals(self) -> pl.DataFrame:
         """Every individual of every GA run log (``run.mcap``) in the dataset: run (the run folder), generation,
         index, its weights, fitness, train_seed, and its training and evaluation logs (game ids)."""
-        # a run log is named run.mcap in its run folder; a single log (or a list) given by path may be any name
-        runs = [
-            f for f in self.files if (f.path.name == "run.mcap" or self.root is None) and f.game not in self.skipped
-        ]
+        # a run log is named RUN_LOG in its run folder; a single log (or a list) given by path may be any name
+        runs = [f for f in self.files if (f.path.name == RUN_LOG or self.root is None) and f.game not in self.skipped]
         reads = self._report(
             pmap(
                 _guarded(lambda f, log: log.individuals() if log.config.get("kind") == "run" else None),

@@ -3,13 +3,14 @@
 PATH is one of (see :func:`detect`):
 
 - ``log``: one game log (a scripted game, a learner's training or evaluation game; a GA run log too);
-- ``tournament``: a ``soccerlog tournament`` folder (``games/`` or ``games.parquet``; logs in ``logs/``);
+- ``tournament``: a ``soccerlog tournament`` folder (its game logs in ``logs/``, ``table.md``);
 - ``ga_run``: a ``soccerlog evolve`` run folder (``settings.json`` and ``run.mcap``);
 - ``reproduction``: a ``soccerlog reproduce`` folder (``table1.md`` and ``results.parquet``);
 - ``logs``: any other folder of ``.mcap`` game logs (training, evaluation games).
 
-OUT gets ``report.md`` (figures beside it in ``OUT/figures/``) and ``report.html`` (the same, figures
-embedded as base64 PNG, tables as HTML; opens with no other file). OUT is checked before any work
+The folders' file names are those of ``soccerlog.logs.folders``. OUT gets ``report.md`` (figures beside it in
+``OUT/figures/``) and ``report.html`` (the same, figures embedded as base64 PNG, tables as HTML; opens with no
+other file). OUT is checked before any work
 (``soccerlog.infra.outputs.check_output_dir``); bad input is a ``UserError``.
 
 Logs are read into frames by ``analysis.dataset`` (``open_dataset``: ``games``, ``ticks``, ``decisions``,
@@ -40,10 +41,20 @@ from analysis import figures
 from analysis.dataset import INDIVIDUAL_SCHEMA, Dataset, DatasetError, open_dataset
 from analysis.tables import cross_table
 from recorder import schema
-from soccerlog.evolve.run import BEST_JSON
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import LOCK_NAME, atomic_output, check_output_dir, locked_dir, same_file
-from soccerlog.play.tournament import GAMES_DIR, games_frame, load_games
+from soccerlog.logs.folders import (
+    BEST_JSON,
+    GA_RUN_PREFIX,
+    LOGS_DIR,
+    RESULTS_PARQUET,
+    RUN_LOG,
+    SETTINGS_JSON,
+    TABLE1_MD,
+    TABLE2_MD,
+    TABLE_MD,
+    TOURNAMENT_MARKER,
+)
 from soccerlog.scoring.reward import load_weights
 
 KINDS = ("log", "tournament", "ga_run", "reproduction", "logs")
@@ -249,11 +260,11 @@ def detect(path: PathLike) -> str:
         raise UserError(f"{p}: no such file or folder")
     if p.is_file():
         return "log"
-    if (p / "table1.md").is_file() and (p / "results.parquet").is_file():
+    if (p / TABLE1_MD).is_file() and (p / RESULTS_PARQUET).is_file():
         return "reproduction"
-    if (p / "settings.json").is_file() and (p / "run.mcap").is_file():
+    if (p / SETTINGS_JSON).is_file() and (p / RUN_LOG).is_file():
         return "ga_run"
-    if (p / "games").is_dir() or ((p / "games.parquet").is_file() and (p / "table.md").is_file()):
+    if (p / TOURNAMENT_MARKER).is_dir():
         return "tournament"
     if _mcaps(p):
         return "logs"
@@ -261,7 +272,8 @@ def detect(path: PathLike) -> str:
         raise UserError(f"{p} is an empty folder: nothing to report")
     raise UserError(
         f"{p} is not a log, a tournament, a GA run, a reproduction or a folder of .mcap logs "
-        "(it holds no .mcap file, settings.json + run.mcap, games/, or table1.md + results.parquet)"
+        f"(it holds no .mcap file, {SETTINGS_JSON} + {RUN_LOG}, {TOURNAMENT_MARKER}/, or {TABLE1_MD} + "
+        f"{RESULTS_PARQUET})"
     )
 
 
@@ -304,10 +316,10 @@ def _games_table(games: pl.DataFrame) -> pl.DataFrame:
 
 
 def _run_individuals(run_dirs: list[Path]) -> pl.DataFrame:
-    """The individuals of GA runs (their ``run.mcap``), ``run`` the run folder's name."""
+    """The individuals of GA runs (their run log), ``run`` the run folder's name."""
     if not run_dirs:
         return pl.DataFrame(schema=INDIVIDUAL_SCHEMA)
-    ind = open_dataset([r / "run.mcap" for r in run_dirs]).individuals
+    ind = open_dataset([r / RUN_LOG for r in run_dirs]).individuals
     return ind.with_columns(pl.col("run").map_elements(lambda r: Path(r).name, return_dtype=pl.String))
 
 
@@ -317,9 +329,9 @@ def _weights_of(row: dict[str, Any]) -> dict[str, float]:
 
 def _settings_json(run_dir: Path) -> dict[str, Any]:
     try:
-        settings = json.loads((run_dir / "settings.json").read_text(encoding="utf-8"))
+        settings = json.loads((run_dir / SETTINGS_JSON).read_text(encoding="utf-8"))
     except (OSError, ValueError) as exc:
-        raise UserError(f"{run_dir / 'settings.json'} cannot be read ({exc})") from None
+        raise UserError(f"{run_dir / SETTINGS_JSON} cannot be read ({exc})") from None
     return settings if isinstance(settings, dict) else {}
 
 
@@ -390,7 +402,7 @@ def report_log(path: Path) -> Report:
         ds = open_dataset(path, use_catalog=False)
         game = ds.catalog().row(0, named=True)
         if game["kind"] == "ga-run":
-            settings = _settings_json(path.parent) if (path.parent / "settings.json").is_file() else {}
+            settings = _settings_json(path.parent) if (path.parent / SETTINGS_JSON).is_file() else {}
             _ga_sections(report, settings, ds.individuals, None)
             return report
         if not game["ticks"]:
@@ -505,11 +517,11 @@ def report_reproduction(path: Path) -> Report:
     report = Report(f"Reproduction report: {path.name}")
     with _collected(report):
         try:
-            results = pl.read_parquet(path / "results.parquet")
+            results = pl.read_parquet(path / RESULTS_PARQUET)
         except Exception as exc:  # polars raises several types for a damaged file
-            raise UserError(f"{path / 'results.parquet'} cannot be read ({exc})") from None
+            raise UserError(f"{path / RESULTS_PARQUET} cannot be read ({exc})") from None
         report.heading("Table 1")
-        report.markdown(_read_text(path / "table1.md"))
+        report.markdown(_read_text(path / TABLE1_MD))
         data = report.figure(
             "table1",
             lambda p: figures.table1_bars(results, p),
@@ -517,11 +529,11 @@ def report_reproduction(path: Path) -> Report:
         )
         if data is not None:
             report.table(data, "The plotted cells.")
-        runs = sorted((p for p in path.glob("ga-*") if (p / "run.mcap").is_file()), key=lambda p: p.name)
+        runs = sorted((p for p in path.glob(f"{GA_RUN_PREFIX}*") if (p / RUN_LOG).is_file()), key=lambda p: p.name)
         bests = {r.name: b for r in runs if (b := _best_json(r)) is not None}
-        if (path / "table2.md").is_file():
+        if (path / TABLE2_MD).is_file():
             report.heading("Table 2")
-            report.markdown(_read_text(path / "table2.md"))
+            report.markdown(_read_text(path / TABLE2_MD))
         if bests:
             frame = pl.DataFrame([{"run": k} | v for k, v in bests.items()])
             report.figure(
@@ -600,55 +612,33 @@ def report_logs(path: Path) -> Report:
     return report
 
 
-def _tournament_records(path: Path) -> pl.DataFrame:
-    """The tournament's own records of its games (not logs: ``games/*.json``, else ``games.parquet``): west,
-    east, seed, goals_west, goals_east."""
-    if (path / GAMES_DIR).is_dir():
-        return games_frame(load_games(path))
-    try:
-        return pl.read_parquet(path / "games.parquet")
-    except Exception as exc:  # polars raises several types for a damaged file
-        raise UserError(f"{path / 'games.parquet'} cannot be read ({exc})") from None
-
-
 def report_tournament(path: Path) -> Report:
-    """A tournament: its cross table as written and as a heatmap, from its logs (DIR/logs/) when every game
-    is logged, else from its records; the figures over its logs."""
+    """A tournament: its cross table as written and as a heatmap, both from its finished game logs (DIR/logs/:
+    the tournament's record, ``soccerlog.logs.folders``); the figures over its logs."""
     report = Report(f"Tournament report: {path.name}")
     with _collected(report):
-        records = _tournament_records(path)
-        has_logs = (path / "logs").is_dir() and bool(_mcaps(path / "logs"))
-        ds = open_dataset(path / "logs", use_catalog=False) if has_logs else None
-        logged = _readable_games(ds) if ds is not None else None
-        ended = ds.games.filter(pl.col("ended").fill_null(False)) if ds is not None else None
-        if records.is_empty() and (ended is None or ended.is_empty()):
+        logs = path / LOGS_DIR
+        ds = open_dataset(logs, use_catalog=False) if _mcaps(logs) else None
+        if ds is None:
             raise UserError(f"{path}: the tournament has no finished game yet")
-        if (path / "table.md").is_file():
-            report.markdown(_read_text(path / "table.md"))  # its own heading, one level down
+        logged = _readable_games(ds)
+        finished = ds.games.filter(pl.col("ended").fill_null(False) & (pl.col("end_reason") == "complete"))
+        if finished.is_empty():
+            raise UserError(f"{path}: the tournament has no finished game yet")
+        if (path / TABLE_MD).is_file():
+            report.markdown(_read_text(path / TABLE_MD))  # its own heading, one level down
         else:
             report.heading("Cross table")
-        if ended is not None and ended.height >= records.height:
-            cells = cross_table(ended)
-            report.figure(
-                "cross_table",
-                lambda p: figures.cross_table_heatmap(
-                    ended.rename({"score_west": "goals_west", "score_east": "goals_east"}), p
-                ),
-                "Mean goal difference of the row team against the column team, with its W-D-L (from the logs).",
-            )
-            report.table(cells, f"The cross table recomputed from the {ended.height} game logs.")
-        else:
-            if ended is not None:
-                report.notes.append(
-                    f"cross table from the tournament's records: only {ended.height} of its {records.height} games "
-                    "have a finished log"
-                )
-            report.figure(
-                "cross_table",
-                lambda p: figures.cross_table_heatmap(records, p),
-                "Mean goal difference of the row team against the column team, with its W-D-L.",
-            )
-        if ds is not None and logged is not None and logged.height:
+        cells = cross_table(finished)
+        report.figure(
+            "cross_table",
+            lambda p: figures.cross_table_heatmap(
+                finished.rename({"score_west": "goals_west", "score_east": "goals_east"}), p
+            ),
+            "Mean goal difference of the row team against the column team, with its W-D-L (from the logs).",
+        )
+        report.table(cells, f"The cross table recomputed from the {finished.height} game logs.")
+        if logged.height:
             report.heading("Games (from the logs)")
             report.table(logged.drop("learner", "training_s"), f"{logged.height} game logs.")
             _dataset_sections(report, ds, logged)

@@ -3,7 +3,8 @@ mean per generation, the best weights so far, and the best individual's evaluati
 
 It reads the run log ``RUN_DIR/run.mcap`` (``/evolve/individuals`` and ``/evolve/generations``) and the
 best individual's first evaluation log, found by the run directory's naming
-(``g<generation>/i<index>-eval-*.mcap``, see ``soccerlog/evolve/fitness.py``), through ``recorder`` only.
+(``g<generation>/i<index>-eval-*.mcap``, see ``soccerlog/evolve/fitness.py``; the folder's names:
+``soccerlog.logs.folders``), through ``recorder`` only.
 Generations are on a ``generation`` timeline; the game keeps its ``tick`` and ``sim_time`` timelines.
 
 Entities: ``fitness/individuals/i<index>`` (one point per generation), ``fitness/{best,mean,best_so_far}``
@@ -26,10 +27,10 @@ import recorder
 from analysis import view
 from recorder.arrays import GenerationArrays, IndividualArrays
 from soccerlog.infra.errors import UserError
+from soccerlog.logs.folders import RUN_LOG, generation_dir
 from soccerlog.scoring.metrics import METRIC_NAMES
 
 TIMELINE_GENERATION = "generation"
-RUN_LOG = "run.mcap"
 
 
 @dataclass(frozen=True)
@@ -54,7 +55,7 @@ class RunData:
         if len(gen) == 0:
             raise UserError(f"{path} holds no finished generation yet")
         g, i = int(gen.best_generation[-1]), int(gen.best_index[-1])
-        games = sorted((run_dir / f"g{g:02d}").glob(f"i{i:02d}-eval-*.mcap"))
+        games = sorted((run_dir / generation_dir(g)).glob(f"i{i:02d}-eval-*.mcap"))
         best = view.open_log(games[0]) if games else None
         return cls(run_dir.name, ind, gen, best, games[0] if games else None)
 

@@ -47,6 +47,7 @@ import rerun.blueprint.encodings as rrbe
 import recorder
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
 from soccerlog.infra.errors import UserError
+from soccerlog.logs.kinds import require_game
 from soccerlog.scoring.metrics import DEFAULT_PARAMS, EAST_GOAL_XY, METRIC_NAMES, WEST_GOAL_XY, MetricParams
 from soccerlog.sim.config import SimConfig
 
@@ -240,8 +241,6 @@ def open_log(path: str | os.PathLike[str], *, verify: bool = False) -> GameData:
     ``verify`` every chunk is checked first (``Log.verify``)."""
     try:
         with recorder.open(path) as log:
-            from soccerlog.cli.logs import require_game
-
             require_game(log, "show")  # a GA run's run.mcap or a policy log would show as an empty game
             if verify:
                 log.verify()

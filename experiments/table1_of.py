@@ -26,6 +26,7 @@ sys.path.insert(0, str(ROOT))
 from soccerlog.evolve.backends import LocalBackend  # noqa: E402
 from soccerlog.evolve.fitness import FitnessSettings, Individual  # noqa: E402
 from soccerlog.evolve.reproduce import POLICY_SEED0  # noqa: E402
+from soccerlog.logs.folders import RESULTS_PARQUET, SETTINGS_JSON  # noqa: E402
 from soccerlog.scoring.reward import load_weights  # noqa: E402
 from soccerlog.stats import mean_ci, welch  # noqa: E402
 
@@ -37,7 +38,7 @@ def main() -> int:
     ap.add_argument("-o", "--output", type=Path, required=True)
     ap.add_argument("--workers", type=int, default=1)
     args = ap.parse_args()
-    s = json.loads((args.beside / "settings.json").read_text())
+    s = json.loads((args.beside / SETTINGS_JSON).read_text())
     f = dict(s["evolve"]["fitness"])
     f.update(
         eval_games=s["eval_games"],
@@ -70,7 +71,7 @@ def main() -> int:
         for g in r.games
     ]
     mine = pl.DataFrame(rows, infer_schema_length=None)
-    base = pl.read_parquet(args.beside / "results.parquet").filter(pl.col("weights") == "equal")
+    base = pl.read_parquet(args.beside / RESULTS_PARQUET).filter(pl.col("weights") == "equal")
     print("| opponent | these weights | equal weights | difference [95% CI] | Welch p | paired difference [95% CI] |")
     print("|---|---|---|---|---|---|")
     for opp in [*s["opponents"], None]:

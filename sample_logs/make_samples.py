@@ -47,8 +47,6 @@ REPRODUCTION = "reproduction"
 TOURNAMENT = "tournament"  # sibhetero, kechze and brian, one seed, 10-s games, every game logged
 TRUNCATED = "damaged/brian-null-30s-truncated.mcap"  # brian-null-30s cut at 60% of its bytes
 CUT_FRACTION = 0.6
-# The tournament's per-game records hold each game's wall time: the one thing not compared byte for byte.
-UNSTABLE = (f"{TOURNAMENT}/games/", f"{TOURNAMENT}/games.parquet")
 
 
 def build(root: Path) -> None:
@@ -122,8 +120,7 @@ def check() -> int:
         build(fresh)
         ours, theirs = files(HERE), files(fresh)
         bad = sorted(ours ^ theirs)
-        stable = sorted(f for f in ours & theirs if not f.startswith(UNSTABLE))
-        bad += [f for f in stable if not filecmp.cmp(HERE / f, fresh / f, shallow=False)]
+        bad += [f for f in sorted(ours & theirs) if not filecmp.cmp(HERE / f, fresh / f, shallow=False)]
     for f in bad:
         print(f"differs: {f}", file=sys.stderr)
     print(f"{len(ours)} files compared, {len(bad)} differ")

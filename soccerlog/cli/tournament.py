@@ -9,12 +9,9 @@ from pathlib import Path
 from soccerlog.cli.progress import Progress
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import check_output_dir
+from soccerlog.logs.folders import GAMES_PARQUET, LOGS_DIR, TABLE_MD, TOURNAMENT_MARKER
 from soccerlog.play.game import MAX_GAME_SECONDS, check_game_values
 from soccerlog.play.tournament import (
-    GAMES_DIR,
-    GAMES_PARQUET,
-    LOGS_DIR,
-    TABLE_MD,
     default_workers,
     parse_seeds,
     parse_teams,
@@ -31,10 +28,10 @@ def register(sub: argparse._SubParsersAction) -> None:
         help="play every ordered pair of teams for each seed; write games.parquet and table.md",
         description=(
             "Play a round robin: every ordered pair of distinct teams (so each team plays both sides) for "
-            "each seed, in parallel processes. Each game is recorded as DIR/logs/WEST__EAST__SEED.mcap (unless "
-            "--no-logs) and each finished game is stored at once under DIR/games/; "
-            f"DIR/{GAMES_PARQUET} and DIR/{TABLE_MD} (the cross table) are rebuilt from all stored games. "
-            "Run the same command again to resume an interrupted tournament: stored games are not replayed. "
+            f"each seed, in parallel processes. Every game is recorded as DIR/{LOGS_DIR}/WEST__EAST__SEED.mcap, "
+            f"the tournament's record: DIR/{GAMES_PARQUET} and DIR/{TABLE_MD} (the cross table) are rebuilt "
+            "from every finished log. Run the same command again to resume an interrupted tournament: games "
+            "whose log is finished are not replayed. "
             "DIR must be new, empty or a tournament's own folder (another folder needs --force); one "
             "tournament at a time writes to it."
         ),
@@ -55,9 +52,6 @@ def register(sub: argparse._SubParsersAction) -> None:
     p.add_argument("-o", "--out", required=True, type=Path, metavar="DIR", help="output directory")
     p.add_argument("--force", action="store_true", help="write into DIR even if it holds other files")
     p.add_argument("--quiet", action="store_true", help="no progress report")
-    p.add_argument(
-        "--no-logs", dest="logs", action="store_false", help=f"do not record the games (default: DIR/{LOGS_DIR}/*.mcap)"
-    )
     p.set_defaults(func=run)
 
 
@@ -67,26 +61,23 @@ def run(args: argparse.Namespace) -> int:
     check_game_values(args.seconds, 0, names=("--seconds", "--seeds"))
     if args.workers is not None and args.workers < 1:
         raise UserError(f"--workers must be >= 1, got {args.workers}")
-    out = check_output_dir(args.out, force=args.force, marker=GAMES_DIR)
+    out = check_output_dir(args.out, force=args.force, marker=TOURNAMENT_MARKER)
     fixtures = schedule(teams, seeds)
-    todo, done = pending(fixtures, out, args.seconds, args.logs)
+    todo, done = pending(fixtures, out, args.seconds)
     bar = Progress("tournament", "tournament", total=len(fixtures), initial=done, unit="game", quiet=args.quiet)
     try:
-        report = run_tournament(
-            teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1), logs=args.logs
-        )
+        report = run_tournament(teams, seeds, args.seconds, out, args.workers, on_result=lambda _r: bar.update(1))
     except KeyboardInterrupt:
         bar.close()
-        stored = len(list((out / "games").glob("*.json")))
         print(
-            f"soccerlog tournament: interrupted; {stored} games stored in {out}, tables rebuilt from them; "
-            "run the same command again to resume",
+            f"soccerlog tournament: interrupted; the finished games keep their logs in {out / LOGS_DIR}/, the "
+            "tables are rebuilt from them; run the same command again to resume",
             file=sys.stderr,
         )
         return 130
     bar.close()
     print(
         f"{report.played} games played, {report.already_done} already in {out}; "
-        f"table: {out / TABLE_MD}, games: {out / GAMES_PARQUET}" + (f", logs: {out / LOGS_DIR}/" if args.logs else "")
+        f"table: {out / TABLE_MD}, games: {out / GAMES_PARQUET}, logs: {out / LOGS_DIR}/"
     )
     return 0

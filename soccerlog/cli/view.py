@@ -11,6 +11,7 @@ from soccerlog.cli.logs import add_strict_option, warnings_reported
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import atomic_output, check_output
 from soccerlog.infra.signals import terminate_as_interrupt
+from soccerlog.logs.folders import RUN_LOG
 
 
 def register(sub: argparse._SubParsersAction) -> None:
@@ -78,7 +79,7 @@ def run_dir_view(args: argparse.Namespace) -> int:
 
     if args.web:
         raise UserError("--web shows game logs; save a run with --save RUN.rrd and open it with `rerun RUN.rrd`")
-    out = _rrd_path(args.save or str(Path(args.log).with_suffix(".rrd")), args.force, str(Path(args.log) / "run.mcap"))
+    out = _rrd_path(args.save or str(Path(args.log).with_suffix(".rrd")), args.force, str(Path(args.log) / RUN_LOG))
     with warnings_reported("view"):
         data = run_view.RunData.from_dir(args.log)
     with atomic_output(out, force=args.force) as tmp:

@@ -33,6 +33,7 @@ from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, sequence_paths, train
 from soccerlog.learn.policy import Policy, policy_from_log
 from soccerlog.learn.qlearning import CREDITS, Credit, LearnerSettings
+from soccerlog.logs.folders import generation_dir
 from soccerlog.scoring.reward import Weights
 from soccerlog.sim.types import SIDES, Side
 from soccerlog.teams import make_team
@@ -139,7 +140,7 @@ class Individual:
 
     @property
     def folder(self) -> Path:
-        return Path(self.run_dir) / (self.folder_name or f"g{self.generation:02d}")
+        return Path(self.run_dir) / (self.folder_name or generation_dir(self.generation))
 
     @property
     def stem(self) -> str:

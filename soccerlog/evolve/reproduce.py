@@ -1,7 +1,7 @@
 """The paper's experiment end to end, over seeds: GA runs, then policies trained under equal and under each
 run's best weights, each evaluated against the paper's four opponents on both sides; Table 1 and 2.
 
-Layout of DIR::
+Layout of DIR (its names: ``soccerlog.logs.folders``)::
 
     settings.json              what defines the reproduction (checked on resume, like a run directory)
     ga-0/, ga-1/, ...          one GA run directory per GA run (run seed = r)
@@ -32,10 +32,19 @@ import polars as pl
 
 from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult
-from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, check_settings_dir, evolve
+from soccerlog.evolve.run import EvolveSettings, RunResult, check_settings_dir, evolve
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
+from soccerlog.logs.folders import (
+    BEST_JSON,
+    POLICIES_DIR,
+    RESULTS_PARQUET,
+    TABLE1_MD,
+    TABLE2_MD,
+    ga_run_dir,
+    generation_dir,
+)
 from soccerlog.scoring.metrics import METRIC_NAMES
 from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
@@ -163,16 +172,18 @@ def _reproduce(
         if on_stage is not None:
 
             def start(g: int, n: int, r: int = r, s: EvolveSettings = s) -> None:
-                on_stage(f"GA run {r} (ga-{r}/), generation {g} (g{g:02d}/)", s.population)
+                on_stage(f"GA run {r} ({ga_run_dir(r)}/), generation {g} ({generation_dir(g)}/)", s.population)
 
-        runs.append(evolve(out / f"ga-{r}", s, backend, start, on_result))
+        runs.append(evolve(out / ga_run_dir(r), s, backend, start, on_result))
     weight_sets: dict[str, Weights] = {"equal": Weights.equal()}
+    run_of: dict[str, int] = {}  # a weight set's label -> its GA run (equal has none)
     for r in range(settings.ga_runs):
-        weight_sets[f"ga-{r}"] = load_weights(out / f"ga-{r}" / BEST_JSON)
+        weight_sets[ga_run_dir(r)] = load_weights(out / ga_run_dir(r) / BEST_JSON)
+        run_of[ga_run_dir(r)] = r
     fitness = settings.policy_fitness()
     policies = [
         Individual(
-            str(out / "policies"),
+            str(out / POLICIES_DIR),
             0,
             k,
             tuple(float(x) for x in w.vector),
@@ -195,7 +206,7 @@ def _reproduce(
             rows.append(
                 {
                     "weights": ind.folder_name,
-                    "run": None if ind.folder_name == "equal" else int(ind.folder_name.split("-")[1]),
+                    "run": run_of.get(ind.folder_name),
                     "policy": ind.index,
                     "train_seed": ind.seed,
                     "opponent": game.opponent,
@@ -208,11 +219,11 @@ def _reproduce(
                 }
             )
     results = results_frame(rows)
-    with atomic_file(out / "results.parquet") as tmp:
+    with atomic_file(out / RESULTS_PARQUET) as tmp:
         write_frame(results, tmp, "parquet")
     t1 = table1(results, settings)
     t2 = table2({k: v for k, v in weight_sets.items() if k != "equal"})
-    for name, text in (("table1.md", t1), ("table2.md", t2)):
+    for name, text in ((TABLE1_MD, t1), (TABLE2_MD, t2)):
         atomic_write_text(out / name, text)
     return Reproduction(settings, runs, results, t1, t2)
 

@@ -1,10 +1,10 @@
 """A GA (or CMA-ES) run over reward weights: a directory of logs that resumes from itself.
 
-A run directory holds ``settings.json`` (what defines the run), one folder per generation with every
-individual's training and evaluation logs (``evolve/fitness.py``), the run log ``run.mcap`` (each
-generation's individuals with their fitness, and the best weights so far, on the ``/evolve/*`` channels
-of ``recorder/schema.py``) and ``best.json`` (the best weights so far, a weights file that ``record``,
-``train`` and ``rescore`` take).
+A run directory (its names: ``soccerlog.logs.folders``) holds ``settings.json`` (what defines the run), one
+folder per generation with every individual's training and evaluation logs (``evolve/fitness.py``), the run
+log ``run.mcap`` (each generation's individuals with their fitness, and the best weights so far, on the
+``/evolve/*`` channels of ``recorder/schema.py``) and ``best.json`` (the best weights so far, a weights file
+that ``record``, ``train`` and ``rescore`` take).
 
 Resuming: the optimiser is deterministic given the run seed, so a rerun replays ask/tell from the first
 generation, reading the fitness of every individual whose logs are complete and playing only the rest.
@@ -34,12 +34,10 @@ from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResu
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
+from soccerlog.logs.folders import BEST_JSON, RUN_LOG, SETTINGS_JSON
 from soccerlog.play.game import MAX_SEED
 from soccerlog.scoring.reward import Weights
 
-SETTINGS_JSON = "settings.json"
-RUN_LOG = "run.mcap"
-BEST_JSON = "best.json"
 OPTIMIZERS = ("ga", "cma")
 
 

@@ -34,10 +34,10 @@ import recorder
 from recorder.arrays import ActionArrays, DecisionArrays, Event, MetricArrays, RewardArrays, StateArrays
 from soccerlog import __version__
 from soccerlog.infra.outputs import OutputLock, check_output, commit, lock_partial, partial_path
-from soccerlog.play.game import GameConfig, GameResult, TickRecord
 from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.scoring.reward import SIDES, RewardVariant, Weights
 from soccerlog.scoring.ticks import goal_codes, score_ticks
+from soccerlog.sim.game import GameConfig, GameResult, TickRecord
 from soccerlog.sim.world import World
 
 PACKAGES = ("soccerlog", "numpy", "pymunk", "mcap", "protobuf", "rerun-sdk", "polars")

@@ -1,19 +1,20 @@
 """The tick loop of one game. Each tick (commands, state, events) is handed to sinks; recording is one
 sink among others, so a game without sinks pays nothing for them.
+
+The game's data (``GameConfig``, ``TickRecord``, ``GameResult``, ``Sink``) are defined in ``soccerlog.sim.game``,
+below the sinks that record a game (``soccerlog.logs``), and imported from here as before.
 """
 
 from __future__ import annotations
 
 import math
 from collections.abc import Callable, Sequence
-from dataclasses import dataclass, field
-from typing import NamedTuple, Protocol, cast
+from typing import cast
 
 import numpy as np
 
 from soccerlog.infra.errors import UserError
-from soccerlog.sim.config import SimConfig
-from soccerlog.sim.types import Command
+from soccerlog.sim.game import GameConfig, GameResult, Sink, TickRecord
 from soccerlog.sim.world import TickEvent, World
 from soccerlog.teams import Team, make_team
 
@@ -42,64 +43,6 @@ def check_game_values(
         raise UserError(f"{s_name} {seconds:g} is shorter than one tick ({tick_s:g} s)")
     if not 0 <= seed <= MAX_SEED:
         raise UserError(f"{seed_name} must be in 0..{MAX_SEED} (2**63 - 1), got {seed}")
-
-
-@dataclass(frozen=True)
-class GameConfig:
-    """What defines a game: the same config gives the same game, tick for tick.
-
-    >>> GameConfig("brian", "null", seconds=1.0).ticks
-    20
-    """
-
-    west: str
-    east: str
-    seconds: float = 600.0
-    seed: int = 0
-    sim: SimConfig = field(default_factory=SimConfig)
-
-    @property
-    def ticks(self) -> int:
-        return self.sim.ticks_for(self.seconds)
-
-
-class TickRecord(NamedTuple):
-    """Everything of one tick: the commands decided in it and the state after it (see World.snapshot)."""
-
-    tick: int
-    commands: tuple[Command, ...]  # robot index order: west 0..4, east 0..4
-    state: tuple[float, ...]
-    score: tuple[int, int]
-    events: list[TickEvent]
-
-
-@dataclass(frozen=True)
-class GameResult:
-    config: GameConfig
-    ticks: int
-    score_west: int
-    score_east: int
-    events: tuple[TickEvent, ...]
-
-    def to_dict(self) -> dict[str, object]:
-        c = self.config
-        return {
-            "west": c.west,
-            "east": c.east,
-            "seed": c.seed,
-            "ticks": self.ticks,
-            "score": {"west": self.score_west, "east": self.score_east},
-        }
-
-
-class Sink(Protocol):
-    """Receives a game as it is played; `end` is called also when the game stops early."""
-
-    def start(self, config: GameConfig, world: World) -> None: ...
-
-    def tick(self, record: TickRecord) -> None: ...
-
-    def end(self, result: GameResult) -> None: ...
 
 
 def game_rngs(seed: int) -> tuple[np.random.Generator, np.random.Generator, np.random.Generator]:

@@ -1,72 +1,61 @@
 """A round-robin tournament of scripted teams: the schedule, games in a process pool, resume, the table.
 
 Every ordered pair of distinct teams plays once per seed, so each pairing is played with both side
-assignments. Each game is recorded as an MCAP log, DIR/logs/<west>__<east>__<seed>.mcap (unless `logs` is
-off: ``--no-logs``), and each finished game is written at once as one small JSON file under DIR/games/
-(written to a temporary name, then renamed, so a file is either whole or absent); `games.parquet` and
-`table.md` are rebuilt from every game file present. A run that is interrupted or killed therefore resumes
-by skipping the games already in DIR/games/ (and, with logs, in DIR/logs/). The same table is rebuilt from
-the logs alone by ``records_from_logs``.
+assignments. Every game is recorded as an MCAP log, DIR/logs/<west>__<east>__<seed>.mcap (the folder's layout:
+``soccerlog.logs.folders``), and the logs are the tournament's record: `games.parquet` and `table.md` are
+rebuilt from every finished log (``folders.records_from_logs``) after each run, also an interrupted one. A log
+is finished once its game is: until then it is ``.partial`` (``soccerlog.infra.outputs``), so a run that is
+interrupted or killed resumes by skipping the games whose log is finished and playing the others again.
 """
 
 from __future__ import annotations
 
-import json
 import math
-import os
 import time
 from collections.abc import Callable, Iterable, Sequence
-from dataclasses import asdict, dataclass
+from dataclasses import dataclass
 from pathlib import Path
 
-import polars as pl
-
-import recorder
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
 from soccerlog.infra.pool import default_workers, run_tasks
 from soccerlog.infra.signals import interrupts_held
+from soccerlog.logs.folders import (
+    GAMES_PARQUET,
+    LOGS_DIR,
+    TABLE_MD,
+    Fixture,
+    GameRecord,
+    games_frame,
+    log_path,
+    records_from_logs,
+)
 from soccerlog.play.game import MAX_SEED, GameConfig, play_game
 from soccerlog.teams import make_team
 
-GAMES_DIR = "games"
-LOGS_DIR = "logs"
-GAMES_PARQUET = "games.parquet"
-TABLE_MD = "table.md"
+__all__ = [
+    "MAX_SEEDS",
+    "Fixture",
+    "GameRecord",
+    "PairStats",
+    "TournamentReport",
+    "cross_stats",
+    "default_workers",
+    "parse_seeds",
+    "parse_teams",
+    "pending",
+    "play_fixture",
+    "rebuild",
+    "render_table",
+    "run_fixtures",
+    "run_tournament",
+    "schedule",
+    "standings",
+]
+
 POINTS_WIN, POINTS_DRAW = 3, 1
 #: The most seeds one tournament takes (56 games per seed for 8 teams): more would not fit in memory or time.
 MAX_SEEDS = 100_000
-
-
-@dataclass(frozen=True)
-class Fixture:
-    """One game of the schedule."""
-
-    west: str
-    east: str
-    seed: int
-
-    @property
-    def key(self) -> str:
-        return f"{self.west}__{self.east}__{self.seed}"
-
-
-@dataclass(frozen=True)
-class GameRecord:
-    """The result of one game, as stored in DIR/games/<key>.json and as a row of games.parquet."""
-
-    west: str
-    east: str
-    seed: int
-    seconds: float
-    goals_west: int
-    goals_east: int
-    ticks: int
-    wall_s: float
-
-    @property
-    def fixture(self) -> Fixture:
-        return Fixture(self.west, self.east, self.seed)
 
 
 # ------------------------------------------------------------------------------------------ schedule
@@ -121,87 +110,34 @@ def schedule(teams: Sequence[str], seeds: Sequence[int]) -> list[Fixture]:
 
 
 # ------------------------------------------------------------------------------------------- playing
-def log_path(logs_dir: Path, fixture: Fixture) -> Path:
-    """Where the log of a game of the schedule goes."""
-    return logs_dir / f"{fixture.key}.mcap"
+def play_fixture(fixture: Fixture, seconds: float, out_dir: Path) -> GameRecord:
+    """Play one game of the schedule (this runs in a worker process), recorded as its log in DIR/logs/ (in
+    this process: pool workers cannot fork a writer; an unfinished log of a killed run is replaced)."""
+    from soccerlog.logs.recording import RecordingSink  # the recorder's writer, loaded where games are played
 
-
-def play_fixture(fixture: Fixture, seconds: float, logs_dir: Path | None = None) -> GameRecord:
-    """Play one game of the schedule (this runs in a worker process), recorded in `logs_dir` when given
-    (in this process: pool workers cannot fork a writer; an unfinished log of a killed run is replaced)."""
-    start = time.perf_counter()
-    sinks = []
-    if logs_dir is not None:
-        from soccerlog.logs.recording import RecordingSink  # the recorder's writer, only where games are recorded
-
-        logs_dir.mkdir(parents=True, exist_ok=True)
-        extra = {"tournament": {"fixture": fixture.key}}
-        sinks.append(RecordingSink(log_path(logs_dir, fixture), background=False, force=True, extra_config=extra))
-    config = GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed)
-    result = play_game(config, sinks=sinks)
+    path = log_path(out_dir, fixture)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    extra = {"tournament": {"fixture": fixture.key}}
+    sink = RecordingSink(path, background=False, force=True, extra_config=extra)
+    result = play_game(GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed), sinks=[sink])
     return GameRecord(
-        fixture.west,
-        fixture.east,
-        fixture.seed,
-        seconds,
-        result.score_west,
-        result.score_east,
-        result.ticks,
-        time.perf_counter() - start,
+        fixture.west, fixture.east, fixture.seed, seconds, result.score_west, result.score_east, result.ticks
     )
 
 
-def _play_star(args: tuple[Fixture, float, Path | None]) -> GameRecord:
+def _play_star(args: tuple[Fixture, float, Path]) -> GameRecord:
     return play_fixture(*args)
 
 
 def run_fixtures(
-    fixtures: Sequence[Fixture],
-    seconds: float,
-    workers: int,
-    on_result: Callable[[GameRecord], None],
-    logs_dir: Path | None = None,
+    fixtures: Sequence[Fixture], seconds: float, workers: int, on_result: Callable[[GameRecord], None], out_dir: Path
 ) -> None:
-    """Play `fixtures`, `workers` at a time (in this process when 1; ``soccerlog.infra.pool``), calling
-    `on_result` as each ends; each game is recorded in `logs_dir` when given.
+    """Play `fixtures`, `workers` at a time (in this process when 1; ``soccerlog.infra.pool``), each recorded
+    in DIR/logs/, calling `on_result` as each ends.
 
     On KeyboardInterrupt the pool is terminated (games under way are dropped) and the interrupt re-raised.
     """
-    run_tasks(_play_star, [(f, seconds, logs_dir) for f in fixtures], workers, on_result)
-
-
-# -------------------------------------------------------------------------------------------- storage
-def save_game(out_dir: Path, record: GameRecord) -> None:
-    games = out_dir / GAMES_DIR
-    games.mkdir(parents=True, exist_ok=True)
-    atomic_write_text(games / f"{record.fixture.key}.json", json.dumps(asdict(record), sort_keys=True) + "\n")
-
-
-def load_games(out_dir: Path) -> list[GameRecord]:
-    """Every game stored under DIR/games/, sorted by (seed, west, east); damaged files are UserErrors."""
-    games = out_dir / GAMES_DIR
-    records = []
-    for path in sorted(games.glob("*.json")) if games.is_dir() else []:
-        try:
-            records.append(GameRecord(**json.loads(path.read_text(encoding="utf-8"))))
-        except (ValueError, TypeError) as exc:
-            raise UserError(f"{path} is not a game record ({exc}); delete it to replay that game") from None
-    return sorted(records, key=lambda r: (r.seed, r.west, r.east))
-
-
-def games_frame(records: Iterable[GameRecord]) -> pl.DataFrame:
-    rows = [asdict(r) for r in records]
-    schema = {
-        "west": pl.Utf8,
-        "east": pl.Utf8,
-        "seed": pl.Int64,
-        "seconds": pl.Float64,
-        "goals_west": pl.Int64,
-        "goals_east": pl.Int64,
-        "ticks": pl.Int64,
-        "wall_s": pl.Float64,
-    }
-    return pl.DataFrame(rows, schema=schema)
+    run_tasks(_play_star, [(f, seconds, out_dir) for f in fixtures], workers, on_result)
 
 
 # ---------------------------------------------------------------------------------------------- table
@@ -294,8 +230,8 @@ def render_table(records: Sequence[GameRecord]) -> str:
 
 
 def rebuild(out_dir: Path) -> list[GameRecord]:
-    """Rewrite games.parquet and table.md from every game stored in DIR; return the records."""
-    records = load_games(out_dir)
+    """Rewrite games.parquet and table.md from every finished game log in DIR; return the records."""
+    records = records_from_logs(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
     with atomic_file(out_dir / GAMES_PARQUET) as tmp:
         write_frame(games_frame(records), tmp, "parquet")
@@ -318,19 +254,16 @@ class TournamentReport:
     wall_s: float
 
 
-def pending(
-    fixtures: Sequence[Fixture], out_dir: Path, seconds: float, logs: bool = False
-) -> tuple[list[Fixture], int]:
-    """The fixtures not yet stored in DIR (with `logs`: or whose log is missing), and how many were; games
-    of another length are a UserError."""
+def pending(fixtures: Sequence[Fixture], out_dir: Path, seconds: float) -> tuple[list[Fixture], int]:
+    """The fixtures whose log in DIR/logs/ is not finished (missing, ``.partial``, or without the end of a
+    complete game), and how many are; games of another length in DIR are a UserError."""
     done: set[Fixture] = set()
-    for r in load_games(out_dir):
+    for r in records_from_logs(out_dir):
         if not math.isclose(r.seconds, seconds):
             raise UserError(
                 f"{out_dir} already holds games of {r.seconds:g} s; use --seconds {r.seconds:g} or another -o"
             )
-        if not logs or log_path(out_dir / LOGS_DIR, r.fixture).is_file():
-            done.add(r.fixture)
+        done.add(r.fixture)
     todo = [f for f in fixtures if f not in done]
     return todo, len(fixtures) - len(todo)
 
@@ -342,18 +275,18 @@ def run_tournament(
     out_dir: Path,
     workers: int | None = None,
     on_result: Callable[[GameRecord], None] | None = None,
-    logs: bool = True,
 ) -> TournamentReport:
-    """Play every game of the schedule not yet in `out_dir`, store each as it ends, rebuild the outputs.
+    """Play every game of the schedule whose log in `out_dir` is not finished, then rebuild the outputs from
+    the logs.
 
-    On KeyboardInterrupt the games finished so far stay stored, the outputs are rebuilt from them and the
+    On KeyboardInterrupt the games finished so far keep their logs, the outputs are rebuilt from them and the
     interrupt is re-raised. `out_dir` is locked for the run (`outputs.locked_dir`): a second tournament
-    writing to it fails at once with a UserError. With `logs`, every game is recorded in DIR/logs/ (a game
-    stored without its log is played again).
+    writing to it fails at once with a UserError.
     """
     fixtures = schedule(teams, seeds)
     with locked_dir(out_dir):
-        return _run_locked(fixtures, seconds, out_dir, workers, on_result, logs)
+        (out_dir / LOGS_DIR).mkdir(exist_ok=True)  # the folder is a tournament's own from the start
+        return _run_locked(fixtures, seconds, out_dir, workers, on_result)
 
 
 def _run_locked(
@@ -362,56 +295,19 @@ def _run_locked(
     out_dir: Path,
     workers: int | None,
     on_result: Callable[[GameRecord], None] | None,
-    logs: bool,
 ) -> TournamentReport:
-    todo, done_before = pending(fixtures, out_dir, seconds, logs)
+    todo, done_before = pending(fixtures, out_dir, seconds)
     played = 0
 
-    def store(record: GameRecord) -> None:
+    def count(record: GameRecord) -> None:
         nonlocal played
-        save_game(out_dir, record)
         played += 1
         if on_result is not None:
             on_result(record)
 
     start = time.perf_counter()
     try:
-        run_fixtures(todo, seconds, workers or default_workers(), store, out_dir / LOGS_DIR if logs else None)
+        run_fixtures(todo, seconds, workers or default_workers(), count, out_dir)
     finally:
         _rebuild_uninterrupted(out_dir)
     return TournamentReport(len(fixtures), done_before, played, time.perf_counter() - start)
-
-
-# ---------------------------------------------------------------------------------------- from logs
-def record_from_log(path: str | os.PathLike[str]) -> GameRecord | None:
-    """The game record of a finished tournament game log (teams, seed, length and the score of its
-    ``game_end`` event; ``wall_s`` is not in a log: 0), or None for a log that did not end."""
-    log = recorder.open_quietly(path)
-    game = log.config.get("game") or {}
-    end = next((e for e in reversed(log.events) if e.kind == "game_end"), None)
-    if end is None:
-        return None
-    return GameRecord(
-        str(game["west"]),
-        str(game["east"]),
-        int(game["seed"]),
-        float(game["seconds"]),
-        int(end.detail["west"]),
-        int(end.detail["east"]),
-        int(end.detail["ticks"]),
-        0.0,
-    )
-
-
-def records_from_logs(out_dir: Path) -> list[GameRecord]:
-    """The records of every finished game log in DIR/logs/, sorted as ``load_games`` sorts: the table
-    (``render_table``) rebuilt from the logs alone. A file that is no log is a UserError."""
-    records = []
-    for path in sorted((out_dir / LOGS_DIR).glob("*.mcap")):
-        try:
-            record = record_from_log(path)
-        except (recorder.LogError, KeyError, TypeError, ValueError) as exc:
-            raise UserError(f"{path} is not a tournament game log ({exc})") from None
-        if record is not None:
-            records.append(record)
-    return sorted(records, key=lambda r: (r.seed, r.west, r.east))

@@ -1,4 +1,5 @@
-"""The SoccerBots simulator: rules and constants, the world (pymunk bodies and the tick), observations.
+"""The SoccerBots simulator: rules and constants, the world (pymunk bodies and the tick), observations, and one
+game as data (``game``: its config, each tick's record, its result, the sink protocol).
 
 Knows nothing of teams' internals, metrics or logging.
 """

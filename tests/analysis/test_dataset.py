@@ -19,9 +19,10 @@ from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.run import EvolveSettings, evolve
 from soccerlog.learn.games import train
+from soccerlog.logs.folders import records_from_logs
 from soccerlog.logs.recording import RecordingSink
 from soccerlog.play.game import GameConfig, play_game
-from soccerlog.play.tournament import cross_stats, load_games, records_from_logs, render_table, run_tournament
+from soccerlog.play.tournament import cross_stats, run_tournament
 from soccerlog.scoring.reward import Weights, score_rate
 
 SAMPLES = Path(__file__).resolve().parents[2] / "sample_logs"
@@ -216,16 +217,15 @@ def test_a_list_of_logs_and_no_logs(tmp_path: Path) -> None:
         _ = open_dataset(tmp_path).games
 
 
-def test_the_tournament_table_is_rebuilt_from_its_logs(tmp_path: Path) -> None:
+def test_the_dataset_of_a_tournament_gives_its_cross_table(tmp_path: Path) -> None:
     out = tmp_path / "t"
     run_tournament(["brian", "basic", "null"], [1], 20.0, out, workers=2)
     logs = sorted(p.name for p in (out / "logs").iterdir())
-    assert logs == sorted(f"{r.west}__{r.east}__{r.seed}.mcap" for r in load_games(out)) and len(logs) == 6
-    assert render_table(records_from_logs(out)) == (out / "table.md").read_text()
+    assert logs == sorted(f"{r.west}__{r.east}__{r.seed}.mcap" for r in records_from_logs(out)) and len(logs) == 6
     games = open_dataset(out).games
     assert set(games["kind"]) == {"tournament"} and games["score_west"].sum() + games["score_east"].sum() > 0
     table = cross_table(games)
-    stats = cross_stats(load_games(out))
+    stats = cross_stats(records_from_logs(out))
     expected = sorted(
         (a, b, s.games, s.goal_diff, s.wins, s.draws, s.losses, s.points)
         for a, row in stats.items()

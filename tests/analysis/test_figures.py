@@ -139,7 +139,7 @@ def test_cross_table_matches_the_tournament_table(tmp_path):
     rng = np.random.default_rng(4)
     teams = ["basic", "brian", "kechze", "null"]
     records = [
-        GameRecord(w, e, s, 30.0, int(rng.integers(0, 5)), int(rng.integers(0, 5)), 600, 0.1)
+        GameRecord(w, e, s, 30.0, int(rng.integers(0, 5)), int(rng.integers(0, 5)), 600)
         for s in range(3)
         for w in teams
         for e in teams

@@ -1,4 +1,4 @@
-"""`soccerlog index DIR` and `tournament --no-logs`: the catalog written, bad input as one line each."""
+"""`soccerlog index DIR`: the catalog written, bad input as one line each."""
 
 from __future__ import annotations
 
@@ -92,16 +92,6 @@ def test_index_of_nothing_to_index_exits_2_with_one_line(tmp_path: Path, setup: 
     assert done.stderr.strip().splitlines()[-1] == f"soccerlog index: {message.format(d=d)}"
     assert "Traceback" not in done.stderr
     assert not (d / CATALOG_NAME).exists()
-
-
-def test_tournament_no_logs_records_nothing(tmp_path: Path, capsys: pytest.CaptureFixture[str]) -> None:
-    out = tmp_path / "t"
-    args = ["tournament", "--teams", "null,brian", "--seeds", "1", "--seconds", "2", "--workers", "1", "-o", str(out)]
-    assert main([*args, "--no-logs"]) == 0
-    assert not (out / "logs").exists() and len(list((out / "games").iterdir())) == 2
-    assert main(args) == 0  # with logs, the games stored without their logs are played again, recorded
-    assert "2 games played, 0 already in" in capsys.readouterr().out
-    assert sorted(p.name for p in (out / "logs").iterdir()) == ["brian__null__1.mcap", "null__brian__1.mcap"]
 
 
 def test_a_second_index_of_the_same_folder_while_one_runs_is_refused(

@@ -17,7 +17,9 @@ from analysis import figures
 from analysis.report import build_report, detect, markdown_to_html
 from recorder.schema import sim_time_s
 from soccerlog.cli.main import main
-from soccerlog.play.tournament import GameRecord, rebuild, save_game
+from soccerlog.infra.errors import UserError
+from soccerlog.logs.folders import records_from_logs
+from soccerlog.play.tournament import rebuild
 
 
 def run_report(path: Path, out: Path, *extra: str) -> int:
@@ -137,23 +139,26 @@ def test_report_of_a_reproduction(tmp_path, reproduction):
 
 
 @pytest.mark.slow
-def test_report_of_a_tournament_with_its_logs(tmp_path, game_log):
+def test_report_of_a_tournament_from_its_logs(tmp_path, game_log):
     t = tmp_path / "tour"
-    for seed, (gw, ge) in enumerate([(2, 0), (1, 1)]):
-        save_game(t, GameRecord("brian", "basic", seed, 30.0, gw, ge, 600, 0.1))
-        save_game(t, GameRecord("basic", "brian", seed, 30.0, ge, gw + 1, 600, 0.1))
-    rebuild(t)
-    assert detect(t) == "tournament"
-    _, rep = build_report(t)
-    assert figures_of(rep) == ["cross_table.png"]
-    (t / "logs").mkdir()
-    shutil.copy(game_log, t / "logs" / "brian__basic__1.mcap")
+    (t / "logs").mkdir(parents=True)
     (t / "logs" / "notes.txt").write_text("not a log")
+    assert detect(t) == "tournament"  # its folder of logs marks it
+    with pytest.raises(UserError, match="the tournament has no finished game yet"):
+        build_report(t)
+    shutil.copy(game_log, t / "logs" / "brian__basic__1.mcap")
+    rebuild(t)  # table.md from the logs
     _, rep = build_report(t)
     assert figures_of(rep) == ["cross_table.png", "heatmaps.png", "metric_goal_correlation.png"]
+    cells = next(x for x in tables(rep) if "goal_diff_mean" in x.columns)
+    record = records_from_logs(t)[0]
+    assert cells.filter(pl.col("team") == "brian").select("games", "goal_diff").row(0) == (
+        1,
+        record.goals_west - record.goals_east,
+    )
     assert run_report(t, tmp_path / "out") == 0
     md, _ = check_files(tmp_path / "out")
-    assert "Tournament cross table" in md
+    assert "Tournament cross table" in md and "The cross table recomputed from the 1 game logs." in md
 
 
 @pytest.mark.slow

@@ -1,9 +1,8 @@
-"""The tournament: schedule, seeds, storage and resume, the cross table, the CLI."""
+"""The tournament: schedule, seeds, its logs as the record and resume, the cross table, the CLI."""
 
 from __future__ import annotations
 
 import contextlib
-import json
 import multiprocessing
 import os
 import resource
@@ -19,11 +18,13 @@ import pytest
 
 from soccerlog.cli.main import main
 from soccerlog.infra.errors import UserError
+from soccerlog.infra.outputs import partial_path
+from soccerlog.logs.folders import GAMES_SCHEMA, Fixture, GameRecord, games_frame, log_path, records_from_logs
+from soccerlog.logs.recording import RecordingSink
+from soccerlog.play.game import GameConfig, play_game
 from soccerlog.play.tournament import (
     MAX_SEEDS,
-    GameRecord,
     cross_stats,
-    load_games,
     parse_seeds,
     parse_teams,
     render_table,
@@ -117,7 +118,7 @@ def test_schedule_plays_every_ordered_pair_for_each_seed():
 
 
 def rec(west, east, gw, ge, seed=1):
-    return GameRecord(west, east, seed, 600.0, gw, ge, 12000, 1.0)
+    return GameRecord(west, east, seed, 600.0, gw, ge, 12000)
 
 
 def test_cross_table_and_standings_from_hand_made_results():
@@ -152,6 +153,8 @@ def test_tournament_writes_games_and_table_and_resumes_without_replaying(tmp_pat
     assert frame.columns[:7] == ["west", "east", "seed", "seconds", "goals_west", "goals_east", "ticks"]
     assert frame.height == 2 and set(frame["ticks"]) == {20}
     assert "# Tournament cross table" in (out / "table.md").read_text()
+    assert sorted(p.name for p in out.iterdir()) == ["games.parquet", "logs", "table.md"]  # no other record
+    assert sorted(p.name for p in (out / "logs").iterdir()) == ["brian__null__1.mcap", "null__brian__1.mcap"]
     again = run_tournament(["null", "brian"], [1], SHORT_S, out, workers=1)
     assert again.played == 0 and again.already_done == 2
     more = run_tournament(["null", "brian"], [1, 2], SHORT_S, out, workers=1)
@@ -170,13 +173,13 @@ def test_an_interrupted_tournament_leaves_a_consistent_directory_and_resumes(tmp
 
     with pytest.raises(KeyboardInterrupt):
         run_tournament(["null", "basic", "brian"], [1], SHORT_S, out, workers=1, on_result=stop_after_two)
-    assert len(load_games(out)) == 2
+    assert len(records_from_logs(out)) == 2
     assert pl.read_parquet(out / "games.parquet").height == 2
     assert "2 games" in (out / "table.md").read_text()
     assert not list(out.rglob(".*tmp*"))
     report = run_tournament(["null", "basic", "brian"], [1], SHORT_S, out, workers=1)
     assert (report.already_done, report.played) == (2, 4)
-    assert len(load_games(out)) == 6
+    assert len(records_from_logs(out)) == 6
 
 
 def test_games_of_another_length_are_refused(tmp_path):
@@ -186,12 +189,50 @@ def test_games_of_another_length_are_refused(tmp_path):
         run_tournament(["null", "brian"], [1], 2.0, out, workers=1)
 
 
-def test_a_damaged_game_file_is_a_user_error(tmp_path):
+def test_a_file_in_the_logs_that_is_no_log_is_a_user_error_naming_it(tmp_path):
     out = tmp_path / "t"
-    (out / "games").mkdir(parents=True)
-    (out / "games" / "null__brian__1.json").write_text("{not json")
-    with pytest.raises(UserError, match="delete it"):
-        load_games(out)
+    (out / "logs").mkdir(parents=True)
+    (out / "logs" / "null__brian__1.mcap").write_text("not a log")
+    with pytest.raises(UserError, match=r"null__brian__1\.mcap is not a tournament game log .*; delete it to replay"):
+        run_tournament(["null", "brian"], [1], SHORT_S, out, workers=1)
+    assert records_from_logs(tmp_path / "nothing-here") == []
+
+
+def _cut_short(out: Path, fixture: Fixture, seconds: float) -> None:
+    """The log of `fixture` as a game stopped by Ctrl-C in this process leaves it: named .mcap, with a
+    game_end event that says ``interrupted``."""
+    path = log_path(out, fixture)
+    path.parent.mkdir(parents=True, exist_ok=True)
+    sink = RecordingSink(path, background=False, extra_config={"tournament": {"fixture": fixture.key}})
+    ticks = iter(range(10**9))
+    play_game(
+        GameConfig(fixture.west, fixture.east, seconds=seconds, seed=fixture.seed),
+        [sink],
+        stop=lambda: next(ticks) == 5,
+    )
+
+
+def test_games_whose_log_is_not_finished_are_played_again(tmp_path: Path) -> None:
+    """Resume reads the logs: a finished log is kept; a .partial (a killed run) and a log of a game cut short
+    (its game_end says interrupted) are played again and replaced; the table counts finished games only."""
+    out = tmp_path / "t"
+    run_tournament(["null", "brian", "basic"], [1], SHORT_S, out, workers=1)
+    kept, killed, cut = Fixture("null", "brian", 1), Fixture("brian", "basic", 1), Fixture("basic", "null", 1)
+    kept_bytes = log_path(out, kept).read_bytes()
+    log_path(out, killed).rename(partial_path(log_path(out, killed)))
+    log_path(out, cut).unlink()
+    _cut_short(out, cut, SHORT_S)
+    assert {r.fixture for r in records_from_logs(out)} == {f for f in schedule(["null", "brian", "basic"], [1])} - {
+        killed,
+        cut,
+    }
+    played: list[GameRecord] = []
+    report = run_tournament(["null", "brian", "basic"], [1], SHORT_S, out, workers=1, on_result=played.append)
+    assert (report.already_done, report.played) == (4, 2)
+    assert {r.fixture for r in played} == {killed, cut}
+    assert len(records_from_logs(out)) == 6 and "6 games" in (out / "table.md").read_text()
+    assert log_path(out, kept).read_bytes() == kept_bytes  # a finished game is not replayed
+    assert not partial_path(log_path(out, killed)).exists()
 
 
 @contextlib.contextmanager
@@ -209,7 +250,7 @@ def memory_capped(extra_bytes: int = 1 << 30) -> Iterator[None]:
 
 
 def _results(out: Path) -> dict[tuple[str, str], tuple[int, int]]:
-    return {(r.west, r.east): (r.goals_west, r.goals_east) for r in load_games(out)}
+    return {(r.west, r.east): (r.goals_west, r.goals_east) for r in records_from_logs(out)}
 
 
 @pytest.fixture(scope="module")
@@ -245,7 +286,7 @@ def test_points_and_cross_table_from_real_results(played: tuple[Path, Path]) -> 
         for row in TABLE_ROWS:
             assert row in table
         assert "Goals per game: 1.00 (0.50 by the west side, 0.50 by the east side)." in table
-        order = standings(cross_stats(load_games(out)))
+        order = standings(cross_stats(records_from_logs(out)))
         assert [(t, ppg, s.wins, s.draws, s.losses, s.goal_diff) for t, ppg, s in order] == [
             ("aik", 3.0, 4, 0, 0, 5),
             ("brian", 1.0, 1, 1, 2, -1),
@@ -266,7 +307,7 @@ def test_workers_leave_ctrl_c_to_the_parent() -> None:
         signal.signal(signal.SIGTERM, previous[1])
 
 
-def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch) -> None:
+def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch, tmp_path: Path) -> None:
     """Ctrl-C while the pool plays: the pool is terminated (games under way dropped, not waited for)."""
     import multiprocessing.pool
 
@@ -286,7 +327,7 @@ def test_an_interrupt_terminates_the_worker_pool(monkeypatch: pytest.MonkeyPatch
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        run_fixtures(fixtures, 30.0, 2, interrupt)
+        run_fixtures(fixtures, 30.0, 2, interrupt, tmp_path)
     assert len(seen) == 1
     assert terminated == [2]  # the pool's two workers were running games when it was terminated
     assert multiprocessing.active_children() == []  # and they were stopped and joined
@@ -313,7 +354,7 @@ def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resum
     ]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, start_new_session=True)
     deadline = time.monotonic() + 120
-    while len(list((out / "games").glob("*.json"))) < 2 and time.monotonic() < deadline:
+    while len(list((out / "logs").glob("*.mcap"))) < 2 and time.monotonic() < deadline:  # finished logs
         time.sleep(0.1)
     workers = [int(p) for p in Path(f"/proc/{proc.pid}/task/{proc.pid}/children").read_text().split()]
     os.killpg(proc.pid, signal.SIGINT)  # as Ctrl-C in a terminal: the parent and every worker
@@ -324,7 +365,7 @@ def test_ctrl_c_to_the_process_group_stops_a_parallel_tournament_leaving_a_resum
     assert all(
         not Path(f"/proc/{pid}").exists() or "State:\tZ" in Path(f"/proc/{pid}/status").read_text() for pid in workers
     )
-    stored = load_games(out)
+    stored = records_from_logs(out)
     assert 2 <= len(stored) < 18 and pl.read_parquet(out / "games.parquet").height == len(stored)
     assert f"{len(stored)} games" in (out / "table.md").read_text()
 
@@ -334,9 +375,9 @@ def test_cli_tournament(tmp_path, capsys):
     argv = ["tournament", "--teams", "null,brian", "--seeds", "1,2", "--seconds", "1", "--workers", "1", "-o", str(out)]
     assert main(argv) == 0
     assert "4 games played" in capsys.readouterr().out
-    stored = sorted(p.name for p in (out / "games").glob("*.json"))
-    assert stored[0] == "brian__null__1.json"
-    assert json.loads((out / "games" / stored[0]).read_text())["ticks"] == 20
+    logs = sorted(p.name for p in (out / "logs").iterdir())
+    assert logs == ["brian__null__1.mcap", "brian__null__2.mcap", "null__brian__1.mcap", "null__brian__2.mcap"]
+    assert {r.ticks for r in records_from_logs(out)} == {20}
     assert main(argv) == 0
     assert "0 games played, 4 already" in capsys.readouterr().out
 
@@ -369,38 +410,25 @@ def test_cli_interrupt_prints_one_line_and_exits_130(tmp_path, capsys, monkeypat
     assert len(err) == 1 and "run the same command again to resume" in err[0]
 
 
-def test_a_fixture_plays_into_a_full_game_record() -> None:
-    from soccerlog.play.tournament import Fixture, play_fixture
+def test_a_fixture_plays_into_a_full_game_record_and_its_log(tmp_path: Path) -> None:
+    from soccerlog.logs.folders import record_from_log
+    from soccerlog.play.tournament import play_fixture
 
-    record = play_fixture(Fixture("aik", "null", 1), 20.0)
+    record = play_fixture(Fixture("aik", "null", 1), 20.0, tmp_path)
     assert (record.west, record.east, record.seed, record.seconds) == ("aik", "null", 1, 20.0)
     assert (record.goals_west, record.goals_east, record.ticks) == (*RESULTS[("aik", "null")], 400)
-    assert record.wall_s > 0 and record.fixture == Fixture("aik", "null", 1)
-    assert Fixture("aik", "null", 1).key == "aik__null__1"
+    assert record.fixture == Fixture("aik", "null", 1) and Fixture("aik", "null", 1).key == "aik__null__1"
+    assert record_from_log(tmp_path / "logs" / "aik__null__1.mcap") == record  # the log holds the same record
 
 
-def test_stored_games_round_trip_sorted_and_damage_is_named(tmp_path: Path) -> None:
-    from soccerlog.play.tournament import games_frame, save_game
+def test_records_from_logs_sorted_and_the_games_frame(tmp_path: Path) -> None:
+    from soccerlog.play.tournament import play_fixture
 
-    records = [rec("b", "a", 1, 0, seed=2), rec("a", "b", 2, 2, seed=1), rec("b", "a", 0, 3, seed=1)]
-    for r in records:
-        save_game(tmp_path, r)
-    stored = tmp_path / "games" / "a__b__1.json"
-    assert json.loads(stored.read_text()) == {
-        "west": "a",
-        "east": "b",
-        "seed": 1,
-        "seconds": 600.0,
-        "goals_west": 2,
-        "goals_east": 2,
-        "ticks": 12000,
-        "wall_s": 1.0,
-    }
-    assert stored.read_text().endswith("\n") and list(json.loads(stored.read_text())) == sorted(
-        json.loads(stored.read_text())
-    )
-    assert [(r.seed, r.west) for r in load_games(tmp_path)] == [(1, "a"), (1, "b"), (2, "b")]
-    frame = games_frame(load_games(tmp_path))
+    for f in (Fixture("null", "brian", 2), Fixture("null", "brian", 1), Fixture("brian", "null", 1)):
+        play_fixture(f, SHORT_S, tmp_path)
+    records = records_from_logs(tmp_path)
+    assert [(r.seed, r.west) for r in records] == [(1, "brian"), (1, "null"), (2, "null")]
+    frame = games_frame(records)
     assert frame.schema == {
         "west": pl.Utf8,
         "east": pl.Utf8,
@@ -409,17 +437,13 @@ def test_stored_games_round_trip_sorted_and_damage_is_named(tmp_path: Path) -> N
         "goals_west": pl.Int64,
         "goals_east": pl.Int64,
         "ticks": pl.Int64,
-        "wall_s": pl.Float64,
     }
-    assert games_frame([]).height == 0 and games_frame([]).width == 8
-    (tmp_path / "games" / "x__y__1.json").write_text('{"west": "x"}')  # valid JSON, not a record
-    with pytest.raises(UserError, match=r"x__y__1\.json is not a game record .*; delete it to replay that game"):
-        load_games(tmp_path)
-    assert load_games(tmp_path / "nothing-here") == []
+    assert frame.schema == GAMES_SCHEMA and frame.row(0) == ("brian", "null", 1, SHORT_S, 0, 0, 20)
+    assert games_frame([]).height == 0 and games_frame([]).width == 7
 
 
 def test_an_empty_tournament_folder_rebuilds_an_empty_table(tmp_path: Path) -> None:
-    from soccerlog.play.tournament import rebuild, save_game
+    from soccerlog.play.tournament import rebuild
 
     out = tmp_path / "runs" / "t"  # folders made as needed
     assert rebuild(out) == []
@@ -427,8 +451,6 @@ def test_an_empty_tournament_folder_rebuilds_an_empty_table(tmp_path: Path) -> N
     assert "0 games; seeds -; game length - s." in table and "Goals per game" not in table
     assert pl.read_parquet(out / "games.parquet").height == 0
     assert sorted(p.name for p in out.iterdir()) == ["games.parquet", "table.md"]
-    save_game(tmp_path / "other" / "t", rec("a", "b", 1, 0))
-    assert (tmp_path / "other" / "t" / "games" / "a__b__1.json").is_file()
 
 
 def test_one_worker_plays_in_this_process_and_reports_each_game(
@@ -444,7 +466,7 @@ def test_one_worker_plays_in_this_process_and_reports_each_game(
     start = time.perf_counter()
     report = run_tournament(["null", "brian"], [1], SHORT_S, tmp_path / "t", workers=1, on_result=reported.append)
     elapsed = time.perf_counter() - start
-    assert sorted(reported, key=lambda r: (r.seed, r.west)) == load_games(tmp_path / "t")
+    assert sorted(reported, key=lambda r: (r.seed, r.west)) == records_from_logs(tmp_path / "t")
     assert 0 < report.wall_s <= elapsed
 
 
@@ -479,7 +501,7 @@ def test_the_cross_table_text_in_full() -> None:
         rec("a", "x", 1, 0),
         rec("x", "c", 0, 3),
         rec("b", "y", 1, 0),
-        GameRecord("a", "y", 2, 300.0, 2, 2, 6000, 1.0),
+        GameRecord("a", "y", 2, 300.0, 2, 2, 6000),
     ]
     assert render_table(records) == (
         "# Tournament cross table\n"
