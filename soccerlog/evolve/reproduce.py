@@ -1,7 +1,7 @@
 """The paper's experiment end to end, over seeds: GA runs, then policies trained under equal and under each
 run's best weights, each evaluated against the paper's four opponents on both sides; Table 1 and 2.
 
-Layout of DIR::
+Layout of DIR (its names: ``soccerlog.logs.folders``)::
 
     settings.json              what defines the reproduction (checked on resume, like a run directory)
     ga-0/, ga-1/, ...          one GA run directory per GA run (run seed = r)
@@ -41,10 +41,19 @@ import polars as pl
 
 from soccerlog.evolve.backends import Backend
 from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResult
-from soccerlog.evolve.run import BEST_JSON, EvolveSettings, RunResult, check_settings_dir, evolve
+from soccerlog.evolve.run import EvolveSettings, RunResult, check_settings_dir, evolve
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import atomic_file, atomic_write_text, locked_dir, write_frame
 from soccerlog.learn.evaluate import DEFAULT_OPPONENTS
+from soccerlog.logs.folders import (
+    BEST_JSON,
+    POLICIES_DIR,
+    RESULTS_PARQUET,
+    TABLE1_MD,
+    TABLE2_MD,
+    ga_run_dir,
+    generation_dir,
+)
 from soccerlog.scoring.metrics import METRIC_NAMES
 from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
@@ -180,7 +189,9 @@ class AnnounceGeneration:
 
     def __call__(self, generation: int, to_play: int) -> None:
         run, g = self.run, generation
-        self.on_stage(f"GA run {run.index} ({run.folder.name}/), generation {g} (g{g:02d}/)", run.settings.population)
+        self.on_stage(
+            f"GA run {run.index} ({run.folder.name}/), generation {g} ({generation_dir(g)}/)", run.settings.population
+        )
 
 
 def reproduce(
@@ -207,7 +218,7 @@ def _reproduce(
     """The experiment in its steps (each resumes from the logs already there)."""
     # 1. The GA runs: run r evolves in ga-r/ from run seed r.
     ga_runs = [
-        GARun(index=r, folder=out / f"ga-{r}", settings=replace(settings.evolve, seed=r))
+        GARun(index=r, folder=out / ga_run_dir(r), settings=replace(settings.evolve, seed=r))
         for r in range(settings.ga_runs)
     ]
     runs = []
@@ -226,11 +237,11 @@ def _reproduce(
     played = play_in_order(backend, [p.individual for p in policies], on_result)
     # 4. One row per evaluation game, and the tables.
     results = results_frame([row for p, r in zip(policies, played, strict=True) for row in game_rows(p, r, out)])
-    with atomic_file(out / "results.parquet") as tmp:
+    with atomic_file(out / RESULTS_PARQUET) as tmp:
         write_frame(results, tmp, "parquet")
     t1 = table1(results, settings)
     t2 = table2({ws.label: ws.weights for ws in weight_sets if ws.run is not None})
-    for name, text in (("table1.md", t1), ("table2.md", t2)):
+    for name, text in ((TABLE1_MD, t1), (TABLE2_MD, t2)):
         atomic_write_text(out / name, text)
     return Reproduction(settings=settings, runs=runs, results=results, table1=t1, table2=t2)
 
@@ -243,7 +254,7 @@ def table_policies(out: Path, settings: ReproduceSettings, weight_sets: list[Wei
         TablePolicy(
             weight_set=ws,
             individual=Individual(
-                run_dir=str(out / "policies"),
+                run_dir=str(out / POLICIES_DIR),
                 generation=0,
                 index=k,
                 weights=tuple(float(x) for x in ws.weights.vector),
