@@ -8,7 +8,7 @@ Generations are on a ``generation`` timeline; the game keeps its ``tick`` and ``
 
 Entities: ``fitness/individuals/i<index>`` (one point per generation), ``fitness/{best,mean,best_so_far}``
 (lines), ``weights/best_so_far`` (a bar chart per generation, the twelve weights in canonical order, with
-``weights/names`` naming the bars), and the game's entities of ``analysis/view.py``.
+``weights/names`` naming the bars), and the game's entities of ``analysis/view/send.py``.
 """
 
 from __future__ import annotations
@@ -23,7 +23,10 @@ import rerun as rr
 import rerun.blueprint as rrb
 
 import recorder
-from analysis import view
+from analysis.view.game import GameData, open_log
+from analysis.view.layout import game_blueprint
+from analysis.view.outputs import write_stream
+from analysis.view.send import APPLICATION_ID, send_game
 from recorder.arrays import GenerationArrays, IndividualArrays
 from soccerlog.infra.errors import UserError
 from soccerlog.scoring.metrics import METRIC_NAMES
@@ -37,7 +40,7 @@ class RunData:
     name: str
     individuals: IndividualArrays
     generations: GenerationArrays
-    best_game: view.GameData | None
+    best_game: GameData | None
     best_game_path: Path | None
 
     @classmethod
@@ -55,7 +58,7 @@ class RunData:
             raise UserError(f"{path} holds no finished generation yet")
         g, i = int(gen.best_generation[-1]), int(gen.best_index[-1])
         games = sorted((run_dir / f"g{g:02d}").glob(f"i{i:02d}-eval-*.mcap"))
-        best = view.open_log(games[0]) if games else None
+        best = open_log(games[0]) if games else None
         return cls(run_dir.name, ind, gen, best, games[0] if games else None)
 
 
@@ -85,7 +88,7 @@ def send_run(data: RunData, rec: rr.RecordingStream) -> None:
         rec.log("weights/best_so_far", rr.BarChart(gen.best_weights[k], color=[40, 170, 80]))
     rec.reset_time()
     if data.best_game is not None:
-        view.send_game(data.best_game, rec)
+        send_game(data.best_game, rec)
 
 
 def run_blueprint(data: RunData) -> rrb.Blueprint:
@@ -100,7 +103,7 @@ def run_blueprint(data: RunData) -> rrb.Blueprint:
     left = rrb.Vertical(fitness, weights, names, row_shares=[3, 3, 1])
     if data.best_game is None:
         return rrb.Blueprint(left, rrb.TimePanel(timeline=TIMELINE_GENERATION))
-    game = view.game_blueprint(data.best_game)
+    game = game_blueprint(data.best_game)
     field = list(game.root_container.contents)[0]  # the game layout's left column: field and events
     return rrb.Blueprint(
         rrb.Horizontal(left, field, column_shares=[2, 3]), rrb.TimePanel(timeline=TIMELINE_GENERATION, state="expanded")
@@ -109,11 +112,11 @@ def run_blueprint(data: RunData) -> rrb.Blueprint:
 
 def save_run_rrd(data: RunData, path: str | os.PathLike[str]) -> Path:
     out = Path(path)
-    rec = rr.RecordingStream(view.APPLICATION_ID, recording_id=uuid.uuid4())
+    rec = rr.RecordingStream(APPLICATION_ID, recording_id=uuid.uuid4())
     rec.send_recording_name(f"GA run {data.name}")
     stream = rec.binary_stream()  # type: ignore[misc]  # rerun-sdk's annotation of this method is wrong
     rec.send_blueprint(run_blueprint(data), make_active=False, make_default=True)
     send_run(data, rec)
-    view.write_stream(stream, out)
+    write_stream(stream, out)
     rec.disconnect()
     return out

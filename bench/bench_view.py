@@ -2,8 +2,8 @@
 
 Run: ``.venv/bin/python bench/bench_view.py [--log GAME.mcap] [--repeats 5]``. Without ``--log`` it first
 records a real 10-minute game (sibhetero v kechze, seed 0; not timed). Prints best-of-N wall times of
-reading the log (``analysis.view.open_log``: every channel, events, config), of building and writing the
-Rerun recording (``analysis.view.save_rrd``), and of both together, the figure the issue's budget is for
+reading the log (``analysis.view.game.open_log``: every channel, events, config), of building and writing the
+Rerun recording (``analysis.view.outputs.save_rrd``), and of both together, the figure the issue's budget is for
 (must: under 2 s; goal: under 0.5 s).
 """
 
@@ -14,7 +14,8 @@ import tempfile
 import time
 from pathlib import Path
 
-from analysis import view
+from analysis.view.game import open_log
+from analysis.view.outputs import save_rrd
 
 MUST_S = 2.0
 GOAL_S = 0.5
@@ -47,9 +48,9 @@ def main() -> None:
         reads, writes, totals = [], [], []
         for _ in range(args.repeats):
             t0 = time.perf_counter()
-            data = view.open_log(log)
+            data = open_log(log)
             t1 = time.perf_counter()
-            view.save_rrd(data, out)
+            save_rrd(data, out)
             t2 = time.perf_counter()
             reads.append(t1 - t0)
             writes.append(t2 - t1)

@@ -21,7 +21,10 @@ from pathlib import Path
 
 from PIL import Image
 
-from analysis import view
+from analysis.view.game import open_log
+from analysis.view.layout import game_blueprint
+from analysis.view.outputs import save_rrd
+from analysis.view.viewer import viewer_executable
 
 HERE = Path(__file__).resolve().parent
 SHOTS = {"view.png": 0, "view-separation.png": 1}
@@ -46,7 +49,7 @@ def main() -> None:
 
             log = tmp / "game.mcap"
             play_game(GameConfig("sibhetero", "kechze", seconds=600.0, seed=0), sinks=[RecordingSink(log)])
-        data = view.open_log(log).before(args.tick)
+        data = open_log(log).before(args.tick)
         display = ":97"
         server = subprocess.Popen(
             [xvfb, display, "-screen", "0", f"{args.size}x24"], stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL
@@ -55,11 +58,11 @@ def main() -> None:
             time.sleep(2)
             for name, tab in SHOTS.items():
                 rrd = tmp / f"{name}.rrd"
-                view.save_rrd(data, rrd, blueprint=view.game_blueprint(data, play_state="following", metrics_tab=tab))
+                save_rrd(data, rrd, blueprint=game_blueprint(data, play_state="following", metrics_tab=tab))
                 png = tmp / name
                 subprocess.run(
                     [
-                        view.viewer_executable() or "rerun",
+                        viewer_executable() or "rerun",
                         "--window-size",
                         args.size,
                         "--screenshot-to",

@@ -1,4 +1,4 @@
-"""`soccerlog view LOG`: a game log as a Rerun recording laid out for soccer (see analysis/view.py)."""
+"""`soccerlog view LOG`: a game log as a Rerun recording laid out for soccer (see the analysis/view/ package)."""
 
 from __future__ import annotations
 
@@ -62,11 +62,11 @@ def _rrd_path(value: str, force: bool, log: str) -> Path:
 
 
 def _port(name: str, value: int, bind: str) -> int:
-    from analysis import view
+    from analysis.view.viewer import bind_problem
 
     if not 0 < value < 65536:
         raise UserError(f"{name} must be a port number 1..65535, got {value}")
-    problem = view.bind_problem(bind, value)
+    problem = bind_problem(bind, value)
     if problem is not None:
         raise UserError(f"{name} {value}: {problem}")
     return value
@@ -91,7 +91,8 @@ def run_dir_view(args: argparse.Namespace) -> int:
 def run(args: argparse.Namespace) -> int:
     if Path(args.log).is_dir():
         return run_dir_view(args)
-    from analysis import view  # rerun is imported only by this command
+    from analysis.view import viewer
+    from analysis.view.game import open_log
 
     out = _rrd_path(args.save, args.force, args.log) if args.save else None
     if args.web:
@@ -99,16 +100,18 @@ def run(args: argparse.Namespace) -> int:
         _port("--grpc-port", args.grpc_port, args.bind)
         if args.web_port == args.grpc_port:
             raise UserError("--web-port and --grpc-port must differ")
-    display = out is None and not args.web and view.has_display()
+    display = out is None and not args.web and viewer.has_display()
     if out is None and not args.web and not display:
         out = check_output(Path(args.log).with_suffix(".rrd"), force=args.force, inputs=[args.log])
     with warnings_reported("view", strict=args.strict):
-        data = view.open_log(args.log, verify=args.strict)
+        data = open_log(args.log, verify=args.strict)
     n = len(data.states)
     what = f"{data.title}, {n} ticks"
 
     if display:
-        view.spawn_viewer(data)
+        from analysis.view.outputs import spawn_viewer  # Rerun is loaded here, by the output used
+
+        spawn_viewer(data)
         print(f"{args.log}: opened in the Rerun viewer ({what})")
         return 0
     if out is not None:
@@ -118,12 +121,16 @@ def run(args: argparse.Namespace) -> int:
                 f"(open it with `rerun {out}`)",
                 file=sys.stderr,
             )
+        from analysis.view.outputs import save_rrd
+
         with atomic_output(out, force=args.force) as tmp:
-            view.save_rrd(data, tmp)
+            save_rrd(data, tmp)
         print(f"{out}: {what}, {out.stat().st_size / 1e6:.1f} MB")
     if args.web:
+        from analysis.view.web import serve_web
+
         with terminate_as_interrupt():  # SIGTERM stops serving as Ctrl-C does
-            server = view.serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port, bind=args.bind)
+            server = serve_web(data, web_port=args.web_port, grpc_port=args.grpc_port, bind=args.bind)
             try:
                 print(f"serving {what} at {server.url}  (Ctrl-C to stop)", flush=True)
                 while server.process.poll() is None:

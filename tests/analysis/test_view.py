@@ -10,7 +10,10 @@ import numpy as np
 import pytest
 
 import recorder
-from analysis import view
+from analysis.view.field import FieldGeometry, hull_strips
+from analysis.view.game import GameData, open_log
+from analysis.view.outputs import save_rrd
+from analysis.view.send import REWARD_PARTS, metric_path, send_game
 from recorder.arrays import ActionArrays, Event, MetricArrays, RewardArrays, StateArrays
 from soccerlog.scoring.metrics import METRIC_NAMES, compute_metrics, convex_hull_area_m2
 from tests.analysis.conftest import Rrd, points, scalars
@@ -22,15 +25,15 @@ TEAM = {"west": slice(0, 5), "east": slice(5, 10)}
 @pytest.fixture(scope="module")
 def saved(game_log: Path, tmp_path_factory: pytest.TempPathFactory) -> tuple[recorder.Log, Rrd]:
     out = tmp_path_factory.mktemp("rrd") / "game.rrd"
-    view.save_rrd(view.open_log(game_log), out)
+    save_rrd(open_log(game_log), out)
     return recorder.open(game_log), Rrd.read(out)
 
 
 def per_tick_entities() -> list[str]:
     paths = [f"/field/{kind}/{side}" for kind in ("robots", "headings", "hull") for side in SIDES]
     paths += ["/field/ball", "/field/vicinity/ball", "/score/west", "/score/east"]
-    paths += [f"/{view.metric_path(name, side)}" for name in METRIC_NAMES for side in SIDES]
-    paths += [f"/rewards/{side}/{part}" for side in SIDES for part in view.REWARD_PARTS]
+    paths += [f"/{metric_path(name, side)}" for name in METRIC_NAMES for side in SIDES]
+    paths += [f"/rewards/{side}/{part}" for side in SIDES for part in REWARD_PARTS]
     return paths
 
 
@@ -91,14 +94,14 @@ def test_metric_and_reward_series_equal_the_logged_ones(saved: tuple[recorder.Lo
     for side in SIDES:
         m = log.metrics(side)
         for i, name in enumerate(METRIC_NAMES):
-            _, values = rrd.column(f"/{view.metric_path(name, side)}", "Scalars:scalars")
+            _, values = rrd.column(f"/{metric_path(name, side)}", "Scalars:scalars")
             np.testing.assert_array_equal(scalars(values), m.values[:, i], err_msg=f"{side} {name}")
         r = log.rewards(side)
-        for part in view.REWARD_PARTS:
+        for part in REWARD_PARTS:
             _, values = rrd.column(f"/rewards/{side}/{part}", "Scalars:scalars")
             np.testing.assert_array_equal(scalars(values), getattr(r, part), err_msg=f"{side} {part}")
     # The twelve metrics are grouped: occupancy, separation, hull, possession.
-    groups = Counter(view.metric_path(name, "west").split("/")[1] for name in METRIC_NAMES)
+    groups = Counter(metric_path(name, "west").split("/")[1] for name in METRIC_NAMES)
     assert groups == {"occupancy": 3, "separation": 6, "hull": 2, "possession": 1}
 
 
@@ -116,7 +119,7 @@ def _shoelace(poly: np.ndarray) -> float:
 def test_hull_strips_are_the_convex_hulls_of_the_metric(saved: tuple[recorder.Log, Rrd]) -> None:
     log, rrd = saved
     st = log.states()
-    area_param = view.GameData.from_log(log).params.field_area_m2
+    area_param = GameData.from_log(log).params.field_area_m2
     for side in SIDES:
         _, strips = rrd.column(f"/field/hull/{side}", "LineStrips2D:strips")
         assert strips.value_lengths().to_pylist() == [1] * len(st)  # one strip per tick
@@ -145,7 +148,7 @@ def test_hull_strips_are_the_convex_hulls_of_the_metric(saved: tuple[recorder.Lo
 )
 def test_hull_strips_degenerate_cases(pts: list[list[float]], corners: int) -> None:
     p = np.array([pts], dtype=np.float64)
-    verts, lengths = view.hull_strips(p)
+    verts, lengths = hull_strips(p)
     assert lengths.tolist() == [corners + 1 if corners else 0]
     if corners >= 3:
         assert _shoelace(verts) == pytest.approx(float(convex_hull_area_m2(p)[0]))
@@ -159,7 +162,7 @@ def test_hull_strips_random_against_the_metric() -> None:
     p = rng.uniform(-1, 1, (2000, 5, 2))
     p[:200, 3] = p[:200, 1]  # repeated points
     p[200:400, 2] = (p[200:400, 0] + p[200:400, 1]) / 2  # midpoints
-    verts, lengths = view.hull_strips(p)
+    verts, lengths = hull_strips(p)
     areas = _areas(verts, lengths)
     np.testing.assert_allclose(areas, convex_hull_area_m2(p), atol=1e-12)
 
@@ -256,7 +259,7 @@ def _small_log(path: Path, n: int = 40) -> recorder.Log:
 
 def test_robot_labels_are_player_number_and_action(tmp_path: Path) -> None:
     log = _small_log(tmp_path / "small.mcap")
-    view.save_rrd(view.GameData.from_log(log), tmp_path / "small.rrd")
+    save_rrd(GameData.from_log(log), tmp_path / "small.rrd")
     rrd = Rrd.read(tmp_path / "small.rrd")
     a = log.actions()
     for side in SIDES:
@@ -277,7 +280,7 @@ def test_robot_labels_are_player_number_and_action(tmp_path: Path) -> None:
 
 def test_logging_is_in_bulk_not_per_tick(game_log: Path) -> None:
     """The number of logging calls does not grow with the number of ticks."""
-    data = view.open_log(game_log)
+    data = open_log(game_log)
 
     class Counting:
         def __init__(self) -> None:
@@ -292,7 +295,7 @@ def test_logging_is_in_bulk_not_per_tick(game_log: Path) -> None:
     counts = []
     for k in (100, 600):
         rec = Counting()
-        view.send_game(data.before(k), rec)  # type: ignore[arg-type]
+        send_game(data.before(k), rec)  # type: ignore[arg-type]
         counts.append(rec.calls)
     assert counts[0] == counts[1]
     assert counts[1]["send_columns"] < 60
@@ -307,10 +310,10 @@ def test_damaged_log_views_up_to_the_damage_with_the_readers_warning(game_log: P
         states, metrics = log.states(), log.metrics("west")
     assert 0 < len(states) < 600
     with pytest.warns(recorder.RecoveryWarning) as view_warnings:
-        game = view.open_log(cut)
+        game = open_log(cut)
     assert [str(w.message) for w in view_warnings] == [str(w.message) for w in reader_warnings]
     out = tmp_path / "cut.rrd"
-    view.save_rrd(game, out)
+    save_rrd(game, out)
     rrd = Rrd.read(out)
     ticks, pos = rrd.column("/field/robots/west", "Points2D:positions")
     np.testing.assert_array_equal(ticks, states.tick)
@@ -328,18 +331,18 @@ def test_open_log_errors_are_user_errors(tmp_path: Path) -> None:
     from soccerlog.infra.errors import UserError
 
     with pytest.raises(UserError, match="no such"):
-        view.open_log(tmp_path / "missing.mcap")
+        open_log(tmp_path / "missing.mcap")
     junk = tmp_path / "junk.mcap"
     junk.write_bytes(b"not an mcap file at all")
     with pytest.raises(UserError, match="not an MCAP file"), warnings.catch_warnings():
         warnings.simplefilter("ignore")
-        view.open_log(junk)
+        open_log(junk)
 
 
 def test_field_geometry_from_config_keeps_defaults_for_missing_keys() -> None:
-    g = view.FieldGeometry.from_config({"half_length_m": 2.0, "corner_disc_centre_m": [3, 2], "other": 1})
+    g = FieldGeometry.from_config({"half_length_m": 2.0, "corner_disc_centre_m": [3, 2], "other": 1})
     assert g.half_length_m == 2.0 and g.corner_disc_centre_m == (3.0, 2.0) and g.half_width_m == 0.7625
-    assert view.FieldGeometry.from_config(None) == view.FieldGeometry()
+    assert FieldGeometry.from_config(None) == FieldGeometry()
 
 
 def test_the_default_field_is_the_simulators() -> None:
@@ -347,7 +350,7 @@ def test_the_default_field_is_the_simulators() -> None:
 
     from soccerlog.sim.config import SimConfig
 
-    sim, g = SimConfig(), view.FieldGeometry()
+    sim, g = SimConfig(), FieldGeometry()
     shared = [f.name for f in dataclasses.fields(g) if hasattr(sim, f.name)]
     assert len(shared) == len(dataclasses.fields(g)) - 1  # all but goal_depth_m, which only the view draws
     assert {name: getattr(g, name) for name in shared} == {name: getattr(sim, name) for name in shared}

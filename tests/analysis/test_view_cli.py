@@ -13,7 +13,8 @@ from pathlib import Path
 
 import pytest
 
-from analysis import view
+from analysis.view import outputs
+from analysis.view.game import GameData
 from soccerlog.cli.main import main
 from tests.analysis.conftest import Rrd
 
@@ -40,7 +41,7 @@ def test_without_display_saves_next_to_the_log(
     log.write_bytes(game_log.read_bytes())
     monkeypatch.delenv("DISPLAY", raising=False)
     monkeypatch.delenv("WAYLAND_DISPLAY", raising=False)
-    monkeypatch.setattr(view, "spawn_viewer", lambda data: pytest.fail("spawned a viewer without a display"))
+    monkeypatch.setattr(outputs, "spawn_viewer", lambda data: pytest.fail("spawned a viewer without a display"))
     assert main(["view", str(log)]) == 0
     captured = capsys.readouterr()
     note = one_line_error(captured.err)
@@ -51,9 +52,9 @@ def test_without_display_saves_next_to_the_log(
 def test_with_display_spawns_the_viewer(
     game_log: Path, capsys: pytest.CaptureFixture[str], monkeypatch: pytest.MonkeyPatch
 ) -> None:
-    spawned: list[view.GameData] = []
+    spawned: list[GameData] = []
     monkeypatch.setenv("DISPLAY", ":0")
-    monkeypatch.setattr(view, "spawn_viewer", spawned.append)
+    monkeypatch.setattr(outputs, "spawn_viewer", spawned.append)
     assert main(["view", str(game_log)]) == 0
     assert len(spawned) == 1 and len(spawned[0].states) == 600
     assert "opened in the Rerun viewer" in capsys.readouterr().out
