@@ -17,16 +17,8 @@ from recorder.arrays import (
     RewardArrays,
     StateArrays,
 )
-from recorder.reader import (
-    ChannelHealth,
-    ChannelInfo,
-    Log,
-    LogError,
-    MissingChannelWarning,
-    RecoveryWarning,
-    open,
-    open_quietly,
-)
+from recorder.errors import LogError, MissingChannelWarning, RecoveryWarning
+from recorder.reader import ChannelHealth, ChannelInfo, Log, open, open_quietly
 from recorder.writer import LogWriter
 
 __all__ = [

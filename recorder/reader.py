@@ -19,6 +19,11 @@ Damage:
   :class:`LogError` with a one-line message.
 
 Every warning is also kept, in order and without repeats, in ``Log.warnings``.
+
+This module is the :class:`Log` object: opening a file (is it a soccerlog log, its format and config), its
+channels and their health, the damage report, and the reading API. What it builds on, one concept each:
+``_records`` (a record, a chunk or an attachment read defensively), ``_index`` (where the records are: the
+summary, or a scan), ``_decode`` (messages into arrays), ``_tables`` (the polars tables), ``errors``.
 """
 
 from __future__ import annotations
@@ -28,28 +33,20 @@ import io
 import json
 import mmap
 import os
-import struct
 import warnings
-import zlib
-from collections.abc import Iterator, Sequence
+from collections.abc import Sequence
 from dataclasses import dataclass
 from pathlib import Path
 from typing import TYPE_CHECKING, Any
 
 import numpy as np
 from mcap.data_stream import ReadDataStream
-from mcap.records import (
-    AttachmentIndex,
-    Channel,
-    ChunkIndex,
-    Metadata,
-    MetadataIndex,
-    Schema,
-    Statistics,
-)
 
-from recorder import _mcap, schema
-from recorder._codec import ChannelCodec, decode_event, decode_generic
+from recorder import _index, _mcap, schema
+from recorder._codec import ChannelCodec, decode_event
+from recorder._decode import ChannelDecoder, MessageClasses
+from recorder._index import FileIndex
+from recorder._records import AttachmentRef, ChunkRef, Damage, chunk_messages, iter_records, read_attachment, read_chunk
 from recorder.arrays import (
     ActionArrays,
     DecisionArrays,
@@ -60,6 +57,7 @@ from recorder.arrays import (
     RewardArrays,
     StateArrays,
 )
+from recorder.errors import LogError, RecoveryWarning
 
 if TYPE_CHECKING:
     import polars as pl  # imported by the two table methods: opening and reading arrays does not load polars
@@ -68,24 +66,10 @@ __all__ = [
     "ChannelHealth",
     "ChannelInfo",
     "Log",
-    "LogError",
-    "MissingChannelWarning",
-    "RecoveryWarning",
     "open",
     "open_quietly",
+    "tick_gaps",
 ]
-
-
-class LogError(Exception):
-    """The path is not a readable soccerlog log (missing, not MCAP, not soccerlog, too new)."""
-
-
-class RecoveryWarning(UserWarning):
-    """The log is damaged or unfinished; what could be read is returned, the rest is described."""
-
-
-class MissingChannelWarning(UserWarning):
-    """A channel asked for (e.g. metrics or rewards for the per-tick table) is not in the log."""
 
 
 @dataclass(frozen=True)
@@ -131,31 +115,6 @@ def tick_gaps(tick: np.ndarray) -> tuple[tuple[int, int], ...]:
     return tuple(out)
 
 
-@dataclass
-class _ChunkRef:
-    offset: int  # start of the Chunk record (or of a run of top-level Message records)
-    length: int  # whole record(s), opcode and length prefix included
-    start_ns: int
-    end_ns: int
-    channels: dict[int, int] | None = None  # channel id -> message count (-1 unknown); None: not known yet
-    virtual: bool = False  # top-level (unchunked) Message records, stored as they are
-
-
-@dataclass
-class _AttachmentRef:
-    offset: int
-    length: int
-    name: str
-    media_type: str
-
-
-class _Damage(Exception):
-    pass
-
-
-_KNOWN_OPCODES = set(range(0x01, 0x10))
-
-
 def open(path: str | os.PathLike[str]) -> Log:  # noqa: A001 - the package's entry point, recorder.open
     """Open a soccerlog log for reading. Raises :class:`LogError` if it is not one."""
     return Log(path)
@@ -167,28 +126,6 @@ def open_quietly(path: str | os.PathLike[str]) -> Log:
     with warnings.catch_warnings():
         warnings.simplefilter("ignore", RecoveryWarning)
         return Log(path)
-
-
-def _parse(record_cls: Any, body: bytes) -> Any:
-    """Parse one record body with the mcap package's record class; any failure is damage."""
-    try:
-        return record_cls.read(ReadDataStream(io.BytesIO(body)))
-    except Exception as exc:
-        raise _Damage(f"unreadable {record_cls.__name__} record ({type(exc).__name__})") from exc
-
-
-def _iter_records(buf: bytes | mmap.mmap, start: int, end: int) -> Iterator[tuple[int, int, int]]:
-    """(opcode, body start, body end) of the records in buf[start:end]; raises _Damage on a cut record."""
-    pos = start
-    while pos < end:
-        if pos + 9 > end:
-            raise _Damage(f"record header cut off at byte {pos}")
-        op, length = struct.unpack_from("<BQ", buf, pos)
-        body_end = pos + 9 + length
-        if body_end > end:
-            raise _Damage(f"record at byte {pos} (opcode 0x{op:02x}, {length} bytes) runs past the end")
-        yield op, pos + 9, body_end
-        pos = body_end
 
 
 class Log:
@@ -204,14 +141,9 @@ class Log:
         self.config: dict[str, Any] = {}
         self.start_time_ns = 0
         self.tick_ns = schema.DEFAULT_TICK_NS
-        self._schemas: dict[int, Schema] = {}
-        self._channels: dict[int, Channel] = {}
-        self._chunks: list[_ChunkRef] = []
-        self._metadata: dict[str, dict[str, str]] = {}
-        self._attachment_refs: list[_AttachmentRef] = []
-        self._stats_counts: dict[int, int] | None = None
+        self._index = FileIndex()
         self._chunk_status: dict[int, str | None] = {}  # chunk offset -> damage reason, None = good
-        self._classes: dict[int, dict[str, type]] = {}
+        self._classes = MessageClasses(self._index.schemas, self._index.channels)
         self._codecs: dict[str, ChannelCodec] = {}
         self._n_ticks: int | None = None
 
@@ -235,17 +167,23 @@ class Log:
         except OSError as exc:
             raise LogError(f"{self.path}: cannot read ({exc.strerror or exc})") from exc
 
-    # -- indexing ---------------------------------------------------------------------------------
+    # -- opening --------------------------------------------------------------------------------------
 
     def _open(self, mm: mmap.mmap) -> None:
         if mm[:8] != _mcap.MAGIC:
             raise LogError(f"{self.path}: not an MCAP file (no MCAP magic at the start)")
         self._read_header(mm)
-        reason = self._read_summary(mm)
-        if reason is not None:
+        found = _index.read_summary(mm, self._after_header)
+        reason = found if isinstance(found, str) else None
+        if isinstance(found, FileIndex):
+            self._set_index(found)
+            for name, why in found.unreadable_metadata.items():
+                self._warn(f"{self.path.name}: metadata record {name!r} is unreadable ({why})")
+        else:
             self.recovered = True
-            scanned_to, stop = self._scan(mm)
-            self._resolve_unknown_chunks()
+            index, scanned_to, stop = _index.scan(mm, self._after_header)
+            self._set_index(index)
+            _index.resolve_unknown_chunks(self.path, index, self._chunk_damaged)
         self._identify()
         self._load_events()
         if reason is not None:
@@ -260,10 +198,14 @@ class Log:
                 f"by scanning the file ({where})"
             )
 
+    def _set_index(self, index: FileIndex) -> None:
+        self._index = index
+        self._classes = MessageClasses(index.schemas, index.channels)
+
     def _read_header(self, mm: mmap.mmap) -> None:
         try:
-            op, body, end = next(_iter_records(mm, 8, len(mm)))
-        except (StopIteration, _Damage):
+            op, body, end = next(iter_records(mm, 8, len(mm)))
+        except (StopIteration, Damage):
             op = None
         if op != _mcap.OP_HEADER:
             raise LogError(f"{self.path}: MCAP magic but no readable Header record; nothing to recover")
@@ -275,168 +217,9 @@ class Log:
             raise LogError(f"{self.path}: damaged MCAP Header record; nothing to recover") from exc
         self._after_header = end
 
-    def _read_summary(self, mm: mmap.mmap) -> str | None:
-        """Index the file from its summary; returns why that was impossible, or None."""
-        size = len(mm)
-        footer_pos = size - 8 - _mcap.FOOTER_RECORD_SIZE
-        if footer_pos < self._after_header or mm[size - 8 :] != _mcap.MAGIC:
-            return "log ends without a summary (unfinished or truncated recording)"
-        op, length = struct.unpack_from("<BQ", mm, footer_pos)
-        if op != _mcap.OP_FOOTER or length != 20:
-            return "log has no valid footer (truncated or damaged)"
-        summary_start, _summary_offset_start, summary_crc = struct.unpack_from("<QQI", mm, footer_pos + 9)
-        if summary_start == 0:
-            return "log has no summary section"
-        if not self._after_header <= summary_start <= footer_pos:
-            return "log footer points outside the file (damaged)"
-        if summary_crc and zlib.crc32(mm[summary_start : footer_pos + 25]) != summary_crc:
-            return "log summary fails its CRC check (damaged)"
-        schemas: dict[int, Schema] = {}
-        channels: dict[int, Channel] = {}
-        chunks: list[_ChunkRef] = []
-        meta_idx: list[MetadataIndex] = []
-        att_idx: list[AttachmentIndex] = []
-        stats = None
-        try:
-            for op, body, end in _iter_records(mm, summary_start, footer_pos):
-                data = mm[body:end]
-                if op == _mcap.OP_SCHEMA:
-                    rec = _parse(Schema, data)
-                    schemas[rec.id] = rec
-                elif op == _mcap.OP_CHANNEL:
-                    rec = _parse(Channel, data)
-                    channels[rec.id] = rec
-                elif op == _mcap.OP_STATISTICS:
-                    stats = _parse(Statistics, data)
-                elif op == _mcap.OP_CHUNK_INDEX:
-                    ci = _parse(ChunkIndex, data)
-                    chunks.append(
-                        _ChunkRef(
-                            ci.chunk_start_offset,
-                            ci.chunk_length,
-                            ci.message_start_time,
-                            ci.message_end_time,
-                            {cid: -1 for cid in ci.message_index_offsets} or None,
-                        )
-                    )
-                elif op == _mcap.OP_METADATA_INDEX:
-                    meta_idx.append(_parse(MetadataIndex, data))
-                elif op == _mcap.OP_ATTACHMENT_INDEX:
-                    att_idx.append(_parse(AttachmentIndex, data))
-        except _Damage as exc:
-            return f"log summary is unreadable ({exc})"
-        if not chunks and stats is not None and stats.message_count > 0:
-            return "log summary has no chunk index"
-        if any(c.channels is None for c in chunks):
-            return "log summary's chunk index lacks message indexes"
-        self._schemas, self._channels, self._chunks = schemas, channels, sorted(chunks, key=lambda c: c.offset)
-        self._stats_counts = dict(stats.channel_message_counts) if stats is not None else None
-        for mi in meta_idx:
-            try:
-                rec = self._record_at(mm, mi.offset, _mcap.OP_METADATA, Metadata)
-                self._metadata[rec.name] = rec.metadata
-            except _Damage as exc:
-                self._warn(f"{self.path.name}: metadata record {mi.name!r} is unreadable ({exc})")
-        self._attachment_refs = [_AttachmentRef(a.offset, a.length, a.name, a.media_type) for a in att_idx]
-        return None
-
-    def _record_at(self, mm: mmap.mmap, offset: int, opcode: int, record_cls: Any) -> Any:
-        if offset + 9 > len(mm):
-            raise _Damage(f"offset {offset} is past the end")
-        op, length = struct.unpack_from("<BQ", mm, offset)
-        if op != opcode or offset + 9 + length > len(mm):
-            raise _Damage(f"no {record_cls.__name__} record at byte {offset}")
-        return _parse(record_cls, mm[offset + 9 : offset + 9 + length])
-
-    def _scan(self, mm: mmap.mmap) -> tuple[int, str | None]:
-        """Index the file by walking its records; returns (bytes indexed, why the walk stopped or None)."""
-        pos = self._after_header
-        size = len(mm)
-        last_chunk: _ChunkRef | None = None
-        loose: _ChunkRef | None = None
-        while pos < size:
-            if pos + 9 > size:
-                return pos, f"the file is cut off inside a record header at byte {pos}"
-            op, length = struct.unpack_from("<BQ", mm, pos)
-            end = pos + 9 + length
-            if op not in _KNOWN_OPCODES and op < 0x80:
-                return pos, f"unreadable data at byte {pos}"
-            if end > size:
-                name = {_mcap.OP_CHUNK: "chunk"}.get(op, f"record (opcode 0x{op:02x})")
-                return pos, f"the file is cut off inside a {name} at byte {pos}"
-            body = mm[pos + 9 : end] if op != _mcap.OP_CHUNK else b""
-            try:
-                if op == _mcap.OP_MESSAGE:
-                    cid, _seq, lt = struct.unpack_from("<HIQ", mm, pos + 9)
-                    if loose is None:
-                        loose = _ChunkRef(pos, 0, lt, lt, {}, virtual=True)
-                        self._chunks.append(loose)
-                    loose.length = end - loose.offset
-                    loose.start_ns, loose.end_ns = min(loose.start_ns, lt), max(loose.end_ns, lt)
-                    assert loose.channels is not None
-                    loose.channels[cid] = loose.channels.get(cid, 0) + 1
-                    pos = end
-                    continue
-                loose = None
-                if op == _mcap.OP_SCHEMA:
-                    rec = _parse(Schema, body)
-                    self._schemas[rec.id] = rec
-                elif op == _mcap.OP_CHANNEL:
-                    rec = _parse(Channel, body)
-                    self._channels[rec.id] = rec
-                elif op == _mcap.OP_METADATA:
-                    rec = _parse(Metadata, body)
-                    self._metadata[rec.name] = rec.metadata
-                elif op == _mcap.OP_ATTACHMENT:
-                    s = ReadDataStream(io.BytesIO(mm[pos + 9 : min(end, pos + 9 + 16 + 8 + 1024)]))
-                    s.read8(), s.read8()
-                    name, media_type = s.read_prefixed_string(), s.read_prefixed_string()
-                    self._attachment_refs.append(_AttachmentRef(pos, end - pos, name, media_type))
-                elif op == _mcap.OP_CHUNK:
-                    start_ns, end_ns = struct.unpack_from("<QQ", mm, pos + 9)
-                    last_chunk = _ChunkRef(pos, end - pos, start_ns, end_ns, None)
-                    self._chunks.append(last_chunk)
-                elif op == _mcap.OP_MESSAGE_INDEX:
-                    cid, rlen = struct.unpack_from("<HI", mm, pos + 9)
-                    if last_chunk is not None and 6 + rlen == length and rlen % 16 == 0:
-                        if last_chunk.channels is None:
-                            last_chunk.channels = {}
-                        last_chunk.channels[cid] = rlen // 16
-                elif op in (_mcap.OP_DATA_END, _mcap.OP_FOOTER):
-                    return end, None
-            except Exception as exc:  # _Damage, struct.error, EndOfFile, UnicodeDecodeError, ...
-                return pos, f"unreadable record at byte {pos} ({exc})"
-            pos = end
-        return pos, None
-
-    def _resolve_unknown_chunks(self) -> None:
-        """Chunks with no message index (the last one of an unfinished file, or chunks that declare
-        channels inside): decompress them to learn their channels and message counts."""
-        with builtins.open(self.path, "rb") as f:
-            for chunk in self._chunks:
-                if chunk.channels is not None and all(cid in self._channels for cid in chunk.channels):
-                    continue
-                try:
-                    data = self._chunk_data(chunk, f)
-                    counts: dict[int, int] = {}
-                    for op, body, end in _iter_records(data, 0, len(data)):
-                        if op == _mcap.OP_MESSAGE:
-                            (cid,) = struct.unpack_from("<H", data, body)
-                            counts[cid] = counts.get(cid, 0) + 1
-                        elif op == _mcap.OP_SCHEMA:
-                            rec = _parse(Schema, data[body:end])
-                            self._schemas.setdefault(rec.id, rec)
-                        elif op == _mcap.OP_CHANNEL:
-                            rec = _parse(Channel, data[body:end])
-                            self._channels.setdefault(rec.id, rec)
-                    chunk.channels = counts
-                except _Damage as exc:
-                    self._chunk_damaged(chunk, str(exc))
-                    chunk.channels = {}
-
     def _identify(self) -> None:
-        fmt = self._metadata.get(schema.METADATA_FORMAT)
-        ours = any(s.name.startswith(schema.PACKAGE + ".") for s in self._schemas.values())
+        fmt = self._index.metadata.get(schema.METADATA_FORMAT)
+        ours = any(s.name.startswith(schema.PACKAGE + ".") for s in self._index.schemas.values())
         by_library = self.library.startswith("soccerlog-recorder/")
         if fmt is None:
             if not (ours or by_library):
@@ -463,7 +246,7 @@ class Log:
                     f"{schema.FORMAT_VERSION}"
                 )
             self.format = dict(fmt)
-        raw = self._metadata.get(schema.METADATA_CONFIG)
+        raw = self._index.metadata.get(schema.METADATA_CONFIG)
         if raw is None and fmt is not None:
             self._warn(f"{self.path.name}: the {schema.METADATA_CONFIG!r} metadata record is missing")
         for key, value in (raw or {}).items():
@@ -476,7 +259,7 @@ class Log:
                 self._warn(f"{self.path.name}: config entry {key!r} is not a JSON object; ignored")
                 continue
             self.config[key] = parsed
-        self._topic_ids = {ch.topic: cid for cid, ch in sorted(self._channels.items())}
+        self._topic_ids = {ch.topic: cid for cid, ch in sorted(self._index.channels.items())}
 
     # -- warnings ---------------------------------------------------------------------------------
 
@@ -486,13 +269,14 @@ class Log:
         self.warnings.append(message)
         warnings.warn(message, RecoveryWarning, stacklevel=3)
 
-    def _chunk_damaged(self, chunk: _ChunkRef, reason: str) -> None:
+    def _chunk_damaged(self, chunk: ChunkRef, reason: str) -> None:
         self.recovered = True
         if self._chunk_status.get(chunk.offset) is not None:
             return
         self._chunk_status[chunk.offset] = reason
         topics = sorted(
-            self._channels[cid].topic if cid in self._channels else f"channel {cid}" for cid in (chunk.channels or {})
+            self._index.channels[cid].topic if cid in self._index.channels else f"channel {cid}"
+            for cid in (chunk.channels or {})
         )
         counts = [n for n in (chunk.channels or {}).values() if n >= 0]
         what = f"{', '.join(topics) or 'unknown channel'}"
@@ -503,41 +287,11 @@ class Log:
         n = f"its {sum(counts)} messages were" if counts else "its messages were"
         self._warn(f"{self.path.name}: corrupt chunk at byte {chunk.offset} ({what}): {reason}; {n} skipped")
 
-    # -- chunk access -----------------------------------------------------------------------------
+    # -- chunks of a channel --------------------------------------------------------------------------
 
-    def _chunk_data(self, chunk: _ChunkRef, f: Any) -> bytes:
-        """The uncompressed, CRC-checked content of a chunk; raises _Damage."""
-        f.seek(chunk.offset)
-        raw = f.read(chunk.length)
-        if len(raw) < chunk.length:
-            raise _Damage("the chunk is cut off")
-        if chunk.virtual:
-            return raw
-        try:
-            op, length = struct.unpack_from("<BQ", raw, 0)
-            if op != _mcap.OP_CHUNK or 9 + length != chunk.length:
-                raise _Damage("chunk framing damaged")
-            _start, _end, usize, crc, clen = struct.unpack_from("<QQQII", raw, 9)
-            comp = raw[41 : 41 + clen].decode()
-            (dlen,) = struct.unpack_from("<Q", raw, 41 + clen)
-        except (struct.error, UnicodeDecodeError) as exc:
-            raise _Damage("chunk header damaged") from exc
-        start = 49 + clen
-        if start + dlen != chunk.length:
-            raise _Damage("chunk header damaged (inconsistent lengths)")
-        try:
-            data = _mcap.decompress(comp, raw[start:], usize)
-        except ValueError as exc:
-            raise _Damage(str(exc)) from exc
-        if crc:
-            actual = zlib.crc32(data)
-            if actual != crc:
-                raise _Damage(f"CRC mismatch (stored {crc:08x}, computed {actual:08x})")
-        return data
-
-    def _chunks_of(self, cid: int, t_range_ns: tuple[int, int] | None) -> list[_ChunkRef]:
+    def _chunks_of(self, cid: int, t_range_ns: tuple[int, int] | None) -> list[ChunkRef]:
         out = []
-        for chunk in self._chunks:
+        for chunk in self._index.chunks:
             if chunk.channels is not None and cid not in chunk.channels:
                 continue
             if t_range_ns is not None and (chunk.end_ns < t_range_ns[0] or chunk.start_ns >= t_range_ns[1]):
@@ -545,106 +299,27 @@ class Log:
             out.append(chunk)
         return out
 
-    def _messages(self, data: bytes, cid: int) -> tuple[list[int], list[bytes]]:
-        times: list[int] = []
-        payloads: list[bytes] = []
-        for op, body, end in _iter_records(data, 0, len(data)):
-            if op == _mcap.OP_MESSAGE:
-                if end - body < 22:
-                    raise _Damage("message record too short")
-                mcid, _seq, lt = struct.unpack_from("<HIQ", data, body)
-                if mcid == cid:
-                    times.append(lt)
-                    payloads.append(data[body + 22 : end])
-        return times, payloads
-
-    def _classes_for(self, cid: int) -> dict[str, type]:
-        channel = self._channels[cid]
-        if channel.schema_id not in self._classes:
-            sch = self._schemas.get(channel.schema_id)
-            if sch is None or sch.encoding != schema.SCHEMA_ENCODING:
-                raise _Damage(f"no protobuf schema for {channel.topic}")
-            try:
-                self._classes[channel.schema_id] = schema.message_classes_from_schema(sch.data)
-            except Exception as exc:
-                raise _Damage(f"embedded schema of {channel.topic} is unreadable ({type(exc).__name__})") from exc
-        return self._classes[channel.schema_id]
-
-    def _message_class(self, cid: int) -> type:
-        channel = self._channels[cid]
-        sch = self._schemas.get(channel.schema_id)
-        classes = self._classes_for(cid)
-        if sch is None or sch.name not in classes:
-            raise _Damage(f"schema {sch.name if sch else '?'} of {channel.topic} not in its descriptor set")
-        return classes[sch.name]
-
     # -- reading tick channels --------------------------------------------------------------------
 
     def _read_ticks(self, topic: str, t_range_ns: tuple[int, int] | None) -> Any:
         spec = schema.CHANNELS_BY_TOPIC[topic]
         codec = self._codecs.get(topic) or self._codecs.setdefault(topic, ChannelCodec(spec))
-        batch_type = codec.batch_type
         cid = self._topic_ids.get(topic)
         if cid is None:
-            return batch_type.empty()
+            return codec.batch_type.empty()
         if t_range_ns is not None:
             t_range_ns = (int(t_range_ns[0]), int(t_range_ns[1]))
-        fast: list[np.ndarray] = []
-        pieces: list[tuple[Any, np.ndarray]] = []
+        decoder = ChannelDecoder(codec, cid, lambda: self._classes.of(cid))
         with builtins.open(self.path, "rb") as f:
             for chunk in self._chunks_of(cid, t_range_ns):
                 try:
-                    data = self._chunk_data(chunk, f)
-                except _Damage as exc:
+                    decoder.add(chunk, read_chunk(chunk, f))
+                except Damage as exc:
                     self._chunk_damaged(chunk, str(exc))
-                    continue
-                if chunk.channels is not None and list(chunk.channels) == [cid] and len(data) % codec.record_size == 0:
-                    rows = np.frombuffer(data, dtype=np.uint8).reshape(-1, codec.record_size)
-                    if codec.layout.matches(rows):
-                        fast.append(rows)
-                        continue
-                try:
-                    chunk_times, payloads = self._messages(data, cid)
-                    batch = self._decode_payloads(codec, cid, payloads)
-                except _Damage as exc:
-                    self._chunk_damaged(chunk, str(exc))
-                    continue
-                pieces.append((batch, np.array(chunk_times, dtype=np.int64)))
-        if fast:
-            rows = fast[0] if len(fast) == 1 else np.concatenate(fast)
-            decoded = codec.decode_records(rows, checked=True)
-            if decoded is None:  # fixed layout, but robots out of order: generic path
-                payloads = [bytes(r) for r in rows[:, codec.layout.payload_offset :]]
-                times = codec.layout.view(rows.reshape(-1), rows.shape[0], "@log_time").astype(np.int64)
-                decoded = (self._decode_payloads(codec, cid, payloads), times)
-            pieces.insert(0, decoded)
-        if not pieces:
-            return batch_type.empty()
-        batch = batch_type.concat([p[0] for p in pieces])
-        times = np.concatenate([p[1] for p in pieces])
-        if len(times) > 1 and (np.diff(times) < 0).any():
-            order = np.argsort(times, kind="stable")
-            batch, times = batch.select(order), times[order]
-        if t_range_ns is not None:
-            keep = (times >= t_range_ns[0]) & (times < t_range_ns[1])
-            if not keep.all():
-                batch = batch.select(keep)
+        batch = decoder.batch(t_range_ns)
         if spec.one_per_tick:
             self._check_gaps(topic, batch.tick, full=t_range_ns is None)
         return batch
-
-    def _decode_payloads(self, codec: ChannelCodec, cid: int, payloads: list[bytes]) -> Any:
-        if payloads and all(len(p) == codec.payload_layout.size for p in payloads):
-            rows = np.frombuffer(b"".join(payloads), dtype=np.uint8).reshape(len(payloads), -1)
-            batch = codec.decode_payloads(rows)
-            if batch is not None:
-                return batch
-        try:
-            return decode_generic(codec.spec.kind, self._message_class(cid), payloads)
-        except _Damage:
-            raise
-        except Exception as exc:
-            raise _Damage(f"messages do not decode as {codec.spec.full_type} ({type(exc).__name__}: {exc})") from exc
 
     def _check_gaps(self, topic: str, tick: np.ndarray, *, full: bool) -> None:
         if len(tick) == 0:
@@ -700,8 +375,8 @@ class Log:
         """Topic -> channel information, including message counts."""
         counts = self._counts()
         out = {}
-        for cid, ch in sorted(self._channels.items()):
-            sch = self._schemas.get(ch.schema_id)
+        for cid, ch in sorted(self._index.channels.items()):
+            sch = self._index.schemas.get(ch.schema_id)
             version = ch.metadata.get("soccerlog.schema_version")
             out[ch.topic] = ChannelInfo(
                 id=cid,
@@ -718,10 +393,10 @@ class Log:
 
     def _counts(self) -> dict[int, int | None]:
         """Messages per channel id as recorded (statistics), or as indexed when there are none."""
-        if self._stats_counts is not None:
-            return dict(self._stats_counts)
-        counts: dict[int, int | None] = dict.fromkeys(self._channels, 0)
-        for chunk in self._chunks:
+        if self._index.stats_counts is not None:
+            return dict(self._index.stats_counts)
+        counts: dict[int, int | None] = dict.fromkeys(self._index.channels, 0)
+        for chunk in self._index.chunks:
             if self._chunk_status.get(chunk.offset):
                 continue
             for cid, n in (chunk.channels or {}).items():
@@ -745,21 +420,21 @@ class Log:
         with builtins.open(self.path, "rb") as f:
             for chunk in self._chunks_of(cid, None):
                 try:
-                    data = self._chunk_data(chunk, f)
+                    data = read_chunk(chunk, f)
                     self._chunk_status.setdefault(chunk.offset, None)
                     if list(chunk.channels or ()) == [cid] and len(data) % size == 0 and data[:1] == b"\x05":
                         total += len(data) // size
                     else:
-                        total += len(self._messages(data, cid)[0])
-                except _Damage as exc:
+                        total += len(chunk_messages(data, cid)[0])
+                except Damage as exc:
                     self._chunk_damaged(chunk, str(exc))
         return total
 
     def channel_health(self) -> dict[str, ChannelHealth]:
         """Topic -> what of that channel reads back and what is lost (reads and checks every chunk)."""
-        recorded = self._stats_counts
+        recorded = self._index.stats_counts
         out = {}
-        for cid, ch in sorted(self._channels.items()):
+        for cid, ch in sorted(self._index.channels.items()):
             spec = schema.CHANNELS_BY_TOPIC.get(ch.topic)
             gaps: tuple[tuple[int, int], ...] = ()
             if spec is None:
@@ -775,18 +450,18 @@ class Log:
             out[ch.topic] = ChannelHealth(ch.topic, readable, known, gaps)
         return out
 
-    def _verify_chunk(self, chunk: _ChunkRef, f: Any) -> None:
+    def _verify_chunk(self, chunk: ChunkRef, f: Any) -> None:
         if chunk.offset not in self._chunk_status:
             try:
-                self._chunk_data(chunk, f)
+                read_chunk(chunk, f)
                 self._chunk_status[chunk.offset] = None
-            except _Damage as exc:
+            except Damage as exc:
                 self._chunk_damaged(chunk, str(exc))
 
     def verify(self) -> list[str]:
         """Read every chunk and attachment and check its CRC; returns (and warns) what is damaged."""
         with builtins.open(self.path, "rb") as f:
-            for chunk in self._chunks:
+            for chunk in self._index.chunks:
                 self._verify_chunk(chunk, f)
         self._n_ticks = None
         _ = self.attachments
@@ -795,9 +470,9 @@ class Log:
     @property
     def time_range_ns(self) -> tuple[int, int] | None:
         """(first, last) log time of any message, or None for an empty log."""
-        if not self._chunks:
+        if not self._index.chunks:
             return None
-        return min(c.start_ns for c in self._chunks), max(c.end_ns for c in self._chunks)
+        return min(c.start_ns for c in self._index.chunks), max(c.end_ns for c in self._index.chunks)
 
     # -- events and attachments -------------------------------------------------------------------
 
@@ -810,14 +485,14 @@ class Log:
         with builtins.open(self.path, "rb") as f:
             for chunk in self._chunks_of(cid, None):
                 try:
-                    data = self._chunk_data(chunk, f)
-                    times, payloads = self._messages(data, cid)
-                    cls = self._message_class(cid)
+                    data = read_chunk(chunk, f)
+                    times, payloads = chunk_messages(data, cid)
+                    cls = self._classes.of(cid)
                     try:
                         events = [decode_event(cls, p) for p in payloads]
                     except Exception as exc:
-                        raise _Damage(f"event does not decode ({type(exc).__name__})") from exc
-                except _Damage as exc:
+                        raise Damage(f"event does not decode ({type(exc).__name__})") from exc
+                except Damage as exc:
                     self._chunk_damaged(chunk, str(exc))
                     continue
                 found += [(t, len(found) + i, e) for i, (t, e) in enumerate(zip(times, events, strict=True))]
@@ -825,14 +500,14 @@ class Log:
 
     @property
     def attachment_names(self) -> list[str]:
-        return [a.name for a in self._attachment_refs]
+        return [a.name for a in self._index.attachments]
 
     @property
     def attachments(self) -> dict[str, bytes]:
         """Name -> data of every attachment whose CRC checks out."""
         out: dict[str, bytes] = {}
         with builtins.open(self.path, "rb") as f:
-            for ref in self._attachment_refs:
+            for ref in self._index.attachments:
                 data = self._attachment(ref, f)
                 if data is not None:
                     out[ref.name] = data
@@ -841,29 +516,17 @@ class Log:
     def attachment(self, name: str) -> bytes:
         """The data of one attachment; KeyError if there is none by that name (or it is damaged)."""
         with builtins.open(self.path, "rb") as f:
-            for ref in self._attachment_refs:
+            for ref in self._index.attachments:
                 if ref.name == name:
                     data = self._attachment(ref, f)
                     if data is not None:
                         return data
         raise KeyError(name)
 
-    def _attachment(self, ref: _AttachmentRef, f: Any) -> bytes | None:
-        f.seek(ref.offset)
-        raw = f.read(ref.length)
+    def _attachment(self, ref: AttachmentRef, f: Any) -> bytes | None:
         try:
-            if len(raw) < ref.length or raw[0] != _mcap.OP_ATTACHMENT:
-                raise _Damage("cut off or misplaced")
-            s = ReadDataStream(io.BytesIO(raw[9:]))
-            s.read8(), s.read8()
-            s.read_prefixed_string(), s.read_prefixed_string()
-            n = s.read8()
-            data = s.read(n)
-            (crc,) = struct.unpack_from("<I", raw, len(raw) - 4)
-            if crc and zlib.crc32(raw[9:-4]) != crc:
-                raise _Damage("CRC mismatch")
-            return data
-        except Exception as exc:  # _Damage, struct.error, EndOfFile, ...
+            return read_attachment(ref, f)
+        except Damage as exc:
             self.recovered = True
             self._warn(f"{self.path.name}: attachment {ref.name!r} is damaged ({exc}); skipped")
             return None
@@ -879,128 +542,16 @@ class Log:
         which); ticks a channel lacks (damage) are null. With ``columns``, only those columns are returned,
         in that order, and only the channels they come from are read (the state channel always: it gives the
         rows); a name that is no column of the table is a KeyError."""
-        import polars as pl
+        from recorder import _tables
 
-        wanted = None if columns is None else list(columns)
-        if wanted is not None:
-            unknown = [c for c in wanted if c not in schema.STEP_COLUMNS]
-            if unknown:
-                raise KeyError(f"no such per-tick column: {', '.join(unknown)}")
-        s = self.states(t_range_ns)
-        cols: dict[str, Any] = {
-            "tick": s.tick,
-            "t": schema.sim_time_s(s.tick, self.tick_ns),
-            "ball_x": s.ball_xy[:, 0],
-            "ball_y": s.ball_xy[:, 1],
-            "ball_vx": s.ball_vxy[:, 0],
-            "ball_vy": s.ball_vxy[:, 1],
-        }
-        for r in range(schema.N_ROBOTS):
-            name = f"{schema.SIDES[r // schema.N_PLAYERS][0]}{r % schema.N_PLAYERS}"
-            cols[f"{name}_x"] = s.robot_xy[:, r, 0]
-            cols[f"{name}_y"] = s.robot_xy[:, r, 1]
-            cols[f"{name}_heading"] = s.robot_heading_rad[:, r]
-        cols["score_west"] = s.score[:, 0]
-        cols["score_east"] = s.score[:, 1]
-        goals = self._goal_ticks(s)
-        cols["goal"] = pl.Series("goal", [goals.get(int(k)) for k in s.tick], dtype=pl.String)
-        frame = pl.DataFrame(cols)
-
-        metric_frames = []
-        state_frames = []
-        reward_frames = []
-        for side in schema.SIDES:
-            need_metrics = wanted is None or any(c.startswith(f"{side}.") and c != f"{side}.reward" for c in wanted)
-            need_reward = wanted is None or f"{side}.reward" in wanted
-            topic = schema.metrics_topic(side)
-            if not need_metrics:
-                pass
-            elif self.has(topic):
-                m = self.metrics(side, t_range_ns)
-                mf = {"tick": m.tick} | {f"{side}.{n}": m.values[:, i] for i, n in enumerate(schema.METRIC_NAMES)}
-                metric_frames.append(pl.DataFrame(mf))
-                names = np.array(schema.POSSESSION_STATES, dtype=object)[m.possession.astype(np.int64)]
-                state_frames.append(
-                    pl.DataFrame(
-                        {"tick": m.tick, f"{side}.ballPossessionState": pl.Series(names.tolist(), dtype=pl.String)}
-                    )
-                )
-            else:
-                warnings.warn(
-                    f"{self.path.name}: no {topic} channel; its columns are absent", MissingChannelWarning, stacklevel=2
-                )
-            topic = schema.reward_topic(side)
-            if not need_reward:
-                pass
-            elif self.has(topic):
-                rw = self.rewards(side, t_range_ns)
-                reward_frames.append(pl.DataFrame({"tick": rw.tick, f"{side}.reward": rw.total}))
-            else:
-                warnings.warn(
-                    f"{self.path.name}: no {topic} channel; its column is absent", MissingChannelWarning, stacklevel=2
-                )
-        for extra in metric_frames + state_frames + reward_frames:
-            extra = extra.unique(subset="tick", keep="first", maintain_order=True)
-            frame = frame.join(extra, on="tick", how="left", maintain_order="left")
-        if wanted is not None:
-            frame = frame.select([c for c in wanted if c in frame.columns])
-        return frame
+        return _tables.steps_frame(self, t_range_ns, columns)
 
     def decisions_frame(self, t_range_ns: tuple[int, int] | None = None) -> pl.DataFrame:
         """The learners' decisions as a table, one row each: tick, t, robot, team, player, state, action,
         action_name (from the config's ``learner.<side>.action_names``, null without), reward, epsilon, x, y."""
-        import polars as pl
+        from recorder import _tables
 
-        d = self.decisions(t_range_ns)
-        names: dict[str, list[str]] = {}
-        for side, entry in (self.config.get("learner") or {}).items():
-            if isinstance(entry, dict) and isinstance(entry.get("action_names"), list):
-                names[side] = [str(n) for n in entry["action_names"]]
-        team = np.where(d.robot < schema.N_PLAYERS, "west", "east")
-        action_name = [
-            names[t][a] if t in names and 0 <= a < len(names[t]) else None
-            for t, a in zip(team.tolist(), d.action.tolist(), strict=True)
-        ]
-        return pl.DataFrame(
-            {
-                "tick": d.tick,
-                "t": schema.sim_time_s(d.tick, self.tick_ns),
-                "robot": d.robot,
-                "team": pl.Series(team.tolist(), dtype=pl.String),
-                "player": d.robot % schema.N_PLAYERS,
-                "state": d.state,
-                "action": d.action,
-                "action_name": pl.Series(action_name, dtype=pl.String),
-                "reward": d.reward,
-                "epsilon": d.epsilon,
-                "x": d.x,
-                "y": d.y,
-            }
-        )
-
-    def _goal_ticks(self, s: StateArrays) -> dict[int, str]:
-        goals: dict[int, str] = {}
-        for e in self.events:
-            if e.kind != "goal":
-                continue
-            team = next(
-                (e.detail[k] for k in (schema.GOAL_TEAM_KEY, "team", "scorer") if e.detail.get(k) in schema.SIDES),
-                None,
-            )
-            if team is None:  # fall back to the score change at that tick
-                i = np.searchsorted(s.tick, e.tick)
-                if i < len(s.tick) and s.tick[i] == e.tick:
-                    before = s.score[i - 1] if i > 0 else np.zeros(2, dtype=np.int64)
-                    delta = s.score[i] - before
-                    if delta[0] > 0 and delta[1] == 0:
-                        team = "west"
-                    elif delta[1] > 0 and delta[0] == 0:
-                        team = "east"
-            if team is None:
-                self._warn(f"{self.path.name}: goal event at tick {e.tick} does not say which team scored")
-                continue
-            goals[e.tick] = str(team)
-        return goals
+        return _tables.decisions_frame(self, t_range_ns)
 
     # -- misc -------------------------------------------------------------------------------------
 
@@ -1015,4 +566,4 @@ class Log:
 
     def __repr__(self) -> str:
         state = ", recovered" if self.recovered else ""
-        return f"<recorder.Log {self.path.name}: {len(self._channels)} channels{state}>"
+        return f"<recorder.Log {self.path.name}: {len(self._index.channels)} channels{state}>"

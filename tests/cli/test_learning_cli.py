@@ -193,7 +193,7 @@ def test_a_damaged_training_log_whose_policy_attachment_is_lost(train_log, tmp_p
     cut = tmp_path / "cut.mcap"
     data = train_log.read_bytes()
     log = recorder.open(train_log)
-    final = next(r for r in log._attachment_refs if r.name == "learner/west/policy.npz")  # noqa: SLF001
+    final = next(r for r in log._index.attachments if r.name == "learner/west/policy.npz")  # noqa: SLF001
     cut.write_bytes(data[: final.offset + final.length // 2])
     err = _error(capsys, "evaluate", "--policy", str(cut), lines=2)  # the reader's warning, then the error
     warning, error = err.splitlines()
