@@ -40,10 +40,32 @@ def game_blueprint(
     for the rest of the game); ``play_state`` ("paused", "playing", "following") sets the time panel's
     initial state (default: the viewer's choice, which plays a file from the start); ``metrics_tab`` is the
     metric group shown first (an index into :data:`METRIC_GROUPS`)."""
+    window = rrb.TimeAxis(  # the plots: the last window_s seconds before the cursor
+        view_range=rr.TimeRange(
+            start=rr.TimeRangeBoundary.cursor_relative(seconds=-window_s),
+            end=rr.TimeRangeBoundary.cursor_relative(seconds=window_s / 10),
+        )
+    )
+    return rrb.Blueprint(
+        rrb.Horizontal(
+            rrb.Vertical(_field_view(data), _events_view(), row_shares=[5, 1]),
+            rrb.Vertical(
+                _rewards_view(window), _score_view(), _metrics_tabs(window, metrics_tab), row_shares=[2, 1, 4]
+            ),
+            column_shares=[3, 2],
+        ),
+        rrb.BlueprintPanel(state="collapsed"),
+        rrb.SelectionPanel(state="collapsed"),
+        rrb.TimePanel(state="collapsed", timeline=TIMELINE_TIME, play_state=play_state),
+    )
+
+
+def _field_view(data: GameData | None) -> rrb.Spatial2DView:
+    """The field, titled with the game, a little margin around it."""
     g = data.geometry if data is not None else FieldGeometry()
     title = data.title if data is not None else "soccerlog"
     margin = 0.1
-    field = rrb.Spatial2DView(
+    return rrb.Spatial2DView(
         name=title,
         origin="/",  # not /field: the y-flip transform at /field must apply
         contents=["/field/**"],
@@ -53,13 +75,11 @@ def game_blueprint(
             y_range=[-(g.half_width_m + 2 * margin), g.half_width_m + margin],  # screen y: down
         ),
     )
-    window = rrb.TimeAxis(
-        view_range=rr.TimeRange(
-            start=rr.TimeRangeBoundary.cursor_relative(seconds=-window_s),
-            end=rr.TimeRangeBoundary.cursor_relative(seconds=window_s / 10),
-        )
-    )
-    events = rrb.TextLogView(
+
+
+def _events_view() -> rrb.TextLogView:
+    """The events as a text log: simulated time, level, text."""
+    return rrb.TextLogView(
         name="Events",
         origin="/events",
         columns=rrb.TextLogColumns(
@@ -71,15 +91,26 @@ def game_blueprint(
             ],
         ),
     )
-    rewards = rrb.TimeSeriesView(
+
+
+def _rewards_view(window: rrb.TimeAxis) -> rrb.TimeSeriesView:
+    return rrb.TimeSeriesView(
         name="Rewards", origin="/rewards", axis_x=window, plot_legend=rrb.PlotLegend(corner="LeftTop", visible=True)
     )
-    so_far = rrb.TimeAxis(  # the score plot: the whole game up to the cursor
+
+
+def _score_view() -> rrb.TimeSeriesView:
+    """The score plot: the whole game up to the cursor."""
+    so_far = rrb.TimeAxis(
         view_range=rr.TimeRange(start=rr.TimeRangeBoundary.infinite(), end=rr.TimeRangeBoundary.cursor_relative())
     )
-    score = rrb.TimeSeriesView(
+    return rrb.TimeSeriesView(
         name="Score", origin="/score", axis_x=so_far, plot_legend=rrb.PlotLegend(corner="LeftTop")
     )
+
+
+def _metrics_tabs(window: rrb.TimeAxis, active_tab: int) -> rrb.Tabs:
+    """One tab per metric group (:data:`METRIC_GROUPS`), one plot per metric with both teams."""
     tabs = []
     for group, group_title, names in METRIC_GROUPS:
         y_range = _GROUP_RANGE[group]
@@ -94,14 +125,4 @@ def game_blueprint(
             for name in names
         ]
         tabs.append(rrb.Grid(*views, grid_columns=2 if len(views) > 1 else 1, name=group_title))
-    metrics = rrb.Tabs(*tabs, name="Metrics", active_tab=metrics_tab)
-    return rrb.Blueprint(
-        rrb.Horizontal(
-            rrb.Vertical(field, events, row_shares=[5, 1]),
-            rrb.Vertical(rewards, score, metrics, row_shares=[2, 1, 4]),
-            column_shares=[3, 2],
-        ),
-        rrb.BlueprintPanel(state="collapsed"),
-        rrb.SelectionPanel(state="collapsed"),
-        rrb.TimePanel(state="collapsed", timeline=TIMELINE_TIME, play_state=play_state),
-    )
+    return rrb.Tabs(*tabs, name="Metrics", active_tab=active_tab)
