@@ -53,6 +53,17 @@ def test_info_loads_neither_polars_nor_the_simulator() -> None:
     ]
 
 
+def test_view_checks_its_arguments_and_reads_the_log_before_loading_rerun() -> None:
+    code = (
+        "from soccerlog.cli.main import main\n"
+        f"assert main(['view', {str(SAMPLE)!r}, '--web', '--web-port', '70000']) == 2\n"
+        "assert main(['view', 'no-such.mcap', '--save', 'x.rrd']) == 2"
+    )
+    loaded = _imported_by(code)
+    assert "mcap" in loaded  # the log was opened (and found missing)
+    assert not {"rerun", "pyarrow", "matplotlib"} & set(loaded)
+
+
 def test_info_of_a_learning_log_still_describes_its_learners(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:
     log = tmp_path / "train.mcap"
     assert main(["train", "--seconds", "2", "--quiet", "-o", str(log)]) == 0
