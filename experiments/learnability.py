@@ -129,6 +129,12 @@ VARIANTS: tuple[Variant, ...] = (
         "discount=0.99",
     ),
     _v("horizon", "paper-diff-pot-d099", "paper", "credit=difference", "shaping=potential", "discount=0.99"),
+    # n-step returns (n decisions of 0.5 s; 0: Monte-Carlo, to the game's end)
+    _v("horizon", "paper-diff-n4", "paper", "credit=difference", "n_step=4"),
+    _v("horizon", "paper-diff-n20", "paper", "credit=difference", "n_step=20"),
+    _v("horizon", "paper-team-n20", "paper", "n_step=20"),
+    _v("horizon", "goals-scorer-n20", "zero", "goal_credit=scorer", "n_step=20"),
+    _v("horizon", "paper-diff-mc", "paper", "credit=difference", "n_step=0"),
 )
 REFERENCES = ("random", "fixed:attack")
 

@@ -32,7 +32,15 @@ from recorder import schema
 from soccerlog.infra.errors import UserError
 from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name, policy_sides
-from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings, QTables, apply_updates, decision_return
+from soccerlog.learn.qlearning import (
+    N_LEARNERS,
+    Credit,
+    LearnerSettings,
+    PendingReturns,
+    QTables,
+    apply_updates,
+    decision_return,
+)
 from soccerlog.logs.damage import describe_damage
 from soccerlog.scoring.metrics import MetricParams
 from soccerlog.scoring.reward import Weights
@@ -134,17 +142,52 @@ def replay_updates(
         raise UserError(f"{log.path.name}: no learner decision with its whole outcome reads back (a damaged log)")
     order = np.lexsort((learner, decisions.tick))
     order = order[usable[order]]
-    apply_updates(
-        tables,
-        settings,
-        learner[order],
-        decisions.state[order],
-        decisions.action[order],
-        reward[order],
-        length[order],
-        next_state[order],
-    )
-    return int(usable.sum())
+    # With n-step returns a learner's pending updates need the decisions after them: in a damaged log, where a
+    # learner's next decision is left out, its chain breaks and what waits is left out too (in a whole log
+    # every learner's last decision ends the game and applies them all: one call, as online).
+    cuts: list[int] = []
+    if settings.n_step != 1 and damaged:
+        broken = np.zeros(n, dtype=bool)
+        for j in range(N_LEARNERS):
+            idx = np.flatnonzero(learner == j)
+            broken[idx[:-1]] = ~usable[idx[1:]]
+            broken[idx[-1:]] = next_state[idx[-1:]] >= 0
+        cuts = np.flatnonzero(broken[order]).tolist()
+    pending = PendingReturns()
+    left_pending = 0
+    lo = 0
+    for hi in [*(c + 1 for c in cuts), len(order)]:
+        part = order[lo:hi]
+        apply_updates(
+            tables,
+            settings,
+            learner[part],
+            decisions.state[part],
+            decisions.action[part],
+            reward[part],
+            length[part],
+            next_state[part],
+            pending,
+        )
+        if hi < len(order):  # a cut: that learner's chain breaks here (the end clears what is left below)
+            queue = pending.queues[int(learner[order[hi - 1]])]
+            left_pending += len(queue)
+            queue.clear()
+        lo = hi
+    left_pending += pending.clear()
+    if left_pending:
+        warnings.warn(
+            f"{log.path.name}: {left_pending} more learner decisions left out (their "
+            f"n-step return, n_step {settings.n_step}, runs into the damaged or lost part of the log)",
+            recorder.RecoveryWarning,
+            stacklevel=2,
+        )
+    if left_pending == len(order):
+        raise UserError(
+            f"{log.path.name}: no learner decision's n-step return (n_step {settings.n_step}) reads back whole "
+            "(a damaged log)"
+        )
+    return int(usable.sum()) - left_pending
 
 
 def _check_one_setup(logs: Sequence[recorder.Log]) -> None:

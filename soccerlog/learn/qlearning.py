@@ -12,6 +12,13 @@ centred on it, so that an action tried once does not lock in because every rewar
 feasibility prototype found that, and the mean's update ``b += baseline_rate * (R - b)`` follows the
 update). The last decision of a game has no successor: no bootstrap.
 
+With ``n_step = n > 1`` (not the paper's) the target of a decision is an n-step return: its own and the
+next ``n - 1`` decisions' centred rewards, each discounted by the ticks before it, plus the bootstrap from
+the state after the n-th, ``gamma**(m / D) max_a' Q[s_{t+n}, a']`` (``m`` the ticks the n decisions span);
+the game's end truncates it (no bootstrap). ``n_step = 0`` is the Monte-Carlo return, to the game's end.
+A decision's update then waits for the n - 1 decisions after it (``PendingReturns``, carried across
+batches by the learning team and flushed at the game's end).
+
 ``apply_updates`` is the one update function: the learning team calls it when a batch of ticks closes,
 ``learn_offline`` calls it on decisions read from logs; the same decisions in the same order give the
 same tables bit for bit.
@@ -21,8 +28,9 @@ from __future__ import annotations
 
 import json
 import math
+from collections import deque
 from collections.abc import Sequence
-from dataclasses import asdict, dataclass, fields, replace
+from dataclasses import asdict, dataclass, field, fields, replace
 from typing import Any, Literal
 
 import numpy as np
@@ -63,6 +71,7 @@ class LearnerSettings:
     goal_credit: GoalCredit = "team"  # "scorer": a goal for goes to the last learner to touch the ball before it
     shaping: Shaping = "immediate"  # "potential": the weighted metrics as a potential, F = g Phi(s') - Phi(s)
     state_encoding: StateEncoding = "full"  # "region", "region_ball": coarser projections of the full state
+    n_step: int = 1  # decisions in a Q-target's return before its bootstrap (1: the paper's); 0: to the game's end
 
     def __post_init__(self) -> None:
         def bad(name: str, why: str) -> UserError:
@@ -70,6 +79,8 @@ class LearnerSettings:
 
         if isinstance(self.decision_ticks, bool) or not isinstance(self.decision_ticks, int) or self.decision_ticks < 1:
             raise bad("decision_ticks", "must be an integer >= 1")
+        if isinstance(self.n_step, bool) or not isinstance(self.n_step, int) or self.n_step < 0:
+            raise bad("n_step", "must be an integer >= 0 (1: one-step Q-learning, 0: to the game's end)")
         for name in ("learning_rate", "discount", "epsilon_start", "epsilon_end", "baseline_rate"):
             value = getattr(self, name)
             if not (isinstance(value, int | float) and math.isfinite(value) and 0.0 <= value <= 1.0):
@@ -190,7 +201,7 @@ class LearnerSettings:
         return cls(**d)
 
 
-_VARIANT_FIELDS = ("goal_weight", "goal_credit", "shaping", "state_encoding")
+_VARIANT_FIELDS = ("goal_weight", "goal_credit", "shaping", "state_encoding", "n_step")
 _PAPER_VARIANT = {f.name: f.default for f in fields(LearnerSettings) if f.name in _VARIANT_FIELDS}
 
 
@@ -248,6 +259,27 @@ def decision_return(rewards: np.ndarray, weights: np.ndarray) -> float:
     return float((rewards * weights[: rewards.shape[0]]).sum())
 
 
+@dataclass(eq=False)
+class PendingReturns:
+    """Each learner's decisions whose n-step return is not yet complete, oldest first, as
+    ``(table, state, action, centred reward, ticks)``: with ``n_step != 1`` their updates wait for the
+    decisions after them, which a later batch brings. Empty again after a game's last decisions."""
+
+    queues: list[deque[tuple[int, int, int, float, int]]] = field(
+        default_factory=lambda: [deque() for _ in range(N_LEARNERS)]
+    )
+
+    def __len__(self) -> int:
+        return sum(len(q) for q in self.queues)
+
+    def clear(self) -> int:
+        """Drop every pending decision (their outcome is lost); returns how many there were."""
+        n = len(self)
+        for q in self.queues:
+            q.clear()
+        return n
+
+
 def apply_updates(
     tables: QTables,
     settings: LearnerSettings,
@@ -257,12 +289,21 @@ def apply_updates(
     reward: np.ndarray,
     length: np.ndarray,
     next_state: np.ndarray,
+    pending: PendingReturns | None = None,
 ) -> None:
     """Q-updates of decisions in the given order (in place).
 
     learner: 0..3 per decision; length: its ticks n; next_state: the learner's next state, -1 for none
-    (the game ended). reward: the decision's discounted reward R.
+    (the game ended). reward: the decision's discounted reward R. With ``settings.n_step != 1`` the
+    updates of decisions whose return is not complete yet wait in `pending` (required then), which the
+    next call (the next batch of the same game) continues; a learner's decision without a successor ends
+    its game and applies all of its pending updates.
     """
+    if settings.n_step != 1:
+        if pending is None:
+            raise ValueError("n-step updates need a PendingReturns to carry decisions across calls")
+        _apply_n_step(tables, settings, learner, state, action, reward, length, next_state, pending)
+        return
     q, visits, base = tables.q, tables.visits, tables.baseline
     alpha, gamma, d = settings.learning_rate, settings.discount, settings.decision_ticks
     rate = settings.baseline_rate if settings.centre_rewards else 0.0
@@ -280,3 +321,59 @@ def apply_updates(
         visits[t, s, a] += 1
         if rate:
             base[t] += rate * (r - base[t])
+
+
+def _apply_n_step(
+    tables: QTables,
+    settings: LearnerSettings,
+    learner: np.ndarray,
+    state: np.ndarray,
+    action: np.ndarray,
+    reward: np.ndarray,
+    length: np.ndarray,
+    next_state: np.ndarray,
+    pending: PendingReturns,
+) -> None:
+    """``apply_updates`` with n-step (or, n_step 0, Monte-Carlo) returns.
+
+    The baseline: each decision's reward is centred on the learner's running mean *as it stood when that
+    decision completed* (``R_i - b_i``, then ``b += baseline_rate * (R_i - b)``, exactly the one-step
+    rule), and the return sums those centred rewards; the mean is not applied again at the update of the
+    decision that opened the window. So the centring of every reward is the same whatever n, and n = 1
+    would give the one-step update.
+    """
+    q, visits, base = tables.q, tables.visits, tables.baseline
+    alpha, gamma, d, n = settings.learning_rate, settings.discount, settings.decision_ticks, settings.n_step
+    centre, rate = settings.centre_rewards, settings.baseline_rate if settings.centre_rewards else 0.0
+    shared = q.shape[0] == 1
+    state = project_states(np.asarray(state), settings.state_encoding)
+    next_state = project_states(np.asarray(next_state), settings.state_encoding)
+
+    def update(t: int, s: int, a: int, target: float) -> None:
+        q[t, s, a] += alpha * (target - q[t, s, a])
+        visits[t, s, a] += 1
+
+    for i in range(len(state)):
+        j = int(learner[i])
+        t = 0 if shared else j
+        r = float(reward[i])
+        queue = pending.queues[j]
+        queue.append((t, int(state[i]), int(action[i]), r - base[t] if centre else r, int(length[i])))
+        if rate:
+            base[t] += rate * (r - base[t])
+        s2 = int(next_state[i])
+        if s2 < 0:  # the game's end: every pending return is complete, truncated here
+            returns = []
+            g = 0.0
+            for _, _, _, c, m in reversed(queue):
+                g = c + gamma ** (m / d) * g
+                returns.append(g)
+            for (tt, s, a, _, _), g in zip(queue, reversed(returns), strict=True):
+                update(tt, s, a, g)
+            queue.clear()
+        elif n and len(queue) == n:  # the oldest decision's n-step window is complete: bootstrap from s2
+            g = float(q[t, s2].max())
+            for _, _, _, c, m in reversed(queue):
+                g = c + gamma ** (m / d) * g
+            tt, s, a, _, _ = queue.popleft()
+            update(tt, s, a, g)

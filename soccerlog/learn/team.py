@@ -12,9 +12,10 @@ The team is also a game *sink*: it sees every tick's true state (``play_game(...
 a time: when a batch of ``batch_ticks`` ticks closes (200 ticks, 10 s of game, the recording batch), the
 team scores the batch's ticks vectorised (``learn/credit.py``), completes every decision whose successor
 is known, and applies their Q-updates in decision order (``qlearning.apply_updates``). So the policy acts
-on tables at most one batch (10 s) old. Completed decisions, with their rewards, go to the log's
-``/learner/decisions`` channel; the tables go to the log as attachments every simulated minute and at
-the end (``learn/policy.py``).
+on tables at most one batch (10 s) old (with ``n_step`` n > 1, a decision's update waits for the n - 1
+decisions after it, across batches if need be, and the game's end applies every update still waiting).
+Completed decisions, with their rewards, go to the log's ``/learner/decisions`` channel; the tables go
+to the log as attachments every simulated minute and at the end (``learn/policy.py``).
 
 Modes: ``learn`` (epsilon-greedy, updating), ``greedy`` (frozen tables, epsilon 0; ties broken by the
 team's generator, so all-zero tables act uniformly at random), ``fixed`` (every learner always plays one
@@ -40,7 +41,14 @@ from soccerlog.learn.actions import N_ACTIONS
 from soccerlog.learn.control import LearnerControl
 from soccerlog.learn.credit import TickRewards, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name
-from soccerlog.learn.qlearning import N_LEARNERS, LearnerSettings, apply_updates, choose, decision_return
+from soccerlog.learn.qlearning import (
+    N_LEARNERS,
+    LearnerSettings,
+    PendingReturns,
+    apply_updates,
+    choose,
+    decision_return,
+)
 from soccerlog.learn.state import project_state, state_of
 from soccerlog.play.game import GameConfig, GameResult, TickRecord
 from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
@@ -137,6 +145,7 @@ class LearnerTeam:
         self._rewards_tick0 = 0
         self._scorer = self.rewards or TickRewards(side, self.weights, self.settings.credit, self.params, self.settings)
         self._trained_before = self.policy.trained_ticks  # the epsilon schedule goes on over training games
+        self._pending = PendingReturns()  # n-step updates waiting for later batches' decisions (n_step != 1)
 
     def act(self, observations: Sequence[Observation]) -> list[Command]:
         if not self._started:
@@ -256,7 +265,7 @@ class LearnerTeam:
         cols = list(zip(*rows, strict=True))
         tick, learner, state, action, reward, length, next_state, eps, x, y = (np.array(c) for c in cols)
         if self.mode == "learn":
-            apply_updates(self.tables, self.settings, learner, state, action, reward, length, next_state)
+            apply_updates(self.tables, self.settings, learner, state, action, reward, length, next_state, self._pending)
             self.policy.decisions += len(rows)
         if self.log is not None:
             self.log.write_decisions(

@@ -64,6 +64,8 @@ def test_bad_learner_options_are_one_line_errors(tmp_path, capsys):
         (["--set", "nope=1"], "unknown learner setting"),
         (["--set", "discount=2"], "discount"),
         (["--set", "goal_credit"], "NAME=VALUE"),
+        (["--set", "n_step=-1"], "learner setting n_step: must be an integer >= 0"),
+        (["--set", "n_step=2.5"], "n_step"),
         (["--games", "0"], "--games"),
     ):
         assert main(["train", *extra, "--seconds", "5", "-o", out]) == 2

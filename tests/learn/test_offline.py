@@ -9,6 +9,7 @@ import pytest
 
 import recorder
 from soccerlog.cli.main import main
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.offline import learn_offline
 from soccerlog.scoring.reward import load_weights
 
@@ -41,3 +42,26 @@ def test_a_truncated_training_log_is_learned_from_as_far_as_it_reads_back(
 def test_a_whole_log_uses_every_decision() -> None:
     policy = learn_offline([TRAIN], load_weights(PAPER))
     assert policy.decisions == len(recorder.open(TRAIN).decisions())
+
+
+def test_a_truncated_log_leaves_out_the_n_step_returns_that_run_into_the_lost_part(tmp_path: Path) -> None:
+    cut = tmp_path / "cut.mcap"
+    cut.write_bytes(TRAIN.read_bytes()[: int(TRAIN.stat().st_size * 0.5)])
+    with pytest.warns(recorder.RecoveryWarning) as caught:
+        read = len(recorder.open(cut).decisions())
+        policy = learn_offline([cut], load_weights(PAPER), changes=["n_step=4"])
+    messages = [str(w.message) for w in caught]
+    more = [m for m in messages if "more learner decisions left out" in m]
+    assert len(more) == 1 and "n_step 4" in more[0], messages
+    # each learner's last decision is left out (its outcome is lost), and the 3 before it wait for it in vain
+    assert more[0].split(": ")[1].startswith("12 more")
+    assert policy.decisions == read - 4 - 12 == policy.tables.visits.sum()
+    assert np.isfinite(policy.tables.q).all()
+    # Monte-Carlo returns need the game's end: none reads back
+    with pytest.warns(recorder.RecoveryWarning), pytest.raises(UserError, match="no learner decision's n-step return"):
+        learn_offline([cut], load_weights(PAPER), changes=["n_step=0"])
+
+
+def test_a_whole_log_applies_every_n_step_update() -> None:
+    policy = learn_offline([TRAIN], load_weights(PAPER), changes=["n_step=4"])
+    assert policy.decisions == len(recorder.open(TRAIN).decisions()) == policy.tables.visits.sum()

@@ -6,7 +6,14 @@ import numpy as np
 import pytest
 
 from soccerlog.infra.errors import UserError
-from soccerlog.learn.qlearning import LearnerSettings, QTables, apply_updates, choose, decision_return
+from soccerlog.learn.qlearning import (
+    LearnerSettings,
+    PendingReturns,
+    QTables,
+    apply_updates,
+    choose,
+    decision_return,
+)
 
 
 def test_settings_defaults_are_documented_values_and_round_trip():
@@ -24,6 +31,10 @@ def test_settings_defaults_are_documented_values_and_round_trip():
         ({"credit": "solo"}, "credit"),
         ({"epsilon_decay_s": -1.0}, "epsilon_decay_s"),
         ({"discount": float("nan")}, "discount"),
+        ({"n_step": -1}, "n_step"),
+        ({"n_step": 2.5}, "n_step"),
+        ({"n_step": True}, "n_step"),
+        ({"n_step": "four"}, "n_step"),
     ],
 )
 def test_bad_settings_are_user_errors_naming_the_setting(kwargs, word):
@@ -110,3 +121,94 @@ def test_greedy_actions_per_state_first_on_a_tie_and_minus_one_where_never_visit
     g = t.greedy()
     assert g.shape == t.q.shape[:2] and g[0, 5] == 1 and g[0, 6] == 2
     assert (np.delete(g[0], [5, 6]) == -1).all()
+
+
+# One learner, four decisions (the last ends the game): states 1, 2, 3, 4, actions 0, 1, 2, 3.
+_N_STEP_CASE = (
+    np.array([0, 0, 0, 0]),
+    np.array([1, 2, 3, 4]),
+    np.array([0, 1, 2, 3]),
+    np.array([10.0, 2.0, 4.0, -6.0]),
+    np.array([10, 5, 10, 10]),
+    np.array([2, 3, 4, -1]),
+)
+
+
+def _n_step_tables(s: LearnerSettings) -> QTables:
+    t = QTables.zeros(s)
+    t.q[0, 3] = [0.0, 0.0, 8.0, 0.0, 0.0]
+    t.q[0, 4] = [1.0, 0.0, 0.0, 0.0, 0.0]
+    return t
+
+
+def test_n_step_target_is_the_sum_of_the_next_decisions_centred_rewards_then_the_bootstrap():
+    s = LearnerSettings(learning_rate=0.5, discount=0.81, decision_ticks=10, baseline_rate=0.5, n_step=2)
+    t, pending = _n_step_tables(s), PendingReturns()
+    apply_updates(t, s, *_N_STEP_CASE, pending)
+    # each reward centred on the baseline as it stood at its own decision: b 0 -> 5 -> 3.5 -> 3.75 -> -1.125
+    c = [10.0 - 0.0, 2.0 - 5.0, 4.0 - 3.5, -6.0 - 3.75]
+    # gamma**(ticks / 10): 0.81 over a 10-tick decision, 0.9 over the 5-tick one
+    d0 = c[0] + 0.81 * (c[1] + 0.9 * 8.0)  # when decision 1 arrives, bootstrap from state 3 (its next)
+    d1 = c[1] + 0.9 * (c[2] + 0.81 * 1.0)  # when decision 2 arrives, bootstrap from state 4
+    d2 = c[2] + 0.81 * c[3]  # the game's end truncates: no bootstrap
+    d3 = c[3]
+    assert t.q[0, 1, 0] == pytest.approx(0.5 * d0, abs=1e-12)
+    assert t.q[0, 2, 1] == pytest.approx(0.5 * d1, abs=1e-12)
+    assert t.q[0, 3, 2] == pytest.approx(8.0 + 0.5 * (d2 - 8.0), abs=1e-12)
+    assert t.q[0, 4, 3] == pytest.approx(0.5 * d3, abs=1e-12)
+    assert t.visits.sum() == 4 and t.baseline[0] == pytest.approx(-1.125) and len(pending) == 0
+
+
+def test_monte_carlo_returns_wait_for_the_games_end():
+    s = LearnerSettings(learning_rate=0.5, discount=0.81, decision_ticks=10, centre_rewards=False, n_step=0)
+    t, pending = _n_step_tables(s), PendingReturns()
+    case = _N_STEP_CASE
+    apply_updates(t, s, *(a[:3] for a in case), pending)
+    assert t.visits.sum() == 0 and len(pending) == 3  # nothing known until the game ends
+    apply_updates(t, s, *(a[3:] for a in case), pending)
+    g3 = -6.0
+    g2 = 4.0 + 0.81 * g3
+    g1 = 2.0 + 0.9 * g2
+    g0 = 10.0 + 0.81 * g1
+    assert t.q[0, 1, 0] == pytest.approx(0.5 * g0, abs=1e-12) and t.q[0, 2, 1] == pytest.approx(0.5 * g1, abs=1e-12)
+    assert t.q[0, 3, 2] == pytest.approx(8.0 + 0.5 * (g2 - 8.0), abs=1e-12)
+    assert t.visits.sum() == 4 and len(pending) == 0
+
+
+@pytest.mark.parametrize("n_step", [0, 2, 3, 5])
+@pytest.mark.parametrize("split", [1, 2, 3])
+def test_n_step_updates_in_batches_equal_one_call_bit_for_bit(n_step, split):
+    """The learning team's batches: pending decisions carried from one call to the next."""
+    s = LearnerSettings(learning_rate=0.5, discount=0.81, decision_ticks=10, baseline_rate=0.5, n_step=n_step)
+    whole, parts = _n_step_tables(s), _n_step_tables(s)
+    apply_updates(whole, s, *_N_STEP_CASE, PendingReturns())
+    pending = PendingReturns()
+    apply_updates(parts, s, *(a[:split] for a in _N_STEP_CASE), pending)
+    apply_updates(parts, s, *(a[split:] for a in _N_STEP_CASE), pending)
+    assert parts.equals(whole) and len(pending) == 0
+
+
+def test_n_step_windows_are_per_learner_and_need_a_pending_store():
+    s = LearnerSettings(learning_rate=1.0, discount=0.81, centre_rewards=False, n_step=2)
+    t, pending = QTables.zeros(s), PendingReturns()
+    # learners 0 and 1 alternate; each learner's window holds only its own decisions
+    apply_updates(
+        t,
+        s,
+        np.array([0, 1, 0, 1]),
+        np.array([1, 1, 2, 2]),
+        np.array([0, 0, 0, 0]),
+        np.array([1.0, 100.0, 2.0, 200.0]),
+        np.array([10, 10, 10, 10]),
+        np.array([2, 2, -1, -1]),
+        pending,
+    )
+    assert t.q[0, 1, 0] == pytest.approx(1.0 + 0.81 * 2.0) and t.q[1, 1, 0] == pytest.approx(100.0 + 0.81 * 200.0)
+    with pytest.raises(ValueError, match="PendingReturns"):
+        apply_updates(t, s, *_N_STEP_CASE)
+
+
+def test_n_step_is_left_out_of_the_logged_settings_at_its_default():
+    assert "n_step" not in LearnerSettings().to_dict()
+    s = LearnerSettings().changed(["n_step=4"])
+    assert s.n_step == 4 and s.to_dict()["n_step"] == 4 and LearnerSettings.from_dict(s.to_dict()) == s

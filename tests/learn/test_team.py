@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 import recorder
+import soccerlog.learn.games as games
 from soccerlog.learn.actions import Action
 from soccerlog.learn.games import PolicySpec, parse_policy, play_policy, train
 from soccerlog.learn.offline import learn_offline
@@ -94,6 +95,33 @@ def test_offline_equals_online_for_the_reward_variants(tmp_path, changes, second
     assert offline.settings == settings and offline.tables.equals(online.tables)
     paper = learn_offline([path], PAPER_WEIGHTS, settings=LearnerSettings(credit=settings.credit))
     assert not np.array_equal(paper.tables.q, online.tables.q)
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize(("n_step", "credit", "seed"), [(4, "team", 3), (25, "difference", 2), (0, "difference", 1)])
+def test_offline_equals_online_with_n_step_returns(tmp_path, monkeypatch, n_step, credit, seed):
+    """n-step (0: Monte-Carlo) returns: the windows of decisions near a batch's close (every 200 ticks, 20
+    decisions) wait for the next batch, those near the game's end are truncated by it; offline replays the
+    log in one call and gets the same tables bit for bit."""
+    path = tmp_path / "t.mcap"
+    settings = LearnerSettings(credit=credit, n_step=n_step)
+    waiting: list[int] = []
+
+    class Watch(LearnerTeam):
+        def _complete(self, last_tick: int, final: bool) -> None:
+            super()._complete(last_tick, final)
+            waiting.append(len(self._pending))
+
+    monkeypatch.setattr(games, "LearnerTeam", Watch)
+    online, result = train(PAPER_WEIGHTS, path=path, opponent="brian", seconds=60.0, seed=seed, settings=settings)
+    assert result.score_west + result.score_east > 0  # a goal, whose reward the returns carry back
+    assert len(waiting) >= 6 and all(w > 0 for w in waiting[:-1]) and waiting[-1] == 0  # carried, then flushed
+    assert recorder.open(path).config["learner"]["west"]["settings"]["n_step"] == n_step
+    assert online.tables.visits.sum() == online.decisions == len(recorder.open(path).decisions())
+    offline = learn_offline([path], PAPER_WEIGHTS)
+    assert offline.settings == settings and offline.tables.equals(online.tables)
+    one_step = learn_offline([path], PAPER_WEIGHTS, changes=["n_step=1"])
+    assert not np.array_equal(one_step.tables.q, online.tables.q)
 
 
 def test_a_coarse_state_encoding_learns_one_row_per_class(tmp_path):
