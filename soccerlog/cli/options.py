@@ -62,7 +62,7 @@ def add_learner_options(p: argparse.ArgumentParser, *, preset: bool = True) -> N
         default=[],
         metavar="NAME=VALUE",
         help="change one learner setting (repeatable), after the preset: e.g. learning_rate=0.05, discount=0.99, "
-        "goal_weight=100, goal_credit=scorer, shaping=potential, state_encoding=region (docs/learning.md)",
+        "goal_weight=100, goal_credit=scorer, shaping=potential, state_encoding=region, n_step=4 (docs/learning.md)",
     )
 
 
