@@ -1,0 +1,89 @@
+"""A mutation score estimated from a seeded random sample of the mutants (mutmut 3), when running them all
+does not fit the time there is.
+
+    .venv/bin/python tools/mutmut_sample.py --per-package 150 soccerlog.evolve soccerlog.learn soccerlog.stats
+
+Lists every mutant of the named packages (``mutmut results --all true``; generate them first with any
+``mutmut run``), draws ``--per-package`` of each package's mutants at random (``--seed``, so the same
+sample every time), runs those with ``mutmut run NAME ...`` (results are kept in ``mutants/``: a rerun
+checks only what is left), and prints per package: killed of checked, the share with its 95% Wilson
+interval, and the survivors by name (``mutmut show NAME`` prints one's diff). ``--report`` only counts.
+"""
+
+from __future__ import annotations
+
+import argparse
+import math
+import random
+import subprocess
+import sys
+from collections import Counter
+from pathlib import Path
+
+BIN = Path(sys.executable).parent
+
+
+def all_mutants() -> dict[str, str]:
+    """Every generated mutant's name and status."""
+    out = subprocess.run(
+        [str(BIN / "mutmut"), "results", "--all", "true"], capture_output=True, text=True, check=True
+    ).stdout
+    status = {}
+    for line in out.splitlines():
+        name, sep, state = line.strip().rpartition(": ")
+        if sep and "__mutmut_" in name:
+            status[name] = state.strip()
+    return status
+
+
+def package_of(name: str, packages: list[str]) -> str | None:
+    return next((p for p in sorted(packages, key=len, reverse=True) if name.startswith(p + ".")), None)
+
+
+def wilson(k: int, n: int, z: float = 1.96) -> tuple[float, float]:
+    if n == 0:
+        return math.nan, math.nan
+    p = k / n
+    d = 1 + z * z / n
+    c = (p + z * z / (2 * n)) / d
+    h = z * math.sqrt(p * (1 - p) / n + z * z / (4 * n * n)) / d
+    return c - h, c + h
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("packages", nargs="+", help="module prefixes, e.g. soccerlog.evolve")
+    ap.add_argument("--per-package", type=int, default=150)
+    ap.add_argument("--seed", type=int, default=0)
+    ap.add_argument("--max-children", type=int, default=2)
+    ap.add_argument("--report", action="store_true", help="count only, run nothing")
+    args = ap.parse_args()
+    status = all_mutants()
+    rng = random.Random(args.seed)
+    sample: dict[str, list[str]] = {}
+    for pkg in args.packages:
+        names = sorted(n for n in status if package_of(n, args.packages) == pkg)
+        sample[pkg] = sorted(rng.sample(names, min(args.per_package, len(names))))
+        print(f"{pkg}: {len(names)} mutants, {len(sample[pkg])} sampled", flush=True)
+    todo = [n for names in sample.values() for n in names if status[n] == "not checked"]
+    if todo and not args.report:
+        subprocess.run([str(BIN / "mutmut"), "run", "--max-children", str(args.max_children), *todo], check=False)
+        status = all_mutants()
+    for pkg, names in sample.items():
+        counts = Counter(status[n] for n in names)
+        checked = sum(v for k, v in counts.items() if k != "not checked")
+        killed = counts["killed"]
+        lo, hi = wilson(killed, checked)
+        share = killed / checked if checked else math.nan
+        print(
+            f"{pkg}: killed {killed} of {checked} checked ({share:.1%}, 95% CI {lo:.1%}-{hi:.1%}); "
+            + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
+        )
+        for n in names:
+            if status[n] not in ("killed", "not checked"):
+                print(f"    {n}: {status[n]}")
+    return 0
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
