@@ -6,6 +6,8 @@
 - ``recorder.schema`` defines the format: channels, message types, metric and possession names.
 """
 
+from typing import TYPE_CHECKING
+
 from recorder import schema
 from recorder.arrays import (
     ActionArrays,
@@ -19,7 +21,9 @@ from recorder.arrays import (
 )
 from recorder.errors import LogError, MissingChannelWarning, RecoveryWarning
 from recorder.reader import ChannelHealth, ChannelInfo, Log, open, open_quietly
-from recorder.writer import LogWriter
+
+if TYPE_CHECKING:
+    from recorder.writer import LogWriter
 
 __all__ = [
     "ActionArrays",
@@ -41,3 +45,12 @@ __all__ = [
     "open_quietly",
     "schema",
 ]
+
+
+def __getattr__(name: str) -> object:
+    """``LogWriter`` is imported when first asked for: a command that only reads logs does not load the writer."""
+    if name == "LogWriter":
+        from recorder.writer import LogWriter
+
+        return LogWriter
+    raise AttributeError(f"module 'recorder' has no attribute {name!r}")

@@ -36,11 +36,13 @@ import os
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
-
-import polars as pl
+from typing import TYPE_CHECKING
 
 import recorder
 from soccerlog.infra.errors import UserError
+
+if TYPE_CHECKING:
+    import polars as pl
 
 # ------------------------------------------------------------------------------------- a GA run folder
 SETTINGS_JSON = "settings.json"
@@ -117,20 +119,26 @@ class GameRecord:
         return Fixture(self.west, self.east, self.seed)
 
 
-GAMES_SCHEMA: dict[str, type[pl.DataType]] = {
-    "west": pl.Utf8,
-    "east": pl.Utf8,
-    "seed": pl.Int64,
-    "seconds": pl.Float64,
-    "goals_west": pl.Int64,
-    "goals_east": pl.Int64,
-    "ticks": pl.Int64,
-}
+def games_schema() -> dict[str, type[pl.DataType]]:
+    """The columns of games.parquet (a function: the folder names above are read without loading polars)."""
+    import polars as pl
+
+    return {
+        "west": pl.Utf8,
+        "east": pl.Utf8,
+        "seed": pl.Int64,
+        "seconds": pl.Float64,
+        "goals_west": pl.Int64,
+        "goals_east": pl.Int64,
+        "ticks": pl.Int64,
+    }
 
 
 def games_frame(records: Iterable[GameRecord]) -> pl.DataFrame:
-    """The games table (games.parquet): one row per record, GAMES_SCHEMA."""
-    return pl.DataFrame([asdict(r) for r in records], schema=GAMES_SCHEMA)
+    """The games table (games.parquet): one row per record, ``games_schema()``."""
+    import polars as pl
+
+    return pl.DataFrame([asdict(r) for r in records], schema=games_schema())
 
 
 def record_from_log(path: str | os.PathLike[str]) -> GameRecord | None:

@@ -16,7 +16,7 @@ from soccerlog.cli.main import COMMANDS, HELP, build_parser, command_in, main
 
 ROOT = Path(__file__).parent.parent.parent
 SAMPLE = ROOT / "sample_logs" / "brian-null-30s.mcap"
-HEAVY = ("polars", "numpy", "pymunk", "mcap", "tqdm", "matplotlib", "rerun", "pyarrow", "cma")
+HEAVY = ("polars", "numpy", "pymunk", "mcap", "tqdm", "matplotlib", "rerun", "pyarrow", "cma", "recorder.writer")
 
 
 def _imported_by(code: str) -> list[str]:
@@ -44,7 +44,7 @@ def test_top_level_help_imports_no_subcommand() -> None:
 def test_info_loads_neither_polars_nor_the_simulator() -> None:
     loaded = _imported_by(f"from soccerlog.cli.main import main\nassert main(['info', {str(SAMPLE)!r}]) == 0")
     assert "numpy" in loaded and "mcap" in loaded  # what reading a log needs
-    assert not {"polars", "pymunk", "tqdm", "matplotlib", "rerun", "pyarrow"} & set(loaded)
+    assert not {"polars", "pymunk", "tqdm", "matplotlib", "rerun", "pyarrow", "recorder.writer"} & set(loaded)
     assert "soccerlog.sim" not in loaded
     assert [m for m in loaded if m.startswith("soccerlog.cli.")] == [
         "soccerlog.cli.info",
@@ -62,6 +62,15 @@ def test_view_checks_its_arguments_and_reads_the_log_before_loading_rerun() -> N
     loaded = _imported_by(code)
     assert "mcap" in loaded  # the log was opened (and found missing)
     assert not {"rerun", "pyarrow", "matplotlib"} & set(loaded)
+
+
+def test_view_of_a_log_loads_neither_polars_nor_the_simulator(tmp_path: Path) -> None:
+    rrd = tmp_path / "game.rrd"
+    loaded = _imported_by(
+        f"from soccerlog.cli.main import main\nassert main(['view', {str(SAMPLE)!r}, '--save', {str(rrd)!r}]) == 0"
+    )
+    assert rrd.stat().st_size > 100_000 and "rerun" in loaded  # the game was drawn
+    assert not {"polars", "pymunk", "matplotlib", "recorder.writer", "tqdm"} & set(loaded)
 
 
 def test_info_of_a_learning_log_still_describes_its_learners(tmp_path: Path, capsys: pytest.CaptureFixture) -> None:

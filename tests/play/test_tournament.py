@@ -19,7 +19,7 @@ import pytest
 from soccerlog.cli.main import main
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import partial_path
-from soccerlog.logs.folders import GAMES_SCHEMA, Fixture, GameRecord, games_frame, log_path, records_from_logs
+from soccerlog.logs.folders import Fixture, GameRecord, games_frame, games_schema, log_path, records_from_logs
 from soccerlog.logs.recording import RecordingSink
 from soccerlog.play.game import GameConfig, play_game
 from soccerlog.play.tournament import (
@@ -438,7 +438,7 @@ def test_records_from_logs_sorted_and_the_games_frame(tmp_path: Path) -> None:
         "goals_east": pl.Int64,
         "ticks": pl.Int64,
     }
-    assert frame.schema == GAMES_SCHEMA and frame.row(0) == ("brian", "null", 1, SHORT_S, 0, 0, 20)
+    assert frame.schema == games_schema() and frame.row(0) == ("brian", "null", 1, SHORT_S, 0, 0, 20)
     assert games_frame([]).height == 0 and games_frame([]).width == 7
 
 
