@@ -5,7 +5,9 @@ forked where the platform can (they start at once and need no re-import of the c
 
 - ignore Ctrl-C: the parent gets it, terminates the pool (the tasks under way are dropped; each writes its
   own files, so what finished is kept) and re-raises it; a terminated worker ends silently (SIGTERM at its
-  default: ``soccerlog.infra.signals.worker_signals``), so no worker prints a traceback;
+  default: ``soccerlog.infra.signals.worker_signals``), so no worker prints a traceback; a worker killed
+  while it held the task queue's lock (a SIGTERM to the whole process group) does not hang that terminate
+  (``_terminate``);
 - die with their parent: on Linux the kernel kills a worker when the parent dies (``PR_SET_PDEATHSIG``),
   also after a SIGKILL of the parent; elsewhere, and as a fallback, a watchdog thread ends the worker once
   its parent is gone (``os.getppid`` changes). A killed run therefore leaves no orphan finishing its game;
@@ -17,7 +19,9 @@ With one worker, or one task, everything runs in this process.
 
 from __future__ import annotations
 
+import contextlib
 import multiprocessing
+import multiprocessing.pool
 import os
 import signal
 import threading
@@ -32,6 +36,8 @@ T = TypeVar("T")
 R = TypeVar("R")
 
 WATCHDOG_PERIOD_S = 0.5
+#: How long a pool's terminate may wait for its task queue's lock before the lock is taken to be a dead worker's.
+TERMINATE_WAIT_S = 2.0
 
 
 def default_workers() -> int:
@@ -80,8 +86,26 @@ def run_tasks(
         take(pool.imap_unordered(fn, tasks))
         pool.close()
     except BaseException:
-        pool.terminate()
+        _terminate(pool)
         raise
     finally:
         pool.join()
     return out
+
+
+def _terminate(pool: multiprocessing.pool.Pool) -> None:
+    """``pool.terminate()``, also when a worker was killed holding the lock of the pool's task queue (a group
+    SIGTERM reaches an idle worker, which waits for its next task with that lock held): CPython's terminate
+    then waits for the lock for ever. If terminate has not ended after ``TERMINATE_WAIT_S``, the lock is
+    released for its dead holder (a live worker holds it only while it waits for a task, and terminate's
+    sentinels end that wait at once)."""
+    done = threading.Event()
+
+    def terminate() -> None:
+        pool.terminate()
+        done.set()
+
+    threading.Thread(target=terminate, name="soccerlog-pool-terminate", daemon=True).start()
+    while not done.wait(TERMINATE_WAIT_S):
+        with contextlib.suppress(ValueError):  # ValueError: not held; terminate waits on something else
+            pool._inqueue._rlock.release()  # type: ignore[attr-defined]  # CPython's Pool: no public handle

@@ -129,3 +129,45 @@ def test_results_of_every_task() -> None:
 
 def _square(x: int) -> int:
     return x * x
+
+
+def lock_holder(out: str) -> int:
+    """A task that dies as a worker killed by a group SIGTERM may: holding the lock of the pool's task queue
+    (an idle worker waits for its next task with that lock held)."""
+    frame = sys._getframe()
+    while frame.f_code.co_name != "worker":  # multiprocessing.pool.worker(inqueue, outqueue, ...) runs this task
+        frame = frame.f_back  # type: ignore[assignment]
+    frame.f_locals["inqueue"]._rlock.acquire()
+    pids = Path(out) / "pids"
+    pids.mkdir(exist_ok=True)
+    (pids / str(os.getpid())).touch()
+    os.kill(os.getpid(), signal.SIGKILL)
+    return 0
+
+
+def test_an_interrupt_ends_the_run_when_a_dead_worker_held_the_task_queue(tmp_path: Path) -> None:
+    """CPython's Pool.terminate waits for that lock for ever (found as a parent still waiting 90 minutes after
+    a group SIGTERM); run_tasks must still end with the interrupt."""
+    out = tmp_path / "run"
+    parent = PARENT.replace("import sleeper", "import lock_holder").replace(
+        "run_tasks(sleeper,", "run_tasks(lock_holder,"
+    )
+    proc = subprocess.Popen(
+        [sys.executable, "-c", parent, str(out)],
+        cwd=Path(__file__).parents[2],
+        start_new_session=True,
+        stdout=subprocess.PIPE,
+        stderr=subprocess.PIPE,
+    )
+    deadline = time.monotonic() + 60
+    while time.monotonic() < deadline and not list((out / "pids").glob("*")):
+        time.sleep(0.05)
+    time.sleep(0.5)  # the holder is dead; the pool has started its replacement
+    proc.send_signal(signal.SIGTERM)  # to the parent alone (terminate_as_interrupt: as Ctrl-C)
+    try:
+        _, err = proc.communicate(timeout=40)
+    finally:
+        if proc.poll() is None:
+            os.killpg(proc.pid, signal.SIGKILL)
+            proc.communicate()
+    assert proc.returncode == 130, err.decode()
