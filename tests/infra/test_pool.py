@@ -54,15 +54,20 @@ def _alive(pid: int) -> bool:
         return False
 
 
-def _start(tmp_path: Path) -> tuple[subprocess.Popen[bytes], list[int]]:
-    out = tmp_path / "run"
-    proc = subprocess.Popen(
-        [sys.executable, "-c", PARENT, str(out)],
+def _spawn(tmp_path: Path, parent: str = PARENT) -> subprocess.Popen[bytes]:
+    """The parent, in a process group of its own, its output folder tmp_path/run."""
+    return subprocess.Popen(
+        [sys.executable, "-c", parent, str(tmp_path / "run")],
         cwd=Path(__file__).parents[2],
         start_new_session=True,
         stdout=subprocess.PIPE,
         stderr=subprocess.PIPE,
     )
+
+
+def _start(tmp_path: Path) -> tuple[subprocess.Popen[bytes], list[int]]:
+    out = tmp_path / "run"
+    proc = _spawn(tmp_path)
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and len(list((out / "pids").glob("*"))) < 2:
         time.sleep(0.05)
@@ -149,16 +154,7 @@ def test_an_interrupt_ends_the_run_when_a_dead_worker_held_the_task_queue(tmp_pa
     """CPython's Pool.terminate waits for that lock for ever (found as a parent still waiting 90 minutes after
     a group SIGTERM); run_tasks must still end with the interrupt."""
     out = tmp_path / "run"
-    parent = PARENT.replace("import sleeper", "import lock_holder").replace(
-        "run_tasks(sleeper,", "run_tasks(lock_holder,"
-    )
-    proc = subprocess.Popen(
-        [sys.executable, "-c", parent, str(out)],
-        cwd=Path(__file__).parents[2],
-        start_new_session=True,
-        stdout=subprocess.PIPE,
-        stderr=subprocess.PIPE,
-    )
+    proc = _spawn(tmp_path, PARENT.replace("sleeper", "lock_holder"))
     deadline = time.monotonic() + 60
     while time.monotonic() < deadline and not list((out / "pids").glob("*")):
         time.sleep(0.05)
