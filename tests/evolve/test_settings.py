@@ -1,0 +1,92 @@
+"""The settings that define a run, as its settings.json says them: the keys are the format (a resume compares
+them), they read back to the same settings, and a folder of something else is named for what it is."""
+
+from __future__ import annotations
+
+import json
+from pathlib import Path
+
+import pytest
+
+from soccerlog.evolve.cmaes import CMASettings
+from soccerlog.evolve.fitness import FitnessSettings
+from soccerlog.evolve.ga import GASettings
+from soccerlog.evolve.reproduce import ReproduceSettings
+from soccerlog.evolve.run import EvolveSettings, check_settings_dir
+from soccerlog.infra.errors import UserError
+
+FITNESS = FitnessSettings(
+    train_seconds=30.0,
+    opponent="null,brian",
+    eval_games=2,
+    eval_opponents=("null",),
+    eval_sides=("west", "east"),
+    credit="difference",
+    learner=("learning_rate=0.05",),
+    train_games=3,
+)
+
+
+def test_a_runs_settings_json_names_each_setting():
+    d = EvolveSettings(optimizer="cma", population=4, generations=2, seed=3, fitness=FITNESS).to_dict()
+    assert d == {
+        "optimizer": "cma",
+        "population": 4,
+        "generations": 2,
+        "seed": 3,
+        "fitness": FITNESS.to_dict(),
+        "optimizer_settings": CMASettings(population=4).to_dict(),
+    }
+    assert FitnessSettings.from_dict(json.loads(json.dumps(d["fitness"]))) == FITNESS  # learner, train_games too
+    assert isinstance(EvolveSettings(optimizer="ga", population=4).optimizer_settings(), GASettings)
+    assert isinstance(EvolveSettings(optimizer="cma", population=4).optimizer_settings(), CMASettings)
+
+
+def test_a_reproductions_settings_json_names_each_setting():
+    evolve = EvolveSettings(population=4, fitness=FITNESS)
+    s = ReproduceSettings(evolve=evolve, ga_runs=2, policies=3, eval_games=1, eval_seconds=20.0, opponents=("null",))
+    assert s.to_dict() == {
+        "evolve": evolve.to_dict(),
+        "ga_runs": 2,
+        "policies": 3,
+        "eval_games": 1,
+        "eval_seconds": 20.0,
+        "opponents": ["null"],
+        "preset": "paper",
+    }
+
+
+def test_fewer_than_one_training_game_is_refused_by_name():
+    with pytest.raises(UserError, match=r"^train games must be >= 1, got 0$"):
+        FitnessSettings(train_games=0)
+
+
+def test_a_folder_of_other_settings_is_named_for_what_it_holds(tmp_path: Path):
+    mine = EvolveSettings(population=4).to_dict()
+    for theirs, kind in (
+        ({"optimizer": "ga"}, "the settings of something else"),  # an optimizer but no population: not a run
+        (mine | {"population": 6}, None),  # a GA run of other settings: the difference is named instead
+        ({"ga_runs": 3, "evolve": mine}, "a reproduction (`soccerlog reproduce`)"),
+    ):
+        folder = tmp_path / str(len(list(tmp_path.iterdir())))
+        folder.mkdir()
+        (folder / "settings.json").write_text(json.dumps(theirs))
+        with pytest.raises(UserError) as e:
+            check_settings_dir(folder, mine, "GA run")
+        if kind is None:
+            assert str(e.value).startswith(f"{folder} holds a run of other settings (population: 6 there, 4 asked")
+        else:
+            assert str(e.value) == f"{folder} holds {kind}, not a GA run; use another folder"
+    theirs_run = tmp_path / "run"
+    theirs_run.mkdir()
+    (theirs_run / "settings.json").write_text(json.dumps(mine))
+    asked = ReproduceSettings(evolve=EvolveSettings(population=4)).to_dict()
+    with pytest.raises(UserError, match=r"holds a GA run \(`soccerlog evolve`\), not a reproduction; use another"):
+        check_settings_dir(theirs_run, asked, "reproduction")
+
+
+def test_a_new_run_folder_is_made_with_its_missing_parents(tmp_path: Path):
+    folder = tmp_path / "runs" / "ga" / "one"
+    mine = EvolveSettings(population=4).to_dict()
+    check_settings_dir(folder, mine, "GA run")
+    assert json.loads((folder / "settings.json").read_text()) == mine
