@@ -292,3 +292,29 @@ def test_each_step_carries_its_run_and_policy_as_data(tmp_path):
 def test_the_settings_are_given_by_keyword():
     with pytest.raises(TypeError):
         ReproduceSettings(TINY.evolve, 1, 2)  # type: ignore[misc]
+
+
+def test_table2_spreads_the_runs_weights_as_stated():
+    from soccerlog.evolve.reproduce import table2
+    from soccerlog.scoring.metrics import METRIC_NAMES
+    from soccerlog.scoring.reward import Weights
+
+    w = np.array(
+        [
+            [1.0, 1.0, 0.5, -0.3, 0.2, 0.1, 0.0, 0.4, -0.2, 0.3, 0.1, 0.05],
+            [2.0, 0.0, -0.5, -0.1, 0.3, 0.2, 0.1, 0.2, -0.4, 0.1, 0.2, 0.15],
+            [3.0, -1.0, 0.1, -0.2, 0.1, 0.3, 0.2, 0.3, -0.3, 0.2, 0.3, 0.25],
+        ]
+    )
+    text = table2({f"ga-{r}": Weights(w[r]) for r in range(3)})
+    rows = {line.split(" | ")[0][2:]: line for line in text.splitlines() if line.count(" | ") == 4}
+    # metric 0: 1, 2, 3 -> mean 2, s.d. 1 (n - 1 in the denominator), the same sign in all three runs
+    assert rows[METRIC_NAMES[0]].startswith(f"| {METRIC_NAMES[0]} | 2.000 | 1.000 | 3/3 |")
+    # metric 1: 1, 0, -1 -> one run positive, one negative, one neither: 1 of 3 agree
+    assert rows[METRIC_NAMES[1]].startswith(f"| {METRIC_NAMES[1]} | 0.000 | 1.000 | 1/3 |")
+    corr = np.corrcoef(w)
+    pairs = [corr[0, 1], corr[0, 2], corr[1, 2]]  # each pair once, no run with itself
+    assert (
+        f"mean pairwise correlation of the weight vectors {np.mean(pairs):.2f} "
+        f"(range {min(pairs):.2f} to {max(pairs):.2f})" in text
+    )
