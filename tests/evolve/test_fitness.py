@@ -18,6 +18,7 @@ from soccerlog.evolve.fitness import (
     Individual,
     IndividualResult,
     _result,
+    _trained_policy,
     evaluate_individual,
     individual_seed,
     read_individual,
@@ -122,6 +123,10 @@ def test_a_training_log_of_other_weights_or_another_seed_is_not_this_individuals
     shutil.copy(b.train_path, mine.train_path)  # same seed, other weights
     assert read_individual(mine) is None
     assert read_individual(replace(_copy_individual(a, tmp_path / "s"), seed=a.seed + 1)) is None  # other seed
+    # the training log alone: its own weights but another seed is not this individual's policy either (the
+    # evaluation logs' games would differ too; this checks the training log's own check)
+    other_seed = replace(_copy_individual(a, tmp_path / "t"), seed=a.seed + 1)
+    assert _trained_policy(_copy_individual(a, tmp_path / "u")) is not None and _trained_policy(other_seed) is None
 
 
 def test_evaluation_logs_of_another_policy_are_played_again(played, tmp_path):
