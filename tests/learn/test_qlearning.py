@@ -35,6 +35,9 @@ def test_settings_defaults_are_documented_values_and_round_trip():
         ({"n_step": 2.5}, "n_step"),
         ({"n_step": True}, "n_step"),
         ({"n_step": "four"}, "n_step"),
+        ({"decision_ticks": 2.5}, "decision_ticks"),
+        ({"goal_weight": 1e6 + 0.5}, "goal_weight"),
+        ({"goal_weight": -0.5}, "goal_weight"),
     ],
 )
 def test_bad_settings_are_user_errors_naming_the_setting(kwargs, word):
@@ -212,3 +215,20 @@ def test_n_step_is_left_out_of_the_logged_settings_at_its_default():
     assert "n_step" not in LearnerSettings().to_dict()
     s = LearnerSettings().changed(["n_step=4"])
     assert s.n_step == 4 and s.to_dict()["n_step"] == 4 and LearnerSettings.from_dict(s.to_dict()) == s
+
+
+def test_the_edges_of_the_goal_weight_are_accepted():
+    for w in (0.0, 0.5, 1e6):
+        assert LearnerSettings(goal_weight=w).goal_weight == w  # goals alone weigh 0; a fraction is allowed
+
+
+def test_new_tables_count_visits_in_integers():
+    t = QTables.zeros(LearnerSettings())
+    assert t.visits.dtype == np.int64 and t.q.dtype == np.float64 and t.visits.shape == t.q.shape
+
+
+def test_an_untrained_policy_plays_greedy_on_zero_tables():
+    from soccerlog.learn.games import parse_policy
+
+    spec = parse_policy("untrained")
+    assert spec.mode == "greedy" and spec.policy is not None and not spec.policy.tables.q.any()

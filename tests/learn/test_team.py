@@ -247,3 +247,10 @@ def test_the_learners_kick_off_run_is_the_mirror_image_of_their_run_on_the_other
     assert np.abs(west - west[0]).max() > 0.1  # the learners did move
     np.testing.assert_allclose(east[..., 0], -west[..., 0], atol=1e-9)
     np.testing.assert_allclose(east[..., 1], west[..., 1], atol=1e-9)
+
+
+def test_a_fixed_team_needs_one_of_the_five_actions():
+    for bad in (None, -1, 5, 7):
+        with pytest.raises(ValueError, match=r"^mode 'fixed' needs fixed_action in 0\.\.4$"):
+            LearnerTeam(mode="fixed", fixed_action=bad)
+    assert LearnerTeam(mode="fixed", fixed_action=4).fixed_action == 4
