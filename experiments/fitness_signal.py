@@ -79,13 +79,8 @@ def main() -> int:
         fitness = FitnessSettings(
             eval_games=EVAL.eval_games, eval_opponents=EVAL.eval_opponents, eval_sides=EVAL.eval_sides, credit=credit
         )
-        if preset.name != "paper":  # as `evolve --learner-preset` trains (soccerlog/cli/evolve.py: with_learner)
-            fitness = replace(
-                fitness,
-                learner=settings.assignments(leave_out=["credit"]),
-                train_games=preset.train_games,
-                opponent=preset.opponent,
-            )
+        if preset.name != "paper":  # as `evolve --learner-preset` trains
+            fitness = fitness.trained_as(replace(settings, credit=credit), preset)
         for v, (name, w) in enumerate(vectors(args.random).items()):
             for k in range(args.seeds):
                 inds.append(

@@ -4,7 +4,6 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
-from dataclasses import replace
 
 from soccerlog.cli.options import add_learner_options, learner_settings_from
 from soccerlog.cli.progress import Phases
@@ -68,16 +67,7 @@ def add_fitness_options(p: argparse.ArgumentParser) -> None:
 def with_learner(args: argparse.Namespace, fitness: FitnessSettings) -> FitnessSettings:
     """`fitness` with the learner options applied: --learner-preset, --credit, --set, --train-games, --opponent."""
     settings, preset = learner_settings_from(args, fitness.credit)
-    train_games, opponent = getattr(args, "train_games", None), getattr(args, "opponent", None)
-    games = preset.train_games if train_games is None else train_games
-    opponent = opponent or (preset.opponent if preset.name != "paper" else fitness.opponent)
-    return replace(
-        fitness,
-        credit=settings.credit,
-        learner=settings.assignments(leave_out=["credit"]),
-        train_games=games,
-        opponent=opponent,
-    )
+    return fitness.trained_as(settings, preset, getattr(args, "train_games", None), getattr(args, "opponent", None))
 
 
 def fitness_from(args: argparse.Namespace) -> FitnessSettings:

@@ -32,6 +32,7 @@ from soccerlog.infra.outputs import partial_path
 from soccerlog.learn.evaluate import EvalGame, EvalResult, read_result
 from soccerlog.learn.games import PolicySpec, play_policy, sequence_paths, train
 from soccerlog.learn.policy import Policy, policy_from_log
+from soccerlog.learn.presets import LearnerPreset
 from soccerlog.learn.qlearning import CREDITS, Credit, LearnerSettings
 from soccerlog.logs.folders import generation_dir
 from soccerlog.scoring.reward import Weights
@@ -95,6 +96,26 @@ class FitnessSettings:
         d["eval_opponents"], d["eval_sides"] = tuple(d["eval_opponents"]), tuple(d["eval_sides"])
         d["learner"] = tuple(d.get("learner", ()))
         return cls(**d)
+
+    def trained_as(
+        self,
+        settings: LearnerSettings,
+        preset: LearnerPreset,
+        train_games: int | None = None,
+        opponent: str | None = None,
+    ) -> FitnessSettings:
+        """These settings with every individual trained by `settings` (credit and the other assignments) as
+        `preset` trains: its training games and opponents unless given (the paper's preset keeps this
+        fitness's opponent). ``evolve``/``reproduce --learner-preset`` and the study scripts use it."""
+        games = preset.train_games if train_games is None else train_games
+        opponent = opponent or (preset.opponent if preset.name != "paper" else self.opponent)
+        return replace(
+            self,
+            credit=settings.credit,
+            learner=settings.assignments(leave_out=["credit"]),
+            train_games=games,
+            opponent=opponent,
+        )
 
     @property
     def opponents(self) -> list[str]:

@@ -90,3 +90,21 @@ def test_a_new_run_folder_is_made_with_its_missing_parents(tmp_path: Path):
     mine = EvolveSettings(population=4).to_dict()
     check_settings_dir(folder, mine, "GA run")
     assert json.loads((folder / "settings.json").read_text()) == mine
+
+
+def test_fitness_trained_as_a_learner_preset():
+    from soccerlog.learn.presets import learner_preset
+
+    base = FitnessSettings(opponent="brian")
+    learns = learner_preset("learns")
+    f = base.trained_as(learns.settings().changed(["learning_rate=0.05"]), learns)
+    assert (f.credit, f.learner, f.train_games, f.opponent) == (
+        "difference",
+        ("learning_rate=0.05",),
+        10,
+        "null,brian,schemademo",
+    )
+    paper = learner_preset("paper")
+    assert base.trained_as(paper.settings(), paper) == base  # the paper's preset keeps this fitness's opponent
+    g = base.trained_as(learns.settings(), learns, train_games=2, opponent="null")
+    assert (g.train_games, g.opponent) == (2, "null")
