@@ -20,10 +20,11 @@ from __future__ import annotations
 import contextlib
 import ctypes
 import ctypes.util
+import os
 import signal
 import sys
 import threading
-from collections.abc import Iterator
+from collections.abc import Callable, Iterator
 from typing import Any
 
 
@@ -61,8 +62,19 @@ class StopRequest:
         self._previous.clear()
 
 
-def _raise_interrupt(signum: int, frame: object) -> None:
-    raise KeyboardInterrupt
+def _interrupt_in(owner: int) -> Callable[[int, object], None]:
+    """A handler that raises ``KeyboardInterrupt`` in process `owner`; in a process forked from it before the
+    child set its own signals (a pool worker starting up), the signal ends the child as its default would,
+    without the parent's traceback."""
+
+    def handle(signum: int, frame: object) -> None:
+        if os.getpid() != owner:
+            signal.signal(signum, signal.SIG_DFL)
+            os.kill(os.getpid(), signum)
+            return
+        raise KeyboardInterrupt
+
+    return handle
 
 
 @contextlib.contextmanager
@@ -71,7 +83,7 @@ def terminate_as_interrupt() -> Iterator[None]:
     if not _in_main_thread():
         yield
         return
-    previous = signal.signal(signal.SIGTERM, _raise_interrupt)
+    previous = signal.signal(signal.SIGTERM, _interrupt_in(os.getpid()))
     try:
         yield
     finally:
