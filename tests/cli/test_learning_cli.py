@@ -139,6 +139,9 @@ def test_learn_under_the_training_weights_reproduces_the_training_policy(train_l
     policy = tmp_path / "policy.mcap"
     assert main(["learn", "--from", str(train_log), "--weights", PAPER, "-o", str(policy)]) == 0
     capsys.readouterr()
+    assert main(["info", str(policy), "--json"]) == 0  # a policy log, learned offline
+    info = json.loads(capsys.readouterr().out)
+    assert info["kind"] == "policy" and info["learners"]["west"]["mode"] == "offline"
     (tmp_path / "a").mkdir()
     (tmp_path / "b").mkdir()
     a = _evaluate(str(train_log), tmp_path / "a", capsys)
@@ -199,6 +202,7 @@ def test_a_damaged_training_log_whose_policy_attachment_is_lost(train_log, tmp_p
     warning, error = err.splitlines()
     assert warning.startswith("soccerlog evaluate: warning: cut.mcap: log ends without a summary")
     assert "policy attachment is lost" in error and "snapshots up to 60 s survived" in error
+    assert error.endswith("`soccerlog learn --from cut.mcap` rebuilds a policy from its logged decisions")
 
 
 def test_bad_weights(capsys, tmp_path):

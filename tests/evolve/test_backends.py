@@ -144,8 +144,8 @@ def test_a_cluster_task_returns_the_logs_a_local_run_writes(tmp_path):
 def test_the_driver_lands_each_workers_logs_in_the_run_folder(tmp_path, monkeypatch):
     fake = FakeRay()
     monkeypatch.setitem(sys.modules, "ray", fake)
-    backend = RayBackend("local", 3)
-    assert fake.init_kwargs == {
+    backend = make_backend(3, "local")  # --ray local --workers 3: an in-process cluster of 3 CPUs
+    assert isinstance(backend, RayBackend) and fake.init_kwargs == {
         "include_dashboard": False,
         "log_to_driver": False,
         "configure_logging": False,

@@ -104,7 +104,7 @@ def test_an_individual_plays_one_training_game_and_every_evaluation_game(played)
 def test_complete_logs_are_read_back_as_they_were_played(played):
     result, ind, _, _ = played
     again = read_individual(ind)
-    assert again is not None and not again.replayed
+    assert again is not None and again.replayed is False
     assert again.fitness == result.fitness and again.games == result.games
     stamps = [p.stat().st_mtime_ns for p in ind.paths()]
     assert evaluate_individual(ind) == again  # read back, not played
@@ -156,6 +156,35 @@ def test_an_unfinished_or_missing_log_is_played_again(played, tmp_path):
     cut.train_path.write_bytes(data[: len(data) // 2])
     assert read_individual(cut) is None
     assert read_individual(_ind(tmp_path / "none")) is None
+
+
+def test_training_games_in_sequence_start_each_from_the_last_and_take_turns_over_the_opponents(tmp_path):
+    fit = FitnessSettings(
+        train_seconds=5.0,
+        train_games=3,
+        opponent="null,brian",
+        side="east",
+        eval_seconds=5.0,
+        eval_opponents=("null",),
+    )
+    ind = replace(_ind(tmp_path), fitness=fit)
+    result = evaluate_individual(ind)
+    assert result.replayed and len(result.games) == 1
+    logs = [recorder.open(p) for p in ind.train_paths()]
+    assert [p.name for p in ind.train_paths()] == ["i05-train.g01.mcap", "i05-train.g02.mcap", "i05-train.mcap"]
+    assert [log.config["game"]["seed"] for log in logs] == [1234, 1234 + 1001, 1234 + 1002]
+    assert [log.config["game"]["west"] for log in logs] == ["null", "brian", "null"]  # the learners east
+    sources = [log.config["learner"]["east"]["policy_source"] for log in logs]
+    assert sources == ["untrained", "i05-train.g01.mcap", "i05-train.g02.mcap"]
+    # each game starts from the policy the one before it ended with (5-s games of 100 ticks), and the last
+    # log's is the one evaluated
+    started = [log.config["learner"]["east"]["policy"]["trained_ticks"] for log in logs]
+    assert started == [0, 100, 200]
+    assert policy_from_log(logs[1], "east").trained_ticks == 200
+    assert read_individual(ind) == replace(result, replayed=False)
+    # the trained policy is read from the learners' side: logs trained east are not a west individual's
+    assert _trained_policy(ind) is not None
+    assert _trained_policy(replace(ind, fitness=replace(fit, side="west"))) is None
 
 
 def test_individual_seed_is_pinned_and_differs_per_individual():

@@ -76,3 +76,24 @@ def test_batches_give_what_one_call_gives_bit_for_bit():
             for k in range(0, 600, 200)
         ]
         assert np.array_equal(np.concatenate(parts), whole)
+
+
+def test_difference_credit_with_the_papers_reward_is_its_arithmetic_bit_for_bit():
+    """D_j = G(z) - G(z_-j) of the total rewards (immediate + delayed), as the paper writes it: on a goal tick
+    where a counterfactual's possession differs, that rounds otherwise than the difference of the immediate
+    parts alone (3 ticks of these 12,000)."""
+    differs = 0
+    for seed in range(40):
+        robot_xy, ball, goals = _ticks(300, seed)
+        goals[::7] = Goal.EAST
+        hold = _hold(robot_xy, 10)
+        r = TickRewards("west", PAPER_WEIGHTS, credit="difference").add(robot_xy, ball, goals, hold)
+        real = score_ticks(robot_xy, ball, goals, PAPER_WEIGHTS)
+        for j, robot in enumerate((1, 2, 3, 4)):
+            cf = robot_xy.copy()
+            moved = goals == Goal.NONE
+            cf[moved, robot] = hold[moved, j]
+            other = score_ticks(cf, ball, goals, PAPER_WEIGHTS)
+            assert np.array_equal(r[:, j], real.total("west") - other.total("west"))
+            differs += int((r[:, j] != real.immediate["west"] - other.immediate["west"]).sum())
+    assert differs > 0  # the data reach the ticks where the two differ

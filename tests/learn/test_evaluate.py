@@ -74,7 +74,9 @@ def test_evaluate_plays_each_game_in_this_process_then_reads_it_back(tmp_path):
             (end["west"], end["east"]) if r.side == "west" else (end["east"], end["west"])
         )
     stamps = [Path(g.path).stat().st_mtime_ns for g in games]
-    assert evaluate(spec, games) == first and [Path(g.path).stat().st_mtime_ns for g in games] == stamps
+    read_back: list[EvalResult] = []
+    assert evaluate(spec, games, on_result=read_back.append) == first
+    assert [Path(g.path).stat().st_mtime_ns for g in games] == stamps and read_back == first  # reported too
     assert evaluate(spec, games, replay=True) == first  # played again: the same games
     assert [Path(g.path).stat().st_mtime_ns for g in games] != stamps
     other = parse_policy("fixed:defend")

@@ -77,6 +77,10 @@ def test_last_toucher_finds_the_last_robot_at_the_ball():
     robot_xy, ball, goals = _touch_game()
     who = last_toucher(robot_xy[:, 1:5], ball, goals != Goal.NONE)
     assert who.tolist() == [-1] * 3 + [1] * 5 + [3] * 12
+    # a touch on the first tick counts, and lasts until the next touch
+    xy = np.array([[[0.0, 0.0], [1.0, 0.0]]] * 3)
+    first = last_toucher(xy, np.array([[0.0, TOUCH_M * 0.5], [0.5, 0.0], [0.5, 0.0]]), np.zeros(3, bool))
+    assert first.tolist() == [0, 0, 0]
 
 
 @pytest.mark.parametrize("credit", ["team", "difference"])
