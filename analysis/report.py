@@ -54,6 +54,7 @@ from soccerlog.logs.folders import (
     TABLE2_MD,
     TABLE_MD,
     TOURNAMENT_MARKER,
+    read_settings,
 )
 from soccerlog.scoring.reward import load_weights
 
@@ -327,14 +328,6 @@ def _weights_of(row: dict[str, Any]) -> dict[str, float]:
     return {m: float(row[f"weights.{m}"]) for m in schema.METRIC_NAMES}
 
 
-def _settings_json(run_dir: Path) -> dict[str, Any]:
-    try:
-        settings = json.loads((run_dir / SETTINGS_JSON).read_text(encoding="utf-8"))
-    except (OSError, ValueError) as exc:
-        raise UserError(f"{run_dir / SETTINGS_JSON} cannot be read ({exc})") from None
-    return settings if isinstance(settings, dict) else {}
-
-
 def _read_text(path: Path) -> str:
     try:
         return path.read_text(encoding="utf-8")
@@ -402,7 +395,7 @@ def report_log(path: Path) -> Report:
         ds = open_dataset(path, use_catalog=False)
         game = ds.catalog().row(0, named=True)
         if game["kind"] == "ga-run":
-            settings = _settings_json(path.parent) if (path.parent / SETTINGS_JSON).is_file() else {}
+            settings = read_settings(path.parent) if (path.parent / SETTINGS_JSON).is_file() else {}
             _ga_sections(report, settings, ds.individuals, None)
             return report
         if not game["ticks"]:
@@ -507,7 +500,7 @@ def report_ga_run(path: Path) -> Report:
     """A GA run folder: settings, fitness per generation, the best weights."""
     report = Report(f"GA run report: {path.name}")
     with _collected(report):
-        settings = _settings_json(path)
+        settings = read_settings(path)
         _ga_sections(report, settings, _run_individuals([path]), _best_json(path))
     return report
 

@@ -33,7 +33,6 @@ class CMAES:
     def __init__(self, settings: CMASettings, rng: np.random.Generator) -> None:
         import cma
 
-        self.settings = settings
         options = {
             "popsize": settings.population,
             "seed": np.nan,  # leave numpy's global generator alone: draws come from `randn`

@@ -34,7 +34,7 @@ from soccerlog.evolve.fitness import FitnessSettings, Individual, IndividualResu
 from soccerlog.evolve.ga import GASettings, GeneticAlgorithm
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
-from soccerlog.logs.folders import BEST_JSON, RUN_LOG, SETTINGS_JSON
+from soccerlog.logs.folders import BEST_JSON, RUN_LOG, SETTINGS_JSON, read_settings
 from soccerlog.play.game import MAX_SEED
 from soccerlog.scoring.reward import Weights
 
@@ -141,10 +141,7 @@ def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
         raise UserError(f"{folder} exists and is not a folder")
     path = folder / SETTINGS_JSON
     if path.exists():
-        try:
-            theirs = json.loads(path.read_text(encoding="utf-8"))
-        except ValueError:
-            raise UserError(f"{path} is damaged; it cannot say which run this is") from None
+        theirs = read_settings(folder)
         kind, asked = _settings_kind(theirs), _settings_kind(mine)
         if kind != asked:
             raise UserError(f"{folder} holds {kind}, not a {what}; use another folder")
@@ -262,8 +259,4 @@ def load_run(run_dir: str | os.PathLike[str]) -> tuple[dict[str, Any], Individua
         log = recorder.open(run_dir / RUN_LOG)
     except recorder.LogError as exc:
         raise UserError(str(exc)) from None
-    try:
-        settings = json.loads(path.read_text(encoding="utf-8"))
-    except ValueError:
-        raise UserError(f"{path} is damaged; it cannot say which run this is") from None
-    return settings, log.individuals(), log.generations()
+    return read_settings(run_dir), log.individuals(), log.generations()

@@ -32,11 +32,12 @@ killed) and ended by a ``game_end`` event of a complete game (a game cut short b
 
 from __future__ import annotations
 
+import json
 import os
 from collections.abc import Iterable
 from dataclasses import asdict, dataclass
 from pathlib import Path
-from typing import TYPE_CHECKING
+from typing import TYPE_CHECKING, Any
 
 import recorder
 from soccerlog.infra.errors import UserError
@@ -48,6 +49,20 @@ if TYPE_CHECKING:
 SETTINGS_JSON = "settings.json"
 RUN_LOG = "run.mcap"
 BEST_JSON = "best.json"
+
+
+def read_settings(folder: Path) -> dict[str, Any]:
+    """The ``settings.json`` of a run or reproduction folder; unreadable or not a JSON object is a UserError."""
+    path = Path(folder) / SETTINGS_JSON
+    try:
+        settings = json.loads(path.read_text(encoding="utf-8"))
+    except OSError as exc:
+        raise UserError(f"{path} cannot be read ({exc.strerror or exc})") from None
+    except ValueError:
+        settings = None
+    if not isinstance(settings, dict):
+        raise UserError(f"{path} is damaged; it cannot say which run this is")
+    return settings
 
 
 def generation_dir(generation: int) -> str:

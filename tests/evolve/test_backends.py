@@ -52,7 +52,7 @@ def test_an_address_where_something_listens_passes():
         _check_address(f"ray://127.0.0.1:{s.getsockname()[1]}")
 
 
-def test_local_backend_without_an_address_and_ray_with_one():
+def test_local_backend_without_an_address_and_a_cluster_with_one():
     backend = make_backend(3, None)
     assert isinstance(backend, LocalBackend) and backend.workers == 3
     backend.close()

@@ -265,6 +265,28 @@ def test_cma_is_seeded_and_deterministic_and_leaves_numpy_global_state_alone():
     assert a.shape == (3, 6, 12)
 
 
+def test_cma_maximises_the_fitness_it_is_told():
+    """cma minimises: the wrapper tells it minus the fitness, so the population climbs to the maximum (at 1)."""
+    es = CMAES(CMASettings(population=10), np.random.default_rng(0))
+    for _ in range(40):
+        x = es.ask()
+        es.tell(-np.square(x - 1.0).sum(axis=1))
+    last = es.ask()
+    assert np.abs(last.mean(axis=0) - 1.0).max() < 0.25 and last.shape == (10, 12)
+
+
+def test_cma_tells_in_order():
+    es = CMAES(CMASettings(population=6), np.random.default_rng(0))
+    with pytest.raises(RuntimeError, match="^tell before ask$"):
+        es.tell(np.zeros(6))
+    x = es.ask()
+    assert np.array_equal(es.ask(), x)  # asked again before a tell: the same population
+    with pytest.raises(ValueError, match=r"^tell needs 6 fitness values, got \(5,\)$"):
+        es.tell(np.zeros(5))
+    es.tell(np.zeros(6))
+    assert not np.array_equal(es.ask(), x)
+
+
 def test_the_first_generations_are_pinned():
     # a run directory is resumed by replaying ask/tell from the run seed (evolve/run.py): the draws, and the order
     # they are made in, are part of the format (a change makes every existing run replay its individuals)

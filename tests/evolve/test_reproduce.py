@@ -259,7 +259,8 @@ def test_each_step_carries_its_run_and_policy_as_data(tmp_path):
     settings = replace(TINY, ga_runs=3, evolve=replace(TINY.evolve, population=3))
     stages: list[tuple[str, int]] = []
     backend = _Unplayed()
-    rep = reproduce(tmp_path / "r", settings, backend, lambda name, n: stages.append((name, n)))
+    seen: list[IndividualResult] = []
+    rep = reproduce(tmp_path / "r", settings, backend, lambda name, n: stages.append((name, n)), seen.append)
     # each GA run announces itself (no late binding of the loop's run), then the policies
     assert stages == [(f"GA run {r} (ga-{r}/), generation 0 (g00/)", 3) for r in range(3)] + [("Table 1 policies", 8)]
     runs, policies = backend.batches[:3], backend.batches[3]
@@ -274,6 +275,8 @@ def test_each_step_carries_its_run_and_policy_as_data(tmp_path):
     for r in range(3):
         assert [ind.weights for ind in by_set[f"ga-{r}"]] == [tuple(rep.runs[r].best_weights.vector)] * 2
     assert [ind.seed for ind in policies] == [POLICY_SEED0, POLICY_SEED0 + 100] * 4
+    assert all(ind.fitness == settings.policy_fitness() for ind in policies)
+    assert len(seen) == 3 * 3 + 8  # every individual of every GA run, then every policy, reported
     # every row is its own policy's (results come back out of order): the run index, the policy, its logs
     frame = rep.results
     assert frame.select("weights", "run").unique(maintain_order=True).rows() == [
@@ -287,6 +290,19 @@ def test_each_step_carries_its_run_and_policy_as_data(tmp_path):
         assert row["goals_for"] == row["policy"] and row["train_seed"] == POLICY_SEED0 + 100 * row["policy"]
         prefix = f"policies/{row['weights']}/p{row['policy']:02d}-eval-{row['opponent']}-{row['side']}-"
         assert row["log"].startswith(prefix)
+
+
+def test_table1_policies_train_as_the_gas_individuals_and_are_evaluated_on_both_sides():
+    settings = replace(TINY, eval_games=3, opponents=("null", "brian"))
+    f = settings.policy_fitness()
+    assert f == replace(
+        TINY.evolve.fitness,
+        eval_games=3,
+        eval_seconds=20.0,
+        eval_opponents=("null", "brian"),
+        eval_sides=("west", "east"),
+    )
+    assert TINY.evolve.fitness.eval_seconds == 10.0 and TINY.evolve.fitness.eval_games == 1  # not the GA's
 
 
 def test_the_settings_are_given_by_keyword():

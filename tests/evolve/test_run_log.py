@@ -3,6 +3,8 @@
 from __future__ import annotations
 
 import json
+import shutil
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -19,6 +21,8 @@ from soccerlog.evolve.run import (
     write_run_log,
 )
 from soccerlog.infra.errors import UserError
+
+RUN_DIR = Path(__file__).parents[2] / "sample_logs" / "ga-run"
 
 SETTINGS = EvolveSettings(population=3, generations=3, seed=5, fitness=FitnessSettings(train_seconds=5.0))
 
@@ -125,3 +129,9 @@ def test_load_run_of_no_run_or_a_damaged_run_log(tmp_path):
         recorder.open(tmp_path / "run.mcap")
     except recorder.LogError as exc:
         assert str(e.value) == str(exc) and "run.mcap" in str(e.value)  # the reader's own one-line reason
+    # a readable run log beside a settings.json that is not JSON
+    good = tmp_path / "good"
+    shutil.copytree(RUN_DIR, good)
+    (good / "settings.json").write_text("{not json")
+    with pytest.raises(UserError, match=r"^\S+/good/settings.json is damaged; it cannot say which run this is$"):
+        load_run(good)

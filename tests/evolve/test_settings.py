@@ -8,11 +8,12 @@ from pathlib import Path
 
 import pytest
 
+from soccerlog.evolve.backends import LocalBackend
 from soccerlog.evolve.cmaes import CMASettings
 from soccerlog.evolve.fitness import FitnessSettings
 from soccerlog.evolve.ga import GASettings
-from soccerlog.evolve.reproduce import ReproduceSettings
-from soccerlog.evolve.run import EvolveSettings, check_settings_dir
+from soccerlog.evolve.reproduce import ReproduceSettings, reproduce
+from soccerlog.evolve.run import EvolveSettings, check_settings_dir, evolve
 from soccerlog.infra.errors import UserError
 
 FITNESS = FitnessSettings(
@@ -83,6 +84,16 @@ def test_a_folder_of_other_settings_is_named_for_what_it_holds(tmp_path: Path):
     asked = ReproduceSettings(evolve=EvolveSettings(population=4)).to_dict()
     with pytest.raises(UserError, match=r"holds a GA run \(`soccerlog evolve`\), not a reproduction; use another"):
         check_settings_dir(theirs_run, asked, "reproduction")
+    # what the commands name their folders: each refuses the other's before it plays anything
+    with pytest.raises(
+        UserError, match=r"^\S+/run holds a GA run \(`soccerlog evolve`\), not a reproduction folder; use"
+    ):
+        reproduce(theirs_run, ReproduceSettings(evolve=EvolveSettings(population=4)), LocalBackend(1))
+    theirs_repro = tmp_path / "repro"
+    theirs_repro.mkdir()
+    (theirs_repro / "settings.json").write_text(json.dumps(asked))
+    with pytest.raises(UserError, match=r"^\S+/repro holds a reproduction \(`soccerlog reproduce`\), not a GA run dir"):
+        evolve(theirs_repro, EvolveSettings(population=4), LocalBackend(1))
 
 
 def test_a_new_run_folder_is_made_with_its_missing_parents(tmp_path: Path):

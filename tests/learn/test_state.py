@@ -122,4 +122,12 @@ def test_describe_names_every_part():
         "forward-right ball:opp own-goal:own opp-goal:even closest:own-goal,opp-goal"
     )
     assert S.describe(S.encode(0, 1, 1, 1, 0)).endswith("closest:-")
+    assert [S.describe(S.encode(0, 1, 1, 1, bits)).split()[-1] for bits in (1, 2, 4)] == [
+        "closest:opp-goal",
+        "closest:own-goal",
+        "closest:ball",
+    ]
+    for bad in (-1, N_STATES):
+        with pytest.raises(ValueError, match=rf"^state must be in 0\.\.1295, got {bad}$"):
+            decode(bad)
     assert S.describe(S.encode(1, 1, 2, 0, 7)).split()[0::4] == ["defence-right", "closest:ball,own-goal,opp-goal"]
