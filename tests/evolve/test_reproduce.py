@@ -51,6 +51,13 @@ def test_results_have_one_row_per_evaluation_game(repro):
     equal = frame.filter(pl.col("weights") == "equal")
     learned = frame.filter(pl.col("weights") == "ga-0")
     assert equal["train_seed"].unique().sort().to_list() == learned["train_seed"].unique().sort().to_list()
+    # what reproduce returns is what it wrote (the first test of the fixture: mutmut maps the fixture's calls
+    # to it alone)
+    assert r.settings == TINY and r.results.equals(frame)
+    assert r.table1 == (out / "table1.md").read_text() and r.table2 == (out / "table2.md").read_text()
+    assert "## ga-0" in r.table2 and "## equal" not in r.table2  # Table 2: the GA runs' weights only
+    train = recorder.open(out / "policies" / "ga-0" / "p01-train.mcap")
+    assert train.config["evolve"] == {"run": out.name, "generation": 0, "index": 1, "role": "train"}
 
 
 def _expected_table1_rows(frame: pl.DataFrame, opponents: tuple[str, ...]) -> list[list[str]]:

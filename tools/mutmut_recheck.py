@@ -1,0 +1,82 @@
+"""A second look at mutmut's survivors: each is run again against the whole test files its tests are in.
+
+    .venv/bin/python tools/mutmut_recheck.py soccerlog.evolve soccerlog.learn soccerlog.stats
+
+mutmut (3.8) runs a mutant against the tests that called the mutated function while it collected its
+stats, and it sees a call made while a module-scoped fixture is built only from the first test that uses
+the fixture: the other tests of that fixture (often the ones that check what it built) are never run
+against the function's mutants. So a mutant can "survive" a test that fails on it. This runs every
+survivor of the named packages with the whole files of its mapped tests (mutmut's own pytest options from
+pyproject.toml, in ``mutants/``, the mutant selected by ``MUTANT_UNDER_TEST``) and keeps each verdict in
+``mutants/recheck.json`` (a rerun checks only what is new; ``--report`` only counts). Verdicts are of the
+code and tests mutmut generated its mutants from: regenerate them (any ``mutmut run``) after a change.
+"""
+
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+import tomllib
+from pathlib import Path
+
+BIN = Path(sys.executable).parent
+MUTANTS = Path("mutants")
+VERDICTS = MUTANTS / "recheck.json"
+
+
+def survivors(packages: list[str]) -> list[str]:
+    """The survivors of the named packages, as ``mutmut results`` lists them."""
+    out = subprocess.run([str(BIN / "mutmut"), "results"], capture_output=True, text=True, check=True).stdout
+    names = []
+    for line in out.splitlines():
+        name, sep, state = line.strip().rpartition(": ")
+        if sep and state.strip() == "survived" and any(name.startswith(p + ".") for p in packages):
+            names.append(name)
+    return names
+
+
+def test_files(name: str, tests_by_function: dict[str, list[str]]) -> list[str]:
+    """The files of the tests mutmut ran against mutant `name` (the tests of its function)."""
+    function = name.replace("__init__.", "").rsplit("__mutmut_", 1)[0]
+    return sorted({t.split("::")[0] for t in tests_by_function.get(function, [])})
+
+
+def recheck(name: str, files: list[str], pytest_args: list[str], timeout_s: float) -> str:
+    """'killed' when a test of the files fails (or the run times out) with the mutant selected, else 'survived'."""
+    env = dict(os.environ, MUTANT_UNDER_TEST=name)
+    cmd = [str(BIN / "python"), "-m", "pytest", "-q", *pytest_args, *files]
+    try:
+        done = subprocess.run(cmd, cwd=MUTANTS, env=env, capture_output=True, text=True, timeout=timeout_s)
+    except subprocess.TimeoutExpired:
+        return "killed (timeout)"
+    return "survived" if done.returncode == 0 else "killed"
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
+    ap.add_argument("packages", nargs="+", help="module prefixes, e.g. soccerlog.evolve")
+    ap.add_argument("--timeout-s", type=float, default=600.0, help="per survivor (a timeout counts as killed)")
+    ap.add_argument("--report", action="store_true", help="count only, run nothing")
+    args = ap.parse_args()
+    pytest_args = tomllib.loads(Path("pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
+    tests_by_function = json.loads((MUTANTS / "mutmut-stats.json").read_text())["tests_by_mangled_function_name"]
+    verdicts: dict[str, str] = json.loads(VERDICTS.read_text()) if VERDICTS.exists() else {}
+    names = survivors(args.packages)
+    todo = [n for n in names if n not in verdicts]
+    for k, name in enumerate(todo if not args.report else []):
+        files = test_files(name, tests_by_function)
+        verdicts[name] = recheck(name, files, pytest_args, args.timeout_s) if files else "survived"
+        VERDICTS.write_text(json.dumps(verdicts, indent=1, sort_keys=True) + "\n")
+        print(f"[{k + 1}/{len(todo)}] {name}: {verdicts[name]}", file=sys.stderr, flush=True)
+    left = [n for n in names if verdicts.get(n, "survived") == "survived"]
+    print(f"{len(names)} survivors of mutmut's selection; {len(names) - len(left)} killed by their whole test files")
+    for name in left:
+        print(f"    {name}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
