@@ -41,7 +41,7 @@ lint: $(STAMP)
 
 # Mutation testing (docs/testing.md): long; prints the survivors at the end.
 mutate: $(STAMP)
-	$(BIN)/mutmut run --max-children 2
+	PATH="$(CURDIR)/$(BIN):$$PATH" $(BIN)/mutmut run --max-children 2
 	$(BIN)/mutmut results
 
 bench: $(STAMP)
