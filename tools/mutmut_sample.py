@@ -8,11 +8,14 @@ Lists every mutant of the named packages (``mutmut results --all true``; generat
 sample every time), runs those with ``mutmut run NAME ...`` (results are kept in ``mutants/``: a rerun
 checks only what is left), and prints per package: killed of checked, the share with its 95% Wilson
 interval, and the survivors by name (``mutmut show NAME`` prints one's diff). ``--report`` only counts.
+Killed counts a failed or timed-out test, a mutant mypy rejects (``type_check_command``), and a survivor
+that ``tools/mutmut_recheck.py`` found killed by the whole files of its tests.
 """
 
 from __future__ import annotations
 
 import argparse
+import json
 import math
 import random
 import subprocess
@@ -21,6 +24,9 @@ from collections import Counter
 from pathlib import Path
 
 BIN = Path(sys.executable).parent
+#: what counts as killed: a test failed or timed out, mypy (part of `make test`) rejected the mutant, or a
+#: test of the whole files failed on a survivor (tools/mutmut_recheck.py)
+KILLED = ("killed", "timeout", "caught by type check", "killed on recheck")
 
 
 def all_mutants() -> dict[str, str]:
@@ -69,10 +75,15 @@ def main() -> int:
     if todo and not args.report:
         subprocess.run([str(BIN / "mutmut"), "run", "--max-children", str(args.max_children), *todo], check=False)
         status = all_mutants()
+    recheck = Path("mutants/recheck.json")  # tools/mutmut_recheck.py's verdicts on survivors, if it ran
+    rechecked = json.loads(recheck.read_text()) if recheck.exists() else {}
+    for n, verdict in rechecked.items():
+        if status.get(n) == "survived" and verdict.startswith("killed"):
+            status[n] = "killed on recheck"
     for pkg, names in sample.items():
         counts = Counter(status[n] for n in names)
         checked = sum(v for k, v in counts.items() if k != "not checked")
-        killed = counts["killed"]
+        killed = sum(counts[k] for k in KILLED)
         lo, hi = wilson(killed, checked)
         share = killed / checked if checked else math.nan
         print(
@@ -80,7 +91,7 @@ def main() -> int:
             + ", ".join(f"{k} {v}" for k, v in sorted(counts.items()))
         )
         for n in names:
-            if status[n] not in ("killed", "not checked"):
+            if status[n] not in (*KILLED, "not checked"):
                 print(f"    {n}: {status[n]}")
     return 0
 
