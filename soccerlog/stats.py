@@ -141,7 +141,7 @@ def welch(a: Sequence[float], b: Sequence[float]) -> Welch:
     if se == 0.0:
         p = 1.0 if diff == 0.0 else 0.0
         return Welch(diff, (diff, diff), math.copysign(math.inf, diff) if diff else 0.0, math.inf, p)
-    df = (vx + vy) ** 2 / (vx**2 / (x.size - 1) + vy**2 / (y.size - 1)) if vx + vy > 0 else math.inf
+    df = (vx + vy) ** 2 / (vx**2 / (x.size - 1) + vy**2 / (y.size - 1))  # se > 0: not both variances 0
     t = diff / se
     p = 2.0 * (1.0 - t_cdf(abs(t), df))
     half = t_ppf(0.975, df) * se

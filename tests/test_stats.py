@@ -26,6 +26,10 @@ def _sample(seed: int, n: int, loc: float, scale: float) -> np.ndarray:
     return np.random.default_rng(seed).normal(loc, scale, n)
 
 
+def test_betainc_at_and_past_the_ends_of_its_interval() -> None:
+    assert [betainc(2.0, 3.0, x) for x in (-0.5, 0.0, 1.0, 1.5)] == [0.0, 0.0, 1.0, 1.0]
+
+
 @CASES
 @given(st.floats(0.05, 200.0), st.floats(0.05, 200.0), st.floats(0.0, 1.0))
 def test_betainc_is_scipys(a: float, b: float, x: float) -> None:

@@ -28,7 +28,6 @@ from pathlib import Path
 import numpy as np
 
 import recorder
-from recorder import schema
 from soccerlog.infra.errors import UserError
 from soccerlog.learn.credit import TickRewards, hold_positions, learner_robots
 from soccerlog.learn.policy import MEDIA_TYPE, Policy, attachment_name, policy_sides
@@ -42,7 +41,7 @@ from soccerlog.learn.qlearning import (
     decision_return,
 )
 from soccerlog.logs.damage import describe_damage
-from soccerlog.scoring.metrics import MetricParams
+from soccerlog.logs.rescore import log_goals, log_metric_params
 from soccerlog.scoring.reward import Weights
 from soccerlog.scoring.ticks import goal_codes
 
@@ -84,15 +83,13 @@ def replay_updates(
     ticks = states.tick
     if ticks[0] != 0 or (np.diff(ticks) != 1).any():
         raise UserError(f"{log.path.name}: ticks are missing (a damaged log); its decisions cannot be rescored")
-    goals = [(e.tick, str(e.detail.get(schema.GOAL_TEAM_KEY))) for e in log.events if e.kind == "goal"]
     learner = decisions.robot - robots[0]
     hold = np.full((len(ticks), N_LEARNERS, 2), np.nan)
     for j in range(N_LEARNERS):
         sel = learner == j
         hold[:, j] = hold_positions(ticks, decisions.tick[sel], np.stack([decisions.x[sel], decisions.y[sel]], 1))
-    params = MetricParams.from_dict(log.config["metric_params"]) if "metric_params" in log.config else MetricParams()
-    scorer = TickRewards(side, weights, credit=settings.credit, params=params, settings=settings)
-    rewards = scorer.add(states.robot_xy, states.ball_xy, goal_codes(ticks, goals), hold)
+    scorer = TickRewards(side, weights, credit=settings.credit, params=log_metric_params(log), settings=settings)
+    rewards = scorer.add(states.robot_xy, states.ball_xy, goal_codes(ticks, log_goals(log)), hold)
     last = int(ticks[-1])
     d = settings.decision_ticks
     disc = settings.discounts(d)

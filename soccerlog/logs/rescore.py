@@ -18,6 +18,7 @@ from typing import Any
 import numpy as np
 
 import recorder
+from recorder import schema
 from soccerlog.infra.errors import UserError
 from soccerlog.logs.damage import Damage, damage_config, describe_damage
 from soccerlog.logs.recover import copy_log
@@ -67,7 +68,8 @@ def log_metric_params(log: recorder.Log) -> MetricParams:
 
 def log_goals(log: recorder.Log) -> list[tuple[int, str]]:
     """(tick, scoring side) of every goal event of a log."""
-    return [(e.tick, str(e.detail["side"])) for e in log.events if e.kind == "goal" and "side" in e.detail]
+    key = schema.GOAL_TEAM_KEY
+    return [(e.tick, str(e.detail[key])) for e in log.events if e.kind == "goal" and key in e.detail]
 
 
 @dataclass(frozen=True, eq=False)

@@ -162,6 +162,9 @@ def test_table1_means_intervals_and_welch_tests_of_known_games():
     ]
     assert got[0][5:] == ["2.0-0.2", "4.5-0.2"]
     assert "3 policies under equal weights, 4 under learned weights (2 GA runs" in text
+    assert " (two-sided p). Total: the sum over opponents of a policy's means. The paper's single-draw" in " ".join(
+        text.split()
+    )
 
 
 @pytest.mark.slow
@@ -341,3 +344,11 @@ def test_table2_spreads_the_runs_weights_as_stated():
         f"mean pairwise correlation of the weight vectors {np.mean(pairs):.2f} "
         f"(range {min(pairs):.2f} to {max(pairs):.2f})" in text
     )
+    # each run's weights in order of their size, largest first
+    run0 = text.split("## ga-0")[1].split("## ga-1")[0]
+    listed = [line.split(" | ")[0][2:] for line in run0.splitlines() if line.count(" | ") == 1 and "---" not in line]
+    assert listed[1:] == [METRIC_NAMES[i] for i in np.argsort(-np.abs(w[0]), kind="stable")]
+    assert "| metric | mean | s.d. | same sign in runs | paper's Table 2 |\n|---|---|---|---|---|" in text
+    # one run: no spread to show (0, not nan) and no pairs to correlate
+    one = table2({"ga-0": Weights(w[0])})
+    assert f"| {METRIC_NAMES[0]} | 1.000 | 0.000 | 1/1 |" in one and "nan" not in one and "Agreement" not in one

@@ -72,8 +72,10 @@ def test_run_directory_holds_every_log_the_run_log_and_best(reference):
     settings, individuals, generations = load_run(run_dir)
     assert settings["population"] == 4 and len(individuals) == 8 and len(generations) == 2
     assert individuals.fitness.tolist() == [r.fitness for g in result.generations for r in g.results]
-    best = json.loads((run_dir / "best.json").read_text())
+    text = (run_dir / "best.json").read_text()
+    best = json.loads(text)
     assert list(best.values()) == list(result.best().weights)
+    assert text == json.dumps(best, indent=2) + "\n"  # a weights file as the README shows one
     assert generations.best_so_far[-1] == max(r.fitness for g in result.generations for r in g.results)
     assert np.array_equal(generations.best_weights[-1], np.array(result.best().weights))
 
@@ -98,6 +100,8 @@ def test_a_file_that_is_no_run_directory(tmp_path):
     (tmp_path / "x").write_text("hello")
     with pytest.raises(UserError, match="x is not a folder"):
         evolve(tmp_path / "x" / "run", SMALL, LocalBackend(1))
+    with pytest.raises(UserError, match=r"^\S+/x exists and is not a folder$"):
+        evolve(tmp_path / "x", SMALL, LocalBackend(1))
     (tmp_path / "full").mkdir()
     (tmp_path / "full" / "notes.txt").write_text("mine")
     with pytest.raises(UserError, match="not a GA run directory"):

@@ -10,6 +10,7 @@ import numpy as np
 import pytest
 
 import recorder
+import soccerlog
 from soccerlog.evolve.fitness import FitnessSettings, IndividualResult
 from soccerlog.evolve.run import (
     EvolveSettings,
@@ -66,6 +67,7 @@ def test_run_log_holds_every_individual_and_the_best_so_far(tmp_path):
     assert (best.generation, best.index) == (2, 0) and result.best_weights.vector.tolist() == list(best.weights)
     log = recorder.open(tmp_path / "run.mcap")
     assert log.config["kind"] == "run" and log.config["evolve"] == SETTINGS.to_dict()
+    assert log.config["soccerlog_version"] == soccerlog.__version__
     assert not list(tmp_path.glob(".*tmp*"))  # written whole, then renamed
 
 

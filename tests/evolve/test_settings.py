@@ -68,6 +68,7 @@ def test_a_folder_of_other_settings_is_named_for_what_it_holds(tmp_path: Path):
         ({"optimizer": "ga"}, "the settings of something else"),  # an optimizer but no population: not a run
         (mine | {"population": 6}, None),  # a GA run of other settings: the difference is named instead
         ({"ga_runs": 3, "evolve": mine}, "a reproduction (`soccerlog reproduce`)"),
+        ({"evolve": mine}, "the settings of something else"),  # a reproduction names its GA runs too
     ):
         folder = tmp_path / str(len(list(tmp_path.iterdir())))
         folder.mkdir()

@@ -65,3 +65,33 @@ def test_a_truncated_log_leaves_out_the_n_step_returns_that_run_into_the_lost_pa
 def test_a_whole_log_applies_every_n_step_update() -> None:
     policy = learn_offline([TRAIN], load_weights(PAPER), changes=["n_step=4"])
     assert policy.decisions == len(recorder.open(TRAIN).decisions()) == policy.tables.visits.sum()
+
+
+def test_a_game_without_learners_has_no_decisions_to_learn_from() -> None:
+    from soccerlog.learn.offline import replay_updates
+    from soccerlog.learn.qlearning import LearnerSettings, QTables
+
+    scripted = recorder.open(ROOT / "sample_logs" / "brian-null-30s.mcap")
+    settings = LearnerSettings()
+    with pytest.raises(UserError, match=r"^brian-null-30s.mcap carries no learner decisions"):
+        replay_updates(scripted, QTables.zeros(settings), settings, load_weights(PAPER), side="west")
+
+
+def test_a_policy_log_says_what_it_carries(tmp_path: Path) -> None:
+    from soccerlog.learn.offline import write_policy_log
+    from soccerlog.learn.policy import load_policy
+
+    policy = learn_offline([TRAIN], load_weights(PAPER))
+    write_policy_log(tmp_path / "p.mcap", policy, "east", source="test")
+    log = recorder.open(tmp_path / "p.mcap")
+    assert log.config["kind"] == "policy" and log.config["source"] == "test"
+    assert log.config["learner"] == {
+        "east": {
+            "mode": "offline",
+            "settings": policy.settings.to_dict(),
+            "credit": policy.settings.credit,
+            "weights": policy.weights.to_dict(),
+            "policy": policy.meta(),
+        }
+    }
+    assert load_policy(tmp_path / "p.mcap").tables.equals(policy.tables)  # read back from the east side

@@ -41,10 +41,17 @@ def test_settings_defaults_are_documented_values_and_round_trip():
     ],
 )
 def test_bad_settings_are_user_errors_naming_the_setting(kwargs, word):
-    with pytest.raises(UserError, match=word):
+    with pytest.raises(UserError, match=rf"^learner setting {word}: .*, got "):
         LearnerSettings(**kwargs)
     with pytest.raises(UserError, match="unknown key 'alpha'"):
         LearnerSettings.from_dict({"alpha": 0.1})
+
+
+@pytest.mark.parametrize("name", ["shared_table", "centre_rewards"])
+def test_a_switch_is_true_or_false(name):
+    with pytest.raises(UserError, match=rf"^learner setting {name}: must be true or false, got 1$"):
+        LearnerSettings(**{name: 1})
+    assert getattr(LearnerSettings(**{name: True}), name) is True
 
 
 def test_epsilon_decays_linearly_then_stays():

@@ -116,6 +116,11 @@ def test_a_projection_is_idempotent_and_keeps_what_its_encoding_keeps(state, enc
     assert project_states(np.array([state, -1]), encoding).tolist() == [once, -1]
 
 
+def test_an_unknown_encoding_names_the_known_ones():
+    with pytest.raises(ValueError, match=r"^unknown state encoding 'zone'; known: full, region, region_ball$"):
+        project_states(np.array([1, 2]), "zone")
+
+
 def test_describe_names_every_part():
     assert S.describe(S.encode(2, 0, 1, 2, 4)) == "midfield-left ball:own own-goal:even opp-goal:opp closest:ball"
     assert S.describe(S.encode(5, 2, 0, 1, 3)) == (
