@@ -352,3 +352,75 @@ def test_table2_spreads_the_runs_weights_as_stated():
     # one run: no spread to show (0, not nan) and no pairs to correlate
     one = table2({"ga-0": Weights(w[0])})
     assert f"| {METRIC_NAMES[0]} | 1.000 | 0.000 | 1/1 |" in one and "nan" not in one and "Agreement" not in one
+
+
+def test_table2_of_two_runs_as_text():
+    """The whole table for two runs, checked by hand: each run's weights by size (ties in metric order), the
+    spread's mean, s.d. (n - 1) and sign agreement, the paper's column, the one pair's correlation."""
+    from soccerlog.evolve.reproduce import table2
+    from soccerlog.scoring.reward import Weights
+
+    a = [0.5, -2.0, 0.0, 1.0, 0.25, -0.25, 0.0, 0.0, 3.0, 0.0, 0.0, -1.0]
+    b = [1.5, -1.0, 0.0, 1.0, -0.25, 0.25, 0.0, 0.0, 1.0, 0.0, 0.0, -1.0]
+    text = table2({"ga-0": Weights(np.array(a)), "ga-1": Weights(np.array(b))})
+    assert text == TABLE2_OF_TWO_RUNS
+
+
+TABLE2_OF_TWO_RUNS = """\
+# Table 2: the learned weights
+
+## ga-0
+
+| metric | weight |
+|---|---|
+| oppGoalSeparationOpp | 3.000 |
+| ownGoalVicinityOccupancy | -2.000 |
+| ballSeparationOwn | 1.000 |
+| ballPossession | -1.000 |
+| ballVicinityOccupancy | 0.500 |
+| ballSeparationOpp | 0.250 |
+| ownGoalSeparationOwn | -0.250 |
+| oppGoalVicinityOccupancy | 0.000 |
+| ownGoalSeparationOpp | 0.000 |
+| oppGoalSeparationOwn | 0.000 |
+| ownAreaOfConvexHull | 0.000 |
+| oppAreaOfConvexHull | 0.000 |
+
+## ga-1
+
+| metric | weight |
+|---|---|
+| ballVicinityOccupancy | 1.500 |
+| ownGoalVicinityOccupancy | -1.000 |
+| ballSeparationOwn | 1.000 |
+| oppGoalSeparationOpp | 1.000 |
+| ballPossession | -1.000 |
+| ballSeparationOpp | -0.250 |
+| ownGoalSeparationOwn | 0.250 |
+| oppGoalVicinityOccupancy | 0.000 |
+| ownGoalSeparationOpp | 0.000 |
+| oppGoalSeparationOwn | 0.000 |
+| ownAreaOfConvexHull | 0.000 |
+| oppAreaOfConvexHull | 0.000 |
+
+## Spread over the 2 runs
+
+| metric | mean | s.d. | same sign in runs | paper's Table 2 |
+|---|---|---|---|---|
+| oppGoalSeparationOpp | 2.000 | 1.414 | 2/2 | -1.604 |
+| ownGoalVicinityOccupancy | -1.500 | 0.707 | 2/2 | 3.745 |
+| ballVicinityOccupancy | 1.000 | 0.707 | 2/2 | 1.124 |
+| ballSeparationOwn | 1.000 | 0.000 | 2/2 | 2.116 |
+| ballPossession | -1.000 | 0.000 | 2/2 | 0.634 |
+| oppGoalVicinityOccupancy | 0.000 | 0.000 | 0/2 | 1.266 |
+| ballSeparationOpp | 0.000 | 0.354 | 1/2 | 0.039 |
+| ownGoalSeparationOwn | 0.000 | 0.354 | 1/2 | 0.336 |
+| ownGoalSeparationOpp | 0.000 | 0.000 | 0/2 | -0.748 |
+| oppGoalSeparationOwn | 0.000 | 0.000 | 0/2 | -0.199 |
+| ownAreaOfConvexHull | 0.000 | 0.000 | 0/2 | 0.910 |
+| oppAreaOfConvexHull | 0.000 | 0.000 | 0/2 | -0.425 |
+
+""" + (
+    "Agreement between runs: mean pairwise correlation of the weight vectors 0.77 (range 0.77 to 0.77); "
+    "correlation of the mean with the paper's Table 2: -0.51.\n"
+)
