@@ -117,7 +117,7 @@ def replay_updates(
         for i, (start, stop) in zip(idx, zip(k, stops, strict=True), strict=True):
             if stop > last + 1:
                 raise UserError(f"{log.path.name}: a decision at tick {start} lies past the last tick")
-            if stop - start > len(disc):  # longer than a decision lasts: the decisions between were lost
+            if stop - start > d:  # longer than a decision lasts: the decisions between were lost
                 if not damaged:
                     raise UserError(
                         f"{log.path.name}: the decision at tick {start} lasts {stop - start} ticks, longer than "

@@ -215,6 +215,7 @@ def test_fitness_settings_check_and_round_trip():
     ]:
         with pytest.raises(UserError, match=message):
             FitnessSettings(**kwargs)
+    assert FitnessSettings(train_seconds=0.5, eval_seconds=0.05).train_seconds == 0.5  # any positive length
 
 
 def test_an_evaluation_log_is_read_back_only_for_its_own_game_and_policy(played):

@@ -65,6 +65,8 @@ def test_run_log_holds_every_individual_and_the_best_so_far(tmp_path):
     np.testing.assert_array_equal(gen.best_weights[2], np.arange(20.0, 32.0))
     best = result.best()
     assert (best.generation, best.index) == (2, 0) and result.best_weights.vector.tolist() == list(best.weights)
+    first = RunResult(SETTINGS, gens[:2], 6).best()  # 3.0 in g0 i1 and again in g1 i1: the earlier stays best
+    assert (first.generation, first.index, first.fitness) == (0, 1, 3.0)
     log = recorder.open(tmp_path / "run.mcap")
     assert log.config["kind"] == "run" and log.config["evolve"] == SETTINGS.to_dict()
     assert log.config["soccerlog_version"] == soccerlog.__version__

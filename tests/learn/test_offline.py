@@ -95,3 +95,14 @@ def test_a_policy_log_says_what_it_carries(tmp_path: Path) -> None:
         }
     }
     assert load_policy(tmp_path / "p.mcap").tables.equals(policy.tables)  # read back from the east side
+
+
+def test_decisions_longer_than_the_settings_say_are_refused() -> None:
+    """The log's learners decided every 10 ticks; replayed as 9-tick decisions, each would last a tick longer
+    than a decision (its return would weigh the bootstrap's discount as a tick's): refused, not learned."""
+    from soccerlog.learn.qlearning import LearnerSettings
+
+    assert recorder.open(TRAIN).config["learner"]["west"]["settings"]["decision_ticks"] == 10
+    message = r"the decision at tick 0 lasts 10 ticks, longer than a decision \(9\); the log's decisions do not fit"
+    with pytest.raises(UserError, match=message):
+        learn_offline([TRAIN], load_weights(PAPER), settings=LearnerSettings(decision_ticks=9))

@@ -38,6 +38,7 @@ def test_settings_defaults_are_documented_values_and_round_trip():
         ({"decision_ticks": 2.5}, "decision_ticks"),
         ({"goal_weight": 1e6 + 0.5}, "goal_weight"),
         ({"goal_weight": -0.5}, "goal_weight"),
+        ({"epsilon_decay_s": "slow"}, "epsilon_decay_s"),
     ],
 )
 def test_bad_settings_are_user_errors_naming_the_setting(kwargs, word):
@@ -68,6 +69,10 @@ def test_greedy_choice_breaks_ties_with_the_generator():
     assert choose(np.array([0.0, 0.0, 5.0, 0.0, 0.0]), 0.0, np.random.default_rng(0)) == 2
     rng_a, rng_b = np.random.default_rng(7), np.random.default_rng(7)
     assert [choose(row, 0.3, rng_a) for _ in range(50)] == [choose(row, 0.3, rng_b) for _ in range(50)]
+    # one best action and no exploration: no draw is spent (the games' random streams stay where they were)
+    rng = np.random.default_rng(3)
+    before = rng.bit_generator.state
+    assert choose(np.array([0.0, 0.0, 5.0, 0.0, 0.0]), 0.0, rng) == 2 and rng.bit_generator.state == before
 
 
 def test_epsilon_one_explores_uniformly():
