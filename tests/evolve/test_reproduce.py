@@ -161,6 +161,18 @@ def test_table1_means_intervals_and_welch_tests_of_known_games():
         ["**total**", "0.62 [-3.03, 4.27]", "4.51 [4.01, 5.02]", "+3.89 [0.40, 7.38]", "0.040", "", ""],
     ]
     assert got[0][5:] == ["2.0-0.2", "4.5-0.2"]
+    # the whole table as it is written, the paper's single-draw columns beside (PAPER_TABLE1, its Table 1)
+    assert text.startswith("# Table 1: score rates of policies trained under equal and under learned weights\n\n")
+    assert text.endswith(
+        "\n\n| opponent | equal weights | learned weights | learned - equal [95% CI] | Welch p | goals/game equal | "
+        "goals/game learned | paper: equal | paper: learned |\n"
+        "|---|---|---|---|---|---|---|---|---|\n"
+        "| null | 1.73 [0.14, 3.33] | 4.08 [3.30, 4.85] | +2.34 [1.06, 3.63] | 0.008 | 2.0-0.2 | 4.5-0.2 | 19.444 "
+        "| 28.245 |\n"
+        "| brian | -1.11 [-3.19, 0.97] | 0.44 [-0.22, 1.10] | +1.55 [-0.22, 3.32] | 0.068 | 0.3-1.5 | 1.2-0.8 | 6.376 "
+        "| 17.796 |\n"
+        "| **total** | 0.62 [-3.03, 4.27] | 4.51 [4.01, 5.02] | +3.89 [0.40, 7.38] | 0.040 | | | -17.93 | 53.807 |\n"
+    )
     assert "3 policies under equal weights, 4 under learned weights (2 GA runs" in text
     assert " (two-sided p). Total: the sum over opponents of a policy's means. The paper's single-draw" in " ".join(
         text.split()

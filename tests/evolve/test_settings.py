@@ -120,3 +120,14 @@ def test_fitness_trained_as_a_learner_preset():
     assert base.trained_as(paper.settings(), paper) == base  # the paper's preset keeps this fitness's opponent
     g = base.trained_as(learns.settings(), learns, train_games=2, opponent="null")
     assert (g.train_games, g.opponent) == (2, "null")
+
+
+def test_a_reproduction_needs_a_run_two_policies_and_a_game_each():
+    message = r"^--ga-runs must be >= 1, --policies >= 2 \(a confidence interval\), --eval-games >= 1$"
+    for bad in ({"ga_runs": 0}, {"policies": 1}, {"eval_games": 0}):
+        with pytest.raises(UserError, match=message):
+            ReproduceSettings(evolve=EvolveSettings(), **bad)
+    ok = ReproduceSettings(evolve=EvolveSettings(), ga_runs=1, policies=2, eval_games=1)
+    assert (ok.ga_runs, ok.policies, ok.eval_games) == (1, 2, 1)
+    with pytest.raises(UserError, match="^fitness needs at least one evaluation opponent$"):
+        FitnessSettings(eval_opponents=())
