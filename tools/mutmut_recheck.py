@@ -22,20 +22,15 @@ import sys
 import tomllib
 from pathlib import Path
 
+from mutmut_verdicts import MUTANTS, RECHECK, flat, read_recheck, verdicts
+
 BIN = Path(sys.executable).parent
-MUTANTS = Path("mutants")
-VERDICTS = MUTANTS / "recheck.json"
 
 
 def survivors(packages: list[str]) -> list[str]:
-    """The survivors of the named packages, as ``mutmut results`` lists them."""
-    out = subprocess.run([str(BIN / "mutmut"), "results"], capture_output=True, text=True, check=True).stdout
-    names = []
-    for line in out.splitlines():
-        name, sep, state = line.strip().rpartition(": ")
-        if sep and state.strip() == "survived" and any(name.startswith(p + ".") for p in packages):
-            names.append(name)
-    return names
+    """The survivors of the named packages, as mutmut counts them."""
+    status = flat(verdicts(with_recheck=False))
+    return [n for n, s in status.items() if s == "survived" and any(n.startswith(p + ".") for p in packages)]
 
 
 def test_files(name: str, tests_by_function: dict[str, list[str]]) -> list[str]:
@@ -63,15 +58,15 @@ def main() -> int:
     args = ap.parse_args()
     pytest_args = tomllib.loads(Path("pyproject.toml").read_text())["tool"]["mutmut"]["pytest_add_cli_args"]
     tests_by_function = json.loads((MUTANTS / "mutmut-stats.json").read_text())["tests_by_mangled_function_name"]
-    verdicts: dict[str, str] = json.loads(VERDICTS.read_text()) if VERDICTS.exists() else {}
+    rechecked = read_recheck()
     names = survivors(args.packages)
-    todo = [n for n in names if n not in verdicts]
+    todo = [n for n in names if n not in rechecked]
     for k, name in enumerate(todo if not args.report else []):
         files = test_files(name, tests_by_function)
-        verdicts[name] = recheck(name, files, pytest_args, args.timeout_s) if files else "survived"
-        VERDICTS.write_text(json.dumps(verdicts, indent=1, sort_keys=True) + "\n")
-        print(f"[{k + 1}/{len(todo)}] {name}: {verdicts[name]}", file=sys.stderr, flush=True)
-    left = [n for n in names if verdicts.get(n, "survived") == "survived"]
+        rechecked[name] = recheck(name, files, pytest_args, args.timeout_s) if files else "survived"
+        RECHECK.write_text(json.dumps(rechecked, indent=1, sort_keys=True) + "\n")
+        print(f"[{k + 1}/{len(todo)}] {name}: {rechecked[name]}", file=sys.stderr, flush=True)
+    left = [n for n in names if rechecked.get(n, "survived") == "survived"]
     print(f"{len(names)} survivors of mutmut's selection; {len(names) - len(left)} killed by their whole test files")
     for name in left:
         print(f"    {name}")

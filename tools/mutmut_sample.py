@@ -3,7 +3,7 @@ does not fit the time there is.
 
     .venv/bin/python tools/mutmut_sample.py --per-package 150 soccerlog.evolve soccerlog.learn soccerlog.stats
 
-Lists every mutant of the named packages (``mutmut results --all true``; generate them first with any
+Lists every mutant of the named packages (``mutants/*.meta``; generate them first with any
 ``mutmut run``), draws ``--per-package`` of each package's mutants at random (``--seed``, so the same
 sample every time), runs those with ``mutmut run NAME ...`` (results are kept in ``mutants/``: a rerun
 checks only what is left), and prints per package: killed of checked, the share with its 95% Wilson
@@ -15,7 +15,6 @@ that ``tools/mutmut_recheck.py`` found killed by the whole files of its tests.
 from __future__ import annotations
 
 import argparse
-import json
 import math
 import random
 import subprocess
@@ -23,23 +22,9 @@ import sys
 from collections import Counter
 from pathlib import Path
 
+from mutmut_verdicts import KILLED, flat, verdicts
+
 BIN = Path(sys.executable).parent
-#: what counts as killed: a test failed or timed out, mypy (part of `make test`) rejected the mutant, or a
-#: test of the whole files failed on a survivor (tools/mutmut_recheck.py)
-KILLED = ("killed", "timeout", "caught by type check", "killed on recheck")
-
-
-def all_mutants() -> dict[str, str]:
-    """Every generated mutant's name and status."""
-    out = subprocess.run(
-        [str(BIN / "mutmut"), "results", "--all", "true"], capture_output=True, text=True, check=True
-    ).stdout
-    status = {}
-    for line in out.splitlines():
-        name, sep, state = line.strip().rpartition(": ")
-        if sep and "__mutmut_" in name:
-            status[name] = state.strip()
-    return status
 
 
 def package_of(name: str, packages: list[str]) -> str | None:
@@ -64,7 +49,7 @@ def main() -> int:
     ap.add_argument("--max-children", type=int, default=2)
     ap.add_argument("--report", action="store_true", help="count only, run nothing")
     args = ap.parse_args()
-    status = all_mutants()
+    status = flat(verdicts(with_recheck=False))
     rng = random.Random(args.seed)
     sample: dict[str, list[str]] = {}
     for pkg in args.packages:
@@ -74,12 +59,7 @@ def main() -> int:
     todo = [n for names in sample.values() for n in names if status[n] == "not checked"]
     if todo and not args.report:
         subprocess.run([str(BIN / "mutmut"), "run", "--max-children", str(args.max_children), *todo], check=False)
-        status = all_mutants()
-    recheck = Path("mutants/recheck.json")  # tools/mutmut_recheck.py's verdicts on survivors, if it ran
-    rechecked = json.loads(recheck.read_text()) if recheck.exists() else {}
-    for n, verdict in rechecked.items():
-        if status.get(n) == "survived" and verdict.startswith("killed"):
-            status[n] = "killed on recheck"
+    status = flat(verdicts())  # after the run, and with the recheck's kills
     for pkg, names in sample.items():
         counts = Counter(status[n] for n in names)
         checked = sum(v for k, v in counts.items() if k != "not checked")

@@ -10,31 +10,22 @@ and not checked yet; "killed of checked" is the first three over every checked o
 from __future__ import annotations
 
 import argparse
-import json
 import sys
 from collections import Counter
-from pathlib import Path
 
-from mutmut.stats import status_by_exit_code
+from mutmut_verdicts import KILLED, verdicts
 
 COLUMNS = ("killed", "caught by type check", "killed on recheck", "survived", "no tests", "not checked")
-KILLED = ("killed", "caught by type check", "killed on recheck")
 
 
-def module_counts(meta: Path, rechecked: dict[str, str]) -> Counter[str]:
-    counts: Counter[str] = Counter()
-    for name, code in json.loads(meta.read_text())["exit_code_by_key"].items():
-        status = status_by_exit_code[code]
-        status = "killed" if status == "timeout" else status
-        if status == "survived" and rechecked.get(name, "").startswith("killed"):
-            status = "killed on recheck"
-        counts[status] += 1
-    return counts
+def module_counts(status: dict[str, str]) -> Counter[str]:
+    """A module's mutants by column (a timeout is a test's kill)."""
+    return Counter("killed" if s == "timeout" else s for s in status.values())
 
 
 def row(name: str, c: Counter[str]) -> str:
     checked = sum(c.values()) - c["not checked"]
-    killed = sum(c[k] for k in KILLED)
+    killed = sum(c[k] for k in KILLED)  # timeouts are counted in "killed" already
     share = f"{killed}/{checked} = {100 * killed / checked:.1f}%" if checked else "-"
     return f"| {name} | {sum(c.values())} | " + " | ".join(str(c[k]) for k in COLUMNS) + f" | {share} |"
 
@@ -43,9 +34,7 @@ def main() -> int:
     ap = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
     ap.add_argument("paths", nargs="+", help="source files or folders, as mutmut names them under mutants/")
     args = ap.parse_args()
-    root = Path("mutants")
-    recheck = root / "recheck.json"
-    rechecked = json.loads(recheck.read_text()) if recheck.exists() else {}
+    by_module = verdicts()
     print(
         "| module | mutants | killed by a test | caught by mypy | killed on recheck | survived | no tests "
         "| not checked | killed of checked |"
@@ -53,15 +42,16 @@ def main() -> int:
     print("|---|---|---|---|---|---|---|---|---|")
     total: Counter[str] = Counter()
     for path in args.paths:
-        metas = sorted((root / path).glob("*.py.meta")) if (root / path).is_dir() else [root / f"{path}.meta"]
+        prefix = path.removesuffix(".py").replace("/", ".")
+        modules = [m for m in by_module if m == prefix or m.startswith(prefix + ".")]
         package: Counter[str] = Counter()
-        for meta in metas:
-            c = module_counts(meta, rechecked)
+        for module in modules:
+            c = module_counts(by_module[module])
             if sum(c.values()):
-                print(row(str(meta.relative_to(root))[: -len(".py.meta")].replace("/", "."), c))
+                print(row(module, c))
             package.update(c)
-        if len(metas) > 1:
-            print(row(f"**{path.replace('/', '.')}**", package))
+        if len(modules) > 1:
+            print(row(f"**{prefix}**", package))
         total.update(package)
     print(row("**all**", total))
     return 0
