@@ -539,7 +539,8 @@ class Dataset:
         columns are read), `games` picks logs.
         A log that lacks a channel has nulls in its columns."""
         if columns is not None:
-            unknown = [c for c in columns if c != "game" and c not in schema.STEP_COLUMNS]
+            known = (*schema.STEP_COLUMNS, *schema.EXTRA_STEP_COLUMNS)
+            unknown = [c for c in columns if c != "game" and c not in known]
             if unknown:
                 raise KeyError(f"no such per-tick column: {', '.join(unknown)}")
         cols = None if columns is None else ["tick", *(c for c in columns if c not in ("game", "tick"))]

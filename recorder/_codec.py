@@ -117,21 +117,37 @@ class ChannelCodec:
             v("commands.action")[:] = batch.action
             v("commands.state")[:] = batch.state
         elif kind == "metrics":
-            for i, name in enumerate(schema.METRIC_NAMES):
+            self._check_width(batch)
+            for i, name in enumerate(self.spec.metric_names):
                 v(name)[:] = batch.values[:, i]
             v("possession_state")[:] = batch.possession
         elif kind in _SCALARS_OF:
             for name in _SCALARS_OF[kind]:
                 v(name)[:] = getattr(batch, name)
             if kind in _WEIGHTS_OF:
+                self._check_width(batch)
                 field = _WEIGHTS_OF[kind]
-                for i, name in enumerate(schema.METRIC_NAMES):
+                for i, name in enumerate(self.spec.metric_names):
                     v(f"{field}.{name}")[:] = getattr(batch, field)[:, i]
         else:
             v("immediate")[:] = batch.immediate
             v("delayed")[:] = batch.delayed
             v("total")[:] = batch.total
         return buf.tobytes(), times
+
+    def _check_width(self, batch: Any) -> None:
+        names = self.spec.metric_names
+        if batch.metric_width != len(names):
+            raise ValueError(
+                f"{self.spec.topic}: a batch of {batch.metric_width} metrics on a channel of {len(names)} "
+                f"({self.spec.full_type}): the log's metric set and the batch's differ"
+            )
+
+    def empty(self) -> _Batch:
+        """An empty batch of this channel (its metric fields as wide as the channel's)."""
+        if self.batch_type._metric_fields:
+            return self.batch_type.empty_of(len(self.spec.metric_names))
+        return self.batch_type.empty()
 
     # -- decoding ------------------------------------------------------------------------------------
 
@@ -189,8 +205,9 @@ class ChannelCodec:
                 state=v("commands.state", np.int64),
             )
         if kind == "metrics":
-            values = np.empty((n, schema.N_METRICS))
-            for i, name in enumerate(schema.METRIC_NAMES):
+            names = self.spec.metric_names
+            values = np.empty((n, len(names)))
+            for i, name in enumerate(names):
                 values[:, i] = L.view(flat, n, name)
             possession = v("possession_state", np.int8)
             if (possession >= len(schema.POSSESSION_STATES)).any():
@@ -198,8 +215,9 @@ class ChannelCodec:
             return MetricArrays(tick=tick, values=values, possession=possession)
         if kind in _WEIGHTS_OF:
             field = _WEIGHTS_OF[kind]
-            weights = np.empty((n, schema.N_METRICS))
-            for i, name in enumerate(schema.METRIC_NAMES):
+            names = self.spec.metric_names
+            weights = np.empty((n, len(names)))
+            for i, name in enumerate(names):
                 weights[:, i] = L.view(flat, n, f"{field}.{name}")
             cols = {name: v(name, self.batch_type._spec[name][0]) for name in _SCALARS_OF[kind]}
             return self.batch_type(tick=tick, **{field: weights}, **cols)
@@ -231,8 +249,11 @@ def _robot_index(team: int, player: int) -> int:
     return team * schema.N_PLAYERS + player
 
 
-def decode_generic(kind: str, cls: type[Message], payloads: list[bytes]) -> Any:
-    """Decode payloads with a Protobuf message class (built from the file's schema) into a batch."""
+def decode_generic(
+    kind: str, cls: type[Message], payloads: list[bytes], *, metric_names: tuple[str, ...] = schema.METRIC_NAMES
+) -> Any:
+    """Decode payloads with a Protobuf message class (built from the file's schema) into a batch;
+    ``metric_names``: the metric fields of a metrics or GA channel (its log's metric set)."""
     n = len(payloads)
     msgs: list[Any] = [cls.FromString(p) for p in payloads]  # classes built at run time: fields unknown here
     tick = np.array([m.tick for m in msgs], dtype=np.int64)
@@ -266,10 +287,10 @@ def decode_generic(kind: str, cls: type[Message], payloads: list[bytes]) -> Any:
                     arr[k, i] = getattr(c, name)
         return ActionArrays(tick=tick, **cols)
     if kind == "metrics":
-        values = np.array([[getattr(m, name) for name in schema.METRIC_NAMES] for m in msgs], dtype=np.float64)
+        values = np.array([[getattr(m, name) for name in metric_names] for m in msgs], dtype=np.float64)
         return MetricArrays(
             tick=tick,
-            values=values.reshape(n, schema.N_METRICS),
+            values=values.reshape(n, len(metric_names)),
             possession=np.array([m.possession_state for m in msgs], dtype=np.int8),
         )
     if kind == "decisions":
@@ -279,8 +300,8 @@ def decode_generic(kind: str, cls: type[Message], payloads: list[bytes]) -> Any:
         field = _WEIGHTS_OF[kind]
         cols = {name: np.array([getattr(m, name) for m in msgs]) for name in _SCALARS_OF[kind]}
         weights = np.array(
-            [[getattr(getattr(m, field), name) for name in schema.METRIC_NAMES] for m in msgs], dtype=np.float64
-        ).reshape(n, schema.N_METRICS)
+            [[getattr(getattr(m, field), name) for name in metric_names] for m in msgs], dtype=np.float64
+        ).reshape(n, len(metric_names))
         return BATCH_TYPES[kind](tick=tick, **{field: weights}, **cols)
     if kind == "reward":
         return RewardArrays(

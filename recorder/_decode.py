@@ -56,7 +56,7 @@ def decode_payloads(codec: ChannelCodec, message_class: Callable[[], type], payl
         if batch is not None:
             return batch
     try:
-        return decode_generic(codec.spec.kind, message_class(), payloads)
+        return decode_generic(codec.spec.kind, message_class(), payloads, metric_names=codec.spec.metric_names)
     except Damage:
         raise
     except Exception as exc:
@@ -98,7 +98,7 @@ class ChannelDecoder:
                 decoded = (decode_payloads(codec, self._message_class, payloads), times)
             pieces.insert(0, decoded)
         if not pieces:
-            return codec.batch_type.empty()
+            return codec.empty()
         batch = codec.batch_type.concat([p[0] for p in pieces])
         times = np.concatenate([p[1] for p in pieces])
         if len(times) > 1 and (np.diff(times) < 0).any():

@@ -30,7 +30,7 @@ def steps_frame(log: Log, t_range_ns: tuple[int, int] | None, columns: Sequence[
     rows); a name that is no column of the table is a KeyError."""
     wanted = None if columns is None else list(columns)
     if wanted is not None:
-        unknown = [c for c in wanted if c not in schema.STEP_COLUMNS]
+        unknown = [c for c in wanted if c not in schema.STEP_COLUMNS and c not in schema.EXTRA_STEP_COLUMNS]
         if unknown:
             raise KeyError(f"no such per-tick column: {', '.join(unknown)}")
     s = log.states(t_range_ns)
@@ -64,12 +64,13 @@ def steps_frame(log: Log, t_range_ns: tuple[int, int] | None, columns: Sequence[
             pass
         elif log.has(topic):
             m = log.metrics(side, t_range_ns)
-            mf = {"tick": m.tick} | {f"{side}.{n}": m.values[:, i] for i, n in enumerate(schema.METRIC_NAMES)}
+            names = schema.METRIC_SETS[log.metric_set]  # the twelve, or the extended set's fourteen
+            mf = {"tick": m.tick} | {f"{side}.{n}": m.values[:, i] for i, n in enumerate(names)}
             metric_frames.append(pl.DataFrame(mf))
-            names = np.array(schema.POSSESSION_STATES, dtype=object)[m.possession.astype(np.int64)]
+            states = np.array(schema.POSSESSION_STATES, dtype=object)[m.possession.astype(np.int64)]
             state_frames.append(
                 pl.DataFrame(
-                    {"tick": m.tick, f"{side}.ballPossessionState": pl.Series(names.tolist(), dtype=pl.String)}
+                    {"tick": m.tick, f"{side}.ballPossessionState": pl.Series(states.tolist(), dtype=pl.String)}
                 )
             )
         else:

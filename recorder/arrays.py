@@ -13,7 +13,10 @@ from typing import TYPE_CHECKING, Any, ClassVar, Self
 
 import numpy as np
 
-from recorder.schema import N_METRICS, N_ROBOTS, POSSESSION_STATES
+from recorder.schema import METRIC_SETS, N_METRICS, N_ROBOTS, POSSESSION_STATES
+
+#: The widths a metrics or weights field may have: one per metric set (12 the paper's, 14 extended).
+_METRIC_WIDTHS = frozenset(len(names) for names in METRIC_SETS.values())
 
 __all__ = [
     "ActionArrays",
@@ -49,6 +52,8 @@ class _Batch:
     """Shared behaviour: validation, length, slicing, concatenation."""
 
     _spec: dict[str, tuple[Any, tuple[int, ...]]] = {}
+    #: Fields with one column per metric of a metric set: 12 (the spec's width) or another set's width.
+    _metric_fields: ClassVar[tuple[str, ...]] = ()
     tick: np.ndarray
 
     if TYPE_CHECKING:  # what the dataclass decorator gives every subclass, declared for the type checker
@@ -59,7 +64,22 @@ class _Batch:
     def __post_init__(self) -> None:
         n = None
         for name, (dtype, tail) in self._spec.items():
+            if name in self._metric_fields:
+                shape = np.shape(getattr(self, name))
+                if len(shape) == 2 and shape[1] in _METRIC_WIDTHS:
+                    tail = (shape[1],)
             n = _coerce(self, name, dtype=dtype, tail=tail, n=n)
+
+    @property
+    def metric_width(self) -> int:
+        """The columns of the metric fields (12: the paper's twelve, 14: the extended set)."""
+        return int(getattr(self, self._metric_fields[0]).shape[1]) if self._metric_fields else 0
+
+    @classmethod
+    def empty_of(cls, width: int) -> Self:
+        """An empty batch whose metric fields have ``width`` columns."""
+        spec = {k: (d, (width,) if k in cls._metric_fields else t) for k, (d, t) in cls._spec.items()}
+        return cls(**{name: np.zeros((0,) + tail, dtype) for name, (dtype, tail) in spec.items()})
 
     def __len__(self) -> int:
         return int(self.tick.shape[0])
@@ -136,11 +156,14 @@ class ActionArrays(_Batch):
 
 @dataclass(frozen=True, eq=False)
 class MetricArrays(_Batch):
-    """The twelve metrics of one team's perspective (canonical order) and its possession state code."""
+    """The metrics of one team's perspective (canonical order: the twelve, or the extended set's fourteen)
+    and its possession state code."""
 
     tick: np.ndarray  # (N,) int64
-    values: np.ndarray  # (N, 12) float64, schema.METRIC_NAMES order
+    values: np.ndarray  # (N, 12) float64, schema.METRIC_NAMES order; (N, 14) of the extended set
     possession: np.ndarray  # (N,) int8, schema.POSSESSION_STATES code
+
+    _metric_fields = ("values",)
 
     _spec = {
         "tick": (np.int64, ()),
@@ -216,9 +239,11 @@ class IndividualArrays(_Batch):
 
     tick: np.ndarray  # (N,) int64, the generation
     index: np.ndarray  # (N,) int64, the individual's place in its generation
-    weights: np.ndarray  # (N, 12) float64, METRIC_NAMES order
+    weights: np.ndarray  # (N, 12) float64, METRIC_NAMES order; (N, 14) over the extended set
     fitness: np.ndarray  # (N,) float64
     train_seed: np.ndarray  # (N,) int64
+
+    _metric_fields = ("weights",)
 
     _spec = {
         "tick": (np.int64, ()),
@@ -242,9 +267,11 @@ class GenerationArrays(_Batch):
     mean: np.ndarray  # (N,) float64
     std: np.ndarray  # (N,) float64
     best_so_far: np.ndarray  # (N,) float64
-    best_weights: np.ndarray  # (N, 12) float64, the weights of the best individual so far
+    best_weights: np.ndarray  # (N, 12) float64, the weights of the best individual so far (14: extended)
     best_generation: np.ndarray  # (N,) int64
     best_index: np.ndarray  # (N,) int64
+
+    _metric_fields = ("best_weights",)
 
     _spec = {
         "tick": (np.int64, ()),

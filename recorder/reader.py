@@ -139,6 +139,9 @@ class Log:
         self.profile = ""
         self.library = ""
         self.format: dict[str, str] = {}
+        #: The log's metric set (``schema.METRIC_SETS``): what its format version says.
+        self.metric_set = schema.DEFAULT_METRIC_SET
+        self._specs = dict(schema.CHANNELS_BY_TOPIC)
         self.config: dict[str, Any] = {}
         self.start_time_ns = 0
         self.tick_ns = schema.DEFAULT_TICK_NS
@@ -232,6 +235,10 @@ class Log:
                 f"{self.path.name}: the {schema.METADATA_FORMAT!r} metadata record is missing; assuming start "
                 f"time 0 and {schema.DEFAULT_TICK_NS} ns ticks"
             )
+            extended = {c.full_type for c in schema.EXTENDED_CHANNELS} - {c.full_type for c in schema.CHANNELS}
+            if any(s.name in extended for s in self._index.schemas.values()):  # the channels say the set
+                self.metric_set = "extended"
+                self._specs = {c.topic: c for c in schema.EXTENDED_CHANNELS}
         else:
             if fmt.get("format") != schema.FORMAT_NAME:
                 raise LogError(f"{self.path}: not a soccerlog log (format {fmt.get('format')!r})")
@@ -241,11 +248,19 @@ class Log:
                 self.tick_ns = int(fmt.get("tick_ns", str(schema.DEFAULT_TICK_NS)))
             except ValueError as exc:
                 raise LogError(f"{self.path}: damaged {schema.METADATA_FORMAT!r} metadata ({exc})") from exc
-            if version > schema.FORMAT_VERSION:
+            if version > schema.MAX_FORMAT_VERSION:
                 raise LogError(
                     f"{self.path}: written in soccerlog log format {version}; this reader knows up to "
-                    f"{schema.FORMAT_VERSION}"
+                    f"{schema.MAX_FORMAT_VERSION}"
                 )
+            self.metric_set = schema.metric_set_of_version(version)
+            named = fmt.get("metric_set", schema.DEFAULT_METRIC_SET)
+            if named != self.metric_set:
+                raise LogError(
+                    f"{self.path}: damaged {schema.METADATA_FORMAT!r} metadata (format {version} holds the "
+                    f"{self.metric_set} metric set, the metadata names {named!r})"
+                )
+            self._specs = {c.topic: c for c in schema.channels_of(self.metric_set)}
             self.format = dict(fmt)
         raw = self._index.metadata.get(schema.METADATA_CONFIG)
         if raw is None and fmt is not None:
@@ -304,11 +319,11 @@ class Log:
 
     def _read_ticks(self, topic: str, t_range_ns: tuple[int, int] | None) -> _Batch:
         """The ticks of `topic`, as its batch type (``BATCH_TYPES[spec.kind]``: the public readers cast to it)."""
-        spec = schema.CHANNELS_BY_TOPIC[topic]
+        spec = self._specs[topic]
         codec = self._codecs.get(topic) or self._codecs.setdefault(topic, ChannelCodec(spec))
         cid = self._topic_ids.get(topic)
         if cid is None:
-            return codec.batch_type.empty()
+            return codec.empty()
         if t_range_ns is not None:
             t_range_ns = (int(t_range_ns[0]), int(t_range_ns[1]))
         decoder = ChannelDecoder(codec, cid, lambda: self._classes.of(cid))
@@ -417,7 +432,7 @@ class Log:
         cid = self._topic_ids.get(topic)
         if cid is None:
             return 0
-        size = ChannelCodec(schema.CHANNELS_BY_TOPIC[topic]).record_size
+        size = ChannelCodec(self._specs[topic]).record_size
         total = 0
         with builtins.open(self.path, "rb") as f:
             for chunk in self._chunks_of(cid, None):
@@ -437,7 +452,7 @@ class Log:
         recorded = self._index.stats_counts
         out = {}
         for cid, ch in sorted(self._index.channels.items()):
-            spec = schema.CHANNELS_BY_TOPIC.get(ch.topic)
+            spec = self._specs.get(ch.topic)
             gaps: tuple[tuple[int, int], ...] = ()
             if spec is None:
                 readable = self._counts().get(cid) or 0

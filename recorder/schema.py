@@ -46,6 +46,14 @@ show ``robots[3].x``:
   ``best_so_far`` with ``best_weights {...}``, ``best_generation`` and ``best_index`` of the best
   individual seen so far.
 
+A log's metric set (``soccerlog.scoring.metric_sets``) is named by its format version (``FORMAT_VERSIONS``):
+version 1 holds the paper's twelve (``paper12``), version 2 the ``extended`` set, the twelve and
+``ballProgress``, ``nearestOwnDistanceToBall``. A version-2 log's metric channels carry
+``TeamMetricsExtended`` (the twelve, the two, the possession state; ``soccerlog/v1/metrics_extended.proto``)
+and a GA run log over the extended set ``EvolveIndividualExtended`` / ``EvolveGenerationExtended`` (their
+weights ``MetricWeightsExtended``, ``soccerlog/v1/evolve_extended.proto``), on the same topics and channel
+ids as version 1's; every other channel is the same. Its ``soccerlog.format`` metadata adds ``metric_set``.
+
 Messages live in proto files of their own concern: ``soccerlog/v1/log.proto`` (the game channels),
 ``soccerlog/v1/learner.proto`` (the learner's) and ``soccerlog/v1/evolve.proto`` (the GA's), each embedded
 as its own ``FileDescriptorSet``, so that adding a channel leaves the bytes of every other log unchanged.
@@ -74,11 +82,13 @@ from google.protobuf.descriptor import Descriptor
 from google.protobuf.message import Message
 
 FORMAT_NAME = "soccerlog"
-FORMAT_VERSION = 1
+FORMAT_VERSION = 1  # the version of a log of the paper's twelve metrics (and the writer's library string)
 PACKAGE = "soccerlog.v1"
 PROTO_FILE_NAME = "soccerlog/v1/log.proto"
 LEARNER_PROTO_FILE_NAME = "soccerlog/v1/learner.proto"
 EVOLVE_PROTO_FILE_NAME = "soccerlog/v1/evolve.proto"
+METRICS_EXTENDED_PROTO_FILE_NAME = "soccerlog/v1/metrics_extended.proto"
+EVOLVE_EXTENDED_PROTO_FILE_NAME = "soccerlog/v1/evolve_extended.proto"
 MESSAGE_ENCODING = "protobuf"
 SCHEMA_ENCODING = "protobuf"
 
@@ -114,6 +124,29 @@ METRIC_NAMES: tuple[str, ...] = (
     "ballPossession",
 )
 N_METRICS = len(METRIC_NAMES)
+# The extended metric set's two past the twelve (soccerlog.scoring.metric_sets.EXTRA_METRIC_NAMES).
+EXTRA_METRIC_NAMES: tuple[str, ...] = ("ballProgress", "nearestOwnDistanceToBall")
+DEFAULT_METRIC_SET = "paper12"
+#: Each metric set's metrics, in column order (soccerlog.scoring.metric_sets.METRIC_SETS).
+METRIC_SETS: dict[str, tuple[str, ...]] = {"paper12": METRIC_NAMES, "extended": METRIC_NAMES + EXTRA_METRIC_NAMES}
+#: The format version of a log of each metric set; a reader knows the versions up to ``MAX_FORMAT_VERSION``.
+FORMAT_VERSIONS: dict[str, int] = {"paper12": 1, "extended": 2}
+MAX_FORMAT_VERSION = max(FORMAT_VERSIONS.values())
+
+
+def metric_set_of_version(version: int) -> str:
+    """The metric set a log of format ``version`` holds (versions before 1 held the twelve too)."""
+    for name, v in FORMAT_VERSIONS.items():
+        if v == version:
+            return name
+    return DEFAULT_METRIC_SET
+
+
+def check_metric_set(name: str) -> str:
+    if name not in METRIC_SETS:
+        raise ValueError(f"metric set must be one of {', '.join(METRIC_SETS)}, not {name!r}")
+    return name
+
 
 # Possession state names (the spec's) and their codes in the log: code = index.
 POSSESSION_STATES: tuple[str, ...] = ("NONE", "BOTH", "OWN", "GAINED", "LOST", "OPP")
@@ -133,6 +166,8 @@ def _step_columns() -> tuple[str, ...]:
 
 #: The per-tick table's columns (``Log.steps_frame``, FORMAT.md "The per-tick table"), in its order.
 STEP_COLUMNS: tuple[str, ...] = _step_columns()
+#: The columns a log of the extended metric set adds to the per-tick table (after each side's twelve).
+EXTRA_STEP_COLUMNS: tuple[str, ...] = tuple(f"{side}.{m}" for side in SIDES for m in EXTRA_METRIC_NAMES)
 
 
 EVENT_KINDS: tuple[str, ...] = ("kickoff", "goal", "shot_clock_reset", "stuck_reset", "game_end")
@@ -207,6 +242,11 @@ class ChannelSpec:
         return MESSAGE_TYPES.index(self.message_type) + 1
 
     @property
+    def metric_names(self) -> tuple[str, ...]:
+        """The metric fields of a metrics channel's messages (or of its weights), in column order."""
+        return METRIC_SETS["extended" if self.message_type.endswith("Extended") else "paper12"]
+
+    @property
     def metadata(self) -> dict[str, str]:
         meta = {"soccerlog.schema_version": str(self.schema_version), "soccerlog.kind": self.kind}
         if self.side is not None:
@@ -226,12 +266,18 @@ MESSAGE_TYPES: tuple[str, ...] = (
     "LearnerDecision",
     "EvolveIndividual",
     "EvolveGeneration",
+    "TeamMetricsExtended",
+    "EvolveIndividualExtended",
+    "EvolveGenerationExtended",
 )
 # The proto file each message type is defined in.
 MESSAGE_FILES: dict[str, str] = {name: PROTO_FILE_NAME for name in MESSAGE_TYPES[:5]} | {
     "LearnerDecision": LEARNER_PROTO_FILE_NAME,
     "EvolveIndividual": EVOLVE_PROTO_FILE_NAME,
     "EvolveGeneration": EVOLVE_PROTO_FILE_NAME,
+    "TeamMetricsExtended": METRICS_EXTENDED_PROTO_FILE_NAME,
+    "EvolveIndividualExtended": EVOLVE_EXTENDED_PROTO_FILE_NAME,
+    "EvolveGenerationExtended": EVOLVE_EXTENDED_PROTO_FILE_NAME,
 }
 
 CHANNELS: tuple[ChannelSpec, ...] = (
@@ -248,6 +294,22 @@ CHANNELS: tuple[ChannelSpec, ...] = (
 )
 CHANNELS_BY_TOPIC: dict[str, ChannelSpec] = {c.topic: c for c in CHANNELS}
 TICK_TOPICS: tuple[str, ...] = tuple(c.topic for c in CHANNELS if c.one_per_tick)
+#: The channels of a log of the extended metric set: the same topics and ids, the metric and GA messages
+#: of fourteen metrics.
+_EXTENDED_TYPES = {
+    "TeamMetrics": "TeamMetricsExtended",
+    "EvolveIndividual": "EvolveIndividualExtended",
+    "EvolveGeneration": "EvolveGenerationExtended",
+}
+EXTENDED_CHANNELS: tuple[ChannelSpec, ...] = tuple(
+    ChannelSpec(c.topic, _EXTENDED_TYPES.get(c.message_type, c.message_type), 1, c.channel_id, c.kind, c.side)
+    for c in CHANNELS
+)
+
+
+def channels_of(metric_set: str) -> tuple[ChannelSpec, ...]:
+    """The channels of a log of ``metric_set`` ("paper12": ``CHANNELS``, "extended": ``EXTENDED_CHANNELS``)."""
+    return EXTENDED_CHANNELS if check_metric_set(metric_set) == "extended" else CHANNELS
 
 
 def log_time_ns(tick: Any, start_time_ns: int, tick_ns: int) -> Any:
@@ -471,10 +533,72 @@ def evolve_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     return fd
 
 
+@cache
+def metrics_extended_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
+    """The extended metric set's metrics message, a proto3 file of its own (no dependencies: its enums are
+    nested copies of log.proto's, the same numbers)."""
+    fd = descriptor_pb2.FileDescriptorProto()
+    fd.name = METRICS_EXTENDED_PROTO_FILE_NAME
+    fd.package = PACKAGE
+    fd.syntax = "proto3"
+    names = METRIC_SETS["extended"]
+    metrics = _message(
+        fd,
+        "TeamMetricsExtended",
+        [("tick", "fixed64"), ("t", "double"), ("team", "enum:TeamMetricsExtended.Team")]
+        + [(name, "double") for name in names[:N_METRICS]]
+        + [("possession_state", "enum:TeamMetricsExtended.Possession")]
+        + [(name, "double") for name in names[N_METRICS:]],
+    )
+    _enum(metrics, "Team", ("WEST", "EAST"))
+    _enum(metrics, "Possession", POSSESSION_STATES)
+    return fd
+
+
+@cache
+def evolve_extended_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
+    """A GA run log's messages over the extended metric set, a proto3 file of its own."""
+    fd = descriptor_pb2.FileDescriptorProto()
+    fd.name = EVOLVE_EXTENDED_PROTO_FILE_NAME
+    fd.package = PACKAGE
+    fd.syntax = "proto3"
+    _message(fd, "MetricWeightsExtended", [(name, "double") for name in METRIC_SETS["extended"]])
+    _message(
+        fd,
+        "EvolveIndividualExtended",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("index", "fixed32"),
+            ("weights", "MetricWeightsExtended"),
+            ("fitness", "double"),
+            ("train_seed", "fixed64"),
+        ],
+    )
+    _message(
+        fd,
+        "EvolveGenerationExtended",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("best", "double"),
+            ("mean", "double"),
+            ("std", "double"),
+            ("best_so_far", "double"),
+            ("best_weights", "MetricWeightsExtended"),
+            ("best_generation", "fixed32"),
+            ("best_index", "fixed32"),
+        ],
+    )
+    return fd
+
+
 _PROTO_FILES = {
     PROTO_FILE_NAME: file_descriptor_proto,
     LEARNER_PROTO_FILE_NAME: learner_file_descriptor_proto,
     EVOLVE_PROTO_FILE_NAME: evolve_file_descriptor_proto,
+    METRICS_EXTENDED_PROTO_FILE_NAME: metrics_extended_file_descriptor_proto,
+    EVOLVE_EXTENDED_PROTO_FILE_NAME: evolve_extended_file_descriptor_proto,
 }
 
 

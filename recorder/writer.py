@@ -130,7 +130,10 @@ class LogWriter:
         flush_interval_ns: int = 10_000_000_000,
         compression_level: int | None = None,
         fsync: bool = False,
+        metric_set: str = schema.DEFAULT_METRIC_SET,
     ) -> None:
+        """``metric_set``: the metrics of the metric channels and the GA's weights ("paper12", the twelve,
+        a format-1 log; "extended", fourteen, a format-2 log: ``schema.FORMAT_VERSIONS``)."""
         if int(tick_ns) <= 0:
             raise ValueError(f"tick_ns must be positive, not {tick_ns}")
         if int(start_time_ns) < 0:
@@ -144,11 +147,14 @@ class LogWriter:
         self._compress = _mcap.Compressor(compression, compression_level)
         self._fsync = fsync
         config_meta = _encode_config(config)
+        self.metric_set = schema.check_metric_set(metric_set)
+        self._specs = schema.channels_of(metric_set)
+        self._spec_of = {spec.topic: spec for spec in self._specs}
 
-        self._codecs = {spec.topic: ChannelCodec(spec) for spec in schema.CHANNELS if spec.kind != "events"}
-        self._pending = {spec.topic: _Pending() for spec in schema.CHANNELS}
-        self._last_tick = {spec.topic: -1 for spec in schema.CHANNELS if spec.kind != "events"}
-        self._sequence = {spec.topic: 0 for spec in schema.CHANNELS}
+        self._codecs = {spec.topic: ChannelCodec(spec) for spec in self._specs if spec.kind != "events"}
+        self._pending = {spec.topic: _Pending() for spec in self._specs}
+        self._last_tick = {spec.topic: -1 for spec in self._specs if spec.kind != "events"}
+        self._sequence = {spec.topic: 0 for spec in self._specs}
         self._counts: dict[int, int] = {}
         self._schemas_written: dict[int, Schema] = {}
         self._channels_written: dict[int, Channel] = {}
@@ -169,13 +175,15 @@ class LogWriter:
             self._emit(_mcap.MAGIC + _mcap.record_bytes(Header(profile="", library=LIBRARY)))
             fmt = {
                 "format": schema.FORMAT_NAME,
-                "format_version": str(schema.FORMAT_VERSION),
+                "format_version": str(schema.FORMAT_VERSIONS[metric_set]),
                 "start_time_ns": str(self.start_time_ns),
                 "tick_ns": str(self.tick_ns),
                 "robot_order": schema.ROBOT_ORDER,
-                "metric_names": json.dumps(list(schema.METRIC_NAMES)),
+                "metric_names": json.dumps(list(schema.METRIC_SETS[metric_set])),
                 "possession_states": json.dumps(list(schema.POSSESSION_STATES)),
             }
+            if metric_set != schema.DEFAULT_METRIC_SET:  # a paper12 log's metadata is what it always was
+                fmt["metric_set"] = metric_set
             self._write_metadata(schema.METADATA_FORMAT, fmt)
             self._write_metadata(schema.METADATA_CONFIG, config_meta)
             self._file.flush()
@@ -223,7 +231,7 @@ class LogWriter:
         payload = encode_event(event, self.tick_ns)
         t = schema.log_time_ns(event.tick, self.start_time_ns, self.tick_ns)
         topic = schema.TOPIC_EVENTS
-        spec = schema.CHANNELS_BY_TOPIC[topic]
+        spec = self._spec_of[topic]
         header = np.zeros(
             1, dtype=[("op", "u1"), ("len", "<u8"), ("ch", "<u2"), ("seq", "<u4"), ("lt", "<u8"), ("pt", "<u8")]
         )
@@ -308,7 +316,7 @@ class LogWriter:
         if n == 0:
             return
         tick = batch.tick
-        if schema.CHANNELS_BY_TOPIC[topic].one_per_tick:
+        if self._spec_of[topic].one_per_tick:
             if tick[0] <= self._last_tick[topic] or (n > 1 and (np.diff(tick) <= 0).any()):
                 raise ValueError(
                     f"{topic}: ticks must increase across and within batches "
@@ -372,7 +380,7 @@ class LogWriter:
         if not any(p.count for p in pending.values()):
             self._file.flush()
             return
-        self._pending = {spec.topic: _Pending() for spec in schema.CHANNELS}
+        self._pending = {spec.topic: _Pending() for spec in self._specs}
         flushed_until = max(self._flushed_until, self._pending_max)
         self._pending_max = -1
         self._flushed_until = flushed_until
@@ -382,7 +390,7 @@ class LogWriter:
         new_schemas: dict[int, Schema] = {}
         new_channels: dict[int, Channel] = {}
         counts: dict[int, int] = {}
-        for spec in schema.CHANNELS:
+        for spec in self._specs:
             p = pending[spec.topic]
             if not p.count:
                 continue

@@ -4,8 +4,9 @@ from __future__ import annotations
 
 import argparse
 from collections.abc import Callable
+from dataclasses import replace
 
-from soccerlog.cli.options import add_learner_options, learner_settings_from
+from soccerlog.cli.options import add_learner_options, add_metric_set_option, learner_settings_from
 from soccerlog.cli.progress import Phases
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import FitnessSettings
@@ -13,6 +14,7 @@ from soccerlog.evolve.run import OPTIMIZERS, EvolveSettings, evolve
 from soccerlog.infra.limits import check_workers
 from soccerlog.infra.pool import default_workers
 from soccerlog.infra.signals import terminate_as_interrupt
+from soccerlog.scoring.metric_sets import metric_set
 
 
 def add_fitness_options(p: argparse.ArgumentParser) -> None:
@@ -61,12 +63,15 @@ def add_fitness_options(p: argparse.ArgumentParser) -> None:
         choices=("team", "difference"),
         help=f"the learners' credit assignment (default: the preset's, {d.credit} for paper)",
     )
+    add_metric_set_option(p, weights_file=False)
     add_learner_options(p)
 
 
 def with_learner(args: argparse.Namespace, fitness: FitnessSettings) -> FitnessSettings:
     """`fitness` with the learner options applied: --learner-preset, --credit, --set, --train-games, --opponent."""
     settings, preset = learner_settings_from(args, fitness.credit)
+    if getattr(args, "metric_set", None) is not None:
+        fitness = replace(fitness, metric_set=metric_set(args.metric_set).name)
     return fitness.trained_as(
         settings, preset, train_games=getattr(args, "train_games", None), opponent=getattr(args, "opponent", None)
     )

@@ -13,7 +13,7 @@ from soccerlog.teams import make_team, team_names
 if TYPE_CHECKING:
     from soccerlog.learn.presets import LearnerPreset
     from soccerlog.learn.qlearning import LearnerSettings
-    from soccerlog.scoring.reward import RewardVariant
+    from soccerlog.scoring.reward import RewardVariant, Weights
 
 
 def add_game_options(p: argparse.ArgumentParser, west: str, east: str) -> None:
@@ -170,3 +170,39 @@ def variant_from(args: argparse.Namespace, base: RewardVariant | None = None) ->
             "without it the discount would be ignored"
         )
     return variant
+
+
+def add_metric_set_option(p: argparse.ArgumentParser, *, weights_file: bool) -> None:
+    """``--metric-set NAME``: the metrics the reward weights are over (paper12, the default, or extended)."""
+    from soccerlog.scoring.metric_sets import METRIC_SETS
+
+    note = (
+        "; a --weights file's names say its set, and this must agree; without --weights, equal weights over the set"
+        if weights_file
+        else ""
+    )
+    p.add_argument(
+        "--metric-set",
+        metavar="NAME",
+        help=f"the metrics the reward weights are over: {', '.join(METRIC_SETS)} (default paper12, the paper's "
+        f"twelve; extended adds ballProgress and nearestOwnDistanceToBall){note}",
+    )
+
+
+def weights_from(args: argparse.Namespace) -> tuple[Weights, str]:
+    """The weights of ``--weights`` (and their source), or equal weights over ``--metric-set``'s metrics; a
+    UserError when the file's metric set is not the one ``--metric-set`` names."""
+    from soccerlog.scoring.metric_sets import metric_set
+    from soccerlog.scoring.reward import Weights, load_weights
+
+    wanted = getattr(args, "metric_set", None)
+    chosen = metric_set(wanted) if wanted is not None else None
+    if args.weights:
+        weights = load_weights(args.weights)
+        if chosen is not None and weights.metric_set != chosen:
+            raise UserError(
+                f"--metric-set {chosen.name}: the weights file {args.weights} is over the "
+                f"{weights.metric_set.name} metric set ({weights.n} metrics)"
+            )
+        return weights, str(args.weights)
+    return Weights.equal(chosen) if chosen is not None else Weights.equal(), "equal"

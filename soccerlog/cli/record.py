@@ -5,13 +5,19 @@ from __future__ import annotations
 import argparse
 import sys
 
-from soccerlog.cli.options import add_game_options, add_variant_options, game_config_from, variant_from
+from soccerlog.cli.options import (
+    add_game_options,
+    add_metric_set_option,
+    add_variant_options,
+    game_config_from,
+    variant_from,
+    weights_from,
+)
 from soccerlog.cli.progress import Progress
 from soccerlog.infra.outputs import check_output, partial_path
 from soccerlog.infra.signals import StopRequest
 from soccerlog.logs.recording import RecordingSink
 from soccerlog.play.game import play_game
-from soccerlog.scoring.reward import Weights, load_weights
 
 
 def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
@@ -26,6 +32,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     )
     add_game_options(p, west="sibhetero", east="kechze")
     p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
+    add_metric_set_option(p, weights_file=True)
     add_variant_options(p, default_note="default: the paper's reward")
     p.add_argument("-o", "--output", default="game.mcap", metavar="LOG.mcap", help="output log (default game.mcap)")
     p.add_argument("--force", action="store_true", help="overwrite the output if it exists")
@@ -35,7 +42,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
 
 def run(args: argparse.Namespace) -> int:
     config = game_config_from(args)
-    weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
+    weights, source = weights_from(args)
     inputs = [args.weights] if args.weights else []
     out = check_output(args.output, force=args.force, inputs=inputs)
     variant = variant_from(args)

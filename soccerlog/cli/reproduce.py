@@ -6,7 +6,7 @@ import argparse
 from dataclasses import replace
 
 from soccerlog.cli.evolve import add_run_options, with_learner
-from soccerlog.cli.options import add_learner_options
+from soccerlog.cli.options import add_learner_options, add_metric_set_option
 from soccerlog.cli.progress import Phases
 from soccerlog.evolve.backends import make_backend
 from soccerlog.evolve.fitness import PRESETS
@@ -74,6 +74,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         action="store_true",
         help="a small budget (2 GA runs of 6 x 2 generations, 60-s training, 3 policies) to try it out",
     )
+    add_metric_set_option(p, weights_file=False)
     add_learner_options(p)
     add_run_options(p)
     p.set_defaults(func=run)

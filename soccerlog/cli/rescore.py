@@ -14,7 +14,14 @@ from soccerlog.cli.logs import add_strict_option, open_log, require_game, warnin
 from soccerlog.cli.options import add_variant_options, variant_from
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import atomic_output, check_output, write_frame
-from soccerlog.logs.rescore import Rescored, load_weight_sets, log_variant, rescore_log, write_rescored_log
+from soccerlog.logs.rescore import (
+    Rescored,
+    check_copy_metric_set,
+    load_weight_sets,
+    log_variant,
+    rescore_log,
+    write_rescored_log,
+)
 from soccerlog.scoring.metrics import MetricParams
 from soccerlog.scoring.reward import SIDES
 
@@ -29,7 +36,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
     p = sub.add_parser(
         "rescore",
         help="recompute a log's rewards under other weights",
-        description="Recompute the twelve metrics of each log from its logged states and apply each weight "
+        description="Recompute the metrics of each log (the twelve; with weights of the extended set, "
+        "also the two past them) from its logged states and apply each weight "
         "vector: per log, weights and team, print the shaped return (sum of rewards), the goals and the score "
         "rate. Several --weights (files or folders of *.json) are applied in one pass over each log. "
         + SCORE_RATE_HELP
@@ -79,6 +87,8 @@ def run(args: argparse.Namespace) -> int:
         logs = [open_log(path, strict=args.strict) for path in args.logs]  # every log checked before the work
     for log in logs:
         require_game(log, "rescore")
+    if out is not None and out.suffix == ".mcap":
+        check_copy_metric_set(logs[0], weights[0])
     variants = [variant_from(args, log_variant(log)) for log in logs]  # the options over each log's own reward
     results: list[Rescored] = []
     for log, variant in zip(logs, variants, strict=True):

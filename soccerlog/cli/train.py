@@ -14,10 +14,12 @@ import recorder
 from soccerlog.cli.logs import warnings_reported
 from soccerlog.cli.options import (
     add_learner_options,
+    add_metric_set_option,
     check_team,
     continued_settings,
     learner_settings_from,
     settings_changes,
+    weights_from,
 )
 from soccerlog.cli.progress import Progress
 from soccerlog.infra.errors import UserError
@@ -29,7 +31,7 @@ from soccerlog.learn.policy import Policy, load_policy, policy_from_log
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
 from soccerlog.logs.folders import foreign, present, refuse_foreign
 from soccerlog.play.game import check_game_values
-from soccerlog.scoring.reward import Weights, load_weights
+from soccerlog.scoring.reward import Weights
 from soccerlog.sim.config import SimConfig
 
 
@@ -47,6 +49,7 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         ),
     )
     p.add_argument("--weights", metavar="W.json", help="reward weights file (default: equal weights, all 1.0)")
+    add_metric_set_option(p, weights_file=True)
     p.add_argument(
         "--opponent",
         metavar="TEAM[,TEAM...]",
@@ -183,7 +186,7 @@ def run(args: argparse.Namespace) -> int:
     if args.weights:
         inputs.append(args.weights)
     paths = sequence_paths(args.output, games)
-    weights, source = (load_weights(args.weights), args.weights) if args.weights else (Weights.equal(), "equal")
+    weights, source = weights_from(args)
     with warnings_reported("train"):
         start = load_policy(args.start) if args.start else None
     if start is not None:  # its own settings, changed by what the options give (as learn --start does)

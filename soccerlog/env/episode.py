@@ -36,7 +36,7 @@ from soccerlog.learn.qlearning import LearnerSettings
 from soccerlog.learn.state import state_of
 from soccerlog.logs.recording import RecordingSink
 from soccerlog.play.game import Game, GameConfig, GameResult
-from soccerlog.scoring.metrics import DEFAULT_PARAMS, METRIC_NAMES
+from soccerlog.scoring.metrics import DEFAULT_PARAMS
 from soccerlog.scoring.reward import Goal
 from soccerlog.scoring.ticks import score_few_ticks
 from soccerlog.sim.types import Command, Observation, Side
@@ -277,7 +277,7 @@ class Episode:
         self._prev_has = scored.metrics.last_has
         immediate, delayed = scored.immediate[side], scored.delayed[side]
         reward, self._phi = step_reward(self.settings, immediate=immediate, delayed=delayed, prev_phi=self._phi)
-        means = scored.metrics.values(side).mean(axis=0).tolist()
+        means = scored.values(side).mean(axis=0).tolist()  # the weights' metric set: the twelve, or fourteen
         scored_for = sum(1 for _, by in goals if by == side)
         result = StepResult(
             tick=decided,
@@ -285,7 +285,7 @@ class Episode:
             reward=reward,
             immediate=float(immediate.sum()),
             delayed=float(delayed.sum()),
-            metrics=dict(zip(METRIC_NAMES, means, strict=True)),
+            metrics=dict(zip(self.settings.weights.metric_set.names, means, strict=True)),
             scored=scored_for,
             conceded=len(goals) - scored_for,
         )

@@ -22,9 +22,14 @@ class CMASettings:
     population: int = 30
     x0: float = 0.0
     sigma0: float = 4.0 / math.sqrt(12.0)
+    dims: int = N_METRICS  # the weights of the fitness's metric set (12, or 14 for the extended set)
 
     def to_dict(self) -> dict[str, float | int]:
-        return asdict(self)
+        """The settings as JSON; ``dims`` only when not the twelve (a run folder's settings from before stay)."""
+        d = asdict(self)
+        if self.dims == N_METRICS:
+            del d["dims"]
+        return d
 
 
 class CMAES:
@@ -42,7 +47,7 @@ class CMAES:
             "verb_log": 0,
             "verb_filenameprefix": "",
         }
-        self.es = cma.CMAEvolutionStrategy(np.full(N_METRICS, settings.x0), settings.sigma0, options)
+        self.es = cma.CMAEvolutionStrategy(np.full(settings.dims, settings.x0), settings.sigma0, options)
         self._asked: list[np.ndarray] | None = None
 
     def ask(self) -> np.ndarray:

@@ -36,6 +36,7 @@ from soccerlog.learn.policy import Policy, policy_from_log
 from soccerlog.learn.presets import LearnerPreset
 from soccerlog.learn.qlearning import CREDITS, Credit, LearnerSettings
 from soccerlog.logs.folders import generation_dir, refuse_foreign
+from soccerlog.scoring.metric_sets import metric_set as metric_set_named
 from soccerlog.scoring.reward import Weights
 from soccerlog.sim.config import SimConfig
 from soccerlog.sim.types import SIDES, Side
@@ -57,8 +58,10 @@ class FitnessSettings:
     credit: Credit = "team"
     learner: tuple[str, ...] = ()  # LearnerSettings.changed assignments after credit (--learner-preset, --set)
     train_games: int = 1  # training games of train_seconds in sequence per individual
+    metric_set: str = "paper12"  # the metrics the weights are over (docs/learning.md "Metrics past the twelve")
 
     def __post_init__(self) -> None:
+        metric_set_named(self.metric_set)  # an unknown name is a UserError
         for name in ("train_seconds", "eval_seconds"):
             v = getattr(self, name)
             if not (math.isfinite(v) and v > 0):
@@ -77,6 +80,10 @@ class FitnessSettings:
             raise UserError(f"credit must be one of {', '.join(CREDITS)}, got {self.credit!r}")
         check_count("--train-games", self.train_games)
         settings = self.learner_settings()  # a bad assignment is a UserError now, not in a worker
+        if settings.progress_credit == "ball" and metric_set_named(self.metric_set).is_paper:
+            raise UserError(
+                "learner setting progress_credit 'ball': needs --metric-set extended (the ballProgress term)"
+            )
         settings.check_game_ticks(SimConfig().ticks_for(self.train_seconds), f"--train-seconds {self.train_seconds:g}")
 
     def learner_settings(self) -> LearnerSettings:
@@ -89,7 +96,7 @@ class FitnessSettings:
         d = asdict(self)
         d["eval_opponents"], d["eval_sides"] = list(self.eval_opponents), list(self.eval_sides)
         d["learner"] = list(self.learner)
-        for name, default in (("learner", []), ("train_games", 1)):
+        for name, default in (("learner", []), ("train_games", 1), ("metric_set", "paper12")):
             if d[name] == default:
                 del d[name]
         return d

@@ -46,8 +46,11 @@ class GASettings:
     init_high: float = 2.0
     blend_alpha: float = 0.5
     mutation_sigma: float = 0.4
+    dims: int = N_METRICS  # genes: the weights of the fitness's metric set (12, or 14 for the extended set)
 
     def __post_init__(self) -> None:
+        if self.dims < 1:
+            raise UserError(f"the GA needs at least one gene, got {self.dims}")
         if self.population < 2:
             raise UserError(f"the population must be at least 2, got {self.population}")
         if not 0 <= self.elite < self.population:
@@ -60,12 +63,18 @@ class GASettings:
             raise UserError("the initial range must be finite with init_low < init_high")
 
     def to_dict(self) -> dict[str, float | int]:
-        return asdict(self)
+        """The settings as JSON; ``dims`` only when not the twelve (a run folder's settings from before stay)."""
+        d = asdict(self)
+        if self.dims == N_METRICS:
+            del d["dims"]
+        return d
 
 
-def initial_population(n: int, *, low: float, high: float, rng: np.random.Generator) -> np.ndarray:
-    """``(n, 12)`` genes uniform in [low, high)."""
-    return rng.uniform(low, high, (n, N_METRICS))
+def initial_population(
+    n: int, *, low: float, high: float, rng: np.random.Generator, dims: int = N_METRICS
+) -> np.ndarray:
+    """``(n, dims)`` genes uniform in [low, high) (12 dims: the paper's twelve weights)."""
+    return rng.uniform(low, high, (n, dims))
 
 
 def selection_weights(fitness: np.ndarray) -> np.ndarray:
@@ -143,7 +152,7 @@ class GeneticAlgorithm:
     def __init__(self, settings: GASettings, rng: np.random.Generator) -> None:
         self.settings, self.rng = settings, rng
         self._population = initial_population(
-            settings.population, low=settings.init_low, high=settings.init_high, rng=rng
+            settings.population, low=settings.init_low, high=settings.init_high, rng=rng, dims=settings.dims
         )
 
     def ask(self) -> np.ndarray:

@@ -55,7 +55,7 @@ from soccerlog.logs.folders import (
     ga_run_dir,
     generation_dir,
 )
-from soccerlog.scoring.metrics import METRIC_NAMES
+from soccerlog.scoring.metric_sets import metric_set as metric_set_named
 from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights, load_weights
 from soccerlog.stats import mean_ci, welch
 
@@ -234,7 +234,8 @@ def _reproduce(
         start = AnnounceGeneration(on_stage, run) if on_stage is not None else None
         runs.append(evolve(run.folder, run.settings, backend, on_generation_start=start, on_result=on_result))
     # 2. The weight sets: equal weights, then each GA run's best.
-    weight_sets = [WeightSet(label="equal", run=None, weights=Weights.equal())]
+    equal = Weights.equal(metric_set_named(settings.evolve.fitness.metric_set))  # over the GA's metric set
+    weight_sets = [WeightSet(label="equal", run=None, weights=equal)]
     for run in ga_runs:
         weights = load_weights(run.folder / BEST_JSON)
         weight_sets.append(WeightSet(label=run.folder.name, run=run.index, weights=weights))
@@ -390,17 +391,20 @@ def table1(results: pl.DataFrame, settings: ReproduceSettings) -> str:
 
 
 def table2(runs: dict[str, Weights]) -> str:
-    """Each GA run's best weights sorted by absolute value (the paper's Table 2), with the spread over runs."""
+    """Each GA run's best weights sorted by absolute value (the paper's Table 2), with the spread over runs
+    (over the extended metric set, the paper's column is empty for the two past the twelve)."""
     labels = list(runs)
     w = np.array([runs[k].vector for k in labels])
+    names = runs[labels[0]].metric_set.names
     lines = ["# Table 2: the learned weights", ""]
     for label, vec in zip(labels, w, strict=True):
         order = np.argsort(-np.abs(vec), kind="stable")
         lines += [f"## {label}", "", "| metric | weight |", "|---|---|"]
-        lines += [f"| {METRIC_NAMES[i]} | {vec[i]:.3f} |" for i in order]
+        lines += [f"| {names[i]} | {vec[i]:.3f} |" for i in order]
         lines.append("")
-    mean, sd = w.mean(axis=0), (w.std(axis=0, ddof=1) if len(w) > 1 else np.zeros(12))
-    paper = PAPER_WEIGHTS.vector
+    mean, sd = w.mean(axis=0), (w.std(axis=0, ddof=1) if len(w) > 1 else np.zeros(len(names)))
+    paper = np.full(len(names), np.nan)
+    paper[: PAPER_WEIGHTS.n] = PAPER_WEIGHTS.vector
     order = np.argsort(-np.abs(mean), kind="stable")
     lines += [
         f"## Spread over the {len(labels)} runs",
@@ -410,7 +414,8 @@ def table2(runs: dict[str, Weights]) -> str:
     ]
     for i in order:
         agree = max((w[:, i] > 0).sum(), (w[:, i] < 0).sum())
-        lines.append(f"| {METRIC_NAMES[i]} | {mean[i]:.3f} | {sd[i]:.3f} | {agree}/{len(labels)} | {paper[i]:.3f} |")
+        theirs = "" if np.isnan(paper[i]) else f"{paper[i]:.3f}"
+        lines.append(f"| {names[i]} | {mean[i]:.3f} | {sd[i]:.3f} | {agree}/{len(labels)} | {theirs} |")
     if len(labels) > 1:
         corr = np.corrcoef(w)
         pairs = corr[np.triu_indices(len(labels), 1)]
@@ -418,6 +423,6 @@ def table2(runs: dict[str, Weights]) -> str:
             "",
             f"Agreement between runs: mean pairwise correlation of the weight vectors {pairs.mean():.2f} "
             f"(range {pairs.min():.2f} to {pairs.max():.2f}); correlation of the mean with the paper's "
-            f"Table 2: {np.corrcoef(mean, paper)[0, 1]:.2f}.",
+            f"Table 2: {np.corrcoef(mean[: PAPER_WEIGHTS.n], PAPER_WEIGHTS.vector)[0, 1]:.2f}.",
         ]
     return "\n".join(lines) + "\n"

@@ -44,6 +44,7 @@ from soccerlog.infra.limits import MAX_GENERATIONS, check_count
 from soccerlog.infra.outputs import LOCK_NAME, atomic_file, atomic_write_text, check_output_dir, locked_dir
 from soccerlog.logs.folders import BEST_JSON, RUN_LOG, SETTINGS_JSON, read_settings, settings_kind
 from soccerlog.play.game import MAX_SEED
+from soccerlog.scoring.metric_sets import metric_set as metric_set_named
 from soccerlog.scoring.reward import Weights
 
 OPTIMIZERS = ("ga", "cma")
@@ -69,7 +70,10 @@ class EvolveSettings:
             raise UserError(f"--seed must be in 0..{MAX_SEED} (2**63 - 1), got {self.seed}")
 
     def optimizer_settings(self) -> GASettings | CMASettings:
-        return GASettings(population=self.population) if self.optimizer == "ga" else CMASettings(self.population)
+        dims = metric_set_named(self.fitness.metric_set).n  # one gene per weight of the fitness's metric set
+        if self.optimizer == "ga":
+            return GASettings(population=self.population, dims=dims)
+        return CMASettings(self.population, dims=dims)
 
     def to_dict(self) -> dict[str, Any]:
         return {
@@ -159,8 +163,12 @@ def check_settings_dir(folder: Path, mine: dict[str, Any], what: str) -> None:
 def write_run_log(run_dir: Path, result: RunResult) -> None:
     """``run.mcap``: every generation's individuals and summary (written whole, then renamed into place)."""
     config = {"kind": "run", "evolve": result.settings.to_dict(), "soccerlog_version": __version__}
-    best_f, best_w, best_g, best_i = -np.inf, np.zeros(12), 0, 0
-    with atomic_file(run_dir / RUN_LOG) as tmp, recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS) as w:
+    metric_set = result.settings.fitness.metric_set
+    best_f, best_w, best_g, best_i = -np.inf, np.zeros(metric_set_named(metric_set).n), 0, 0
+    with (
+        atomic_file(run_dir / RUN_LOG) as tmp,
+        recorder.LogWriter(tmp, config=config, tick_ns=schema.RUN_TICK_NS, metric_set=metric_set) as w,
+    ):
         for g in result.generations:
             f = g.fitness
             w.write_individuals(

@@ -18,6 +18,13 @@ functions of the logged states and goal events:
   touch the ball before it (robot centre within ``TOUCH_M`` of the ball's; nobody if none touched it in
   the game so far); a goal against costs every learner -goal_weight. Under difference credit the goal is
   then kept rather than cancelled.
+- ``progress_credit="ball"`` (weights over the extended metric set, ``scoring.metric_sets``): the
+  ``ballProgress`` term of the reward (its weight times the metric, shaped as the rest: under a potential
+  its per-tick difference) goes only to the learner at the ball: the last of the ten robots to touch it
+  (``last_toucher``; goal ticks touch nothing), when that robot is one of the team's learners; while an
+  opponent or the goalie touched it last the term pays nobody. So a learner's shot or pass is paid for
+  the ball's travel toward the goal until someone else touches it. The rest of the reward is credited as
+  the ``credit`` setting says; under difference credit the progress term is not differenced.
 - ``shaping="potential"``: the weighted metrics are a potential Phi and the shaped reward is
   ``gamma Phi(t) - Phi(t - 1)`` (``reward.potential_shaping``, gamma the learner's discount per tick)
   instead of the paper's ``Phi(t)``.
@@ -36,8 +43,10 @@ from typing import Any, Final
 
 import numpy as np
 
+from soccerlog.infra.errors import UserError
 from soccerlog.learn.qlearning import N_LEARNERS, Credit, LearnerSettings
-from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
+from soccerlog.scoring.metric_sets import EXTRA_METRIC_NAMES
+from soccerlog.scoring.metrics import DEFAULT_PARAMS, N_METRICS, MetricParams
 from soccerlog.scoring.reward import Goal, Weights
 from soccerlog.scoring.ticks import ScoredTicks, score_streams, score_ticks
 from soccerlog.sim.config import SimConfig
@@ -101,6 +110,21 @@ class TickRewards:
         self.settings = settings or LearnerSettings()
         self.variant = self.settings.variant
         self.robots = learner_robots(side)
+        self._progress_weight = 0.0
+        if self.settings.progress_credit == "ball":
+            if weights.metric_set.is_paper:
+                raise UserError(
+                    "learner setting progress_credit 'ball': needs weights over the extended metric set "
+                    "(a weights file with ballProgress; --metric-set extended)"
+                )
+            # the team part is scored without the progress term; the term is paid to the ball's learner
+            column = N_METRICS + EXTRA_METRIC_NAMES.index("ballProgress")
+            self._progress_weight = float(weights.vector[column])
+            rest = weights.vector.copy()
+            rest[column] = 0.0
+            self.weights = Weights(rest)
+        self._phi_progress = 0.0
+        self._ball_toucher = -1
         self._prev_has = (False, False)
         self._prev_has_cf = [(False, False)] * N_LEARNERS
         self._phi = 0.0
@@ -164,8 +188,12 @@ class TickRewards:
                 goal_part[:, j] += np.where(toucher == j, scored_for, 0.0)
         if self.credit == "team":
             if s.goal_credit == "scorer":
-                return shaped[:, None] + goal_part
-            return np.repeat((shaped + goal)[:, None], N_LEARNERS, axis=1)
+                team = shaped[:, None] + goal_part
+            else:
+                team = np.repeat((shaped + goal)[:, None], N_LEARNERS, axis=1)
+            if s.progress_credit == "ball":
+                team += self._progress_part(scored, robot_xy, ball_xy=ball_xy, goal_tick=goal_tick)
+            return team
         out = np.empty((len(shaped), N_LEARNERS))
         paper = s.shaping == "immediate" and s.goal_credit == "team"  # the goal cancels, whatever its weight
         total = scored.total(self.side) if paper else None
@@ -177,4 +205,25 @@ class TickRewards:
                 out[:, j] = shaped - self._shaped(cf_scored.immediate[self.side], j)
         if s.goal_credit == "scorer":
             out += goal_part
+        if s.progress_credit == "ball":
+            out += self._progress_part(scored, robot_xy, ball_xy=ball_xy, goal_tick=goal_tick)
         return out
+
+    def _progress_part(
+        self, scored: ScoredTicks, robot_xy: np.ndarray, *, ball_xy: np.ndarray, goal_tick: np.ndarray
+    ) -> np.ndarray:
+        """``(T, 4)`` the ballProgress term of each tick, shaped as the rest, in the column of the learner that
+        last touched the ball (of all ten robots), zero elsewhere; carries the potential and the toucher."""
+        extra = scored.extra
+        if extra is None:
+            raise ValueError("progress credit needs the metrics past the twelve")
+        phi = self._progress_weight * extra.values(self.side)[:, EXTRA_METRIC_NAMES.index("ballProgress")]
+        term = self.variant.shaped(phi, self._phi_progress)
+        toucher = last_toucher(np.asarray(robot_xy), np.asarray(ball_xy), goal_tick, before=self._ball_toucher)
+        if phi.shape[0]:
+            self._phi_progress = float(phi[-1])
+            self._ball_toucher = int(toucher[-1])
+        part = np.zeros((phi.shape[0], N_LEARNERS))
+        for j, robot in enumerate(self.robots):
+            part[:, j] = np.where(toucher == robot, term, 0.0)
+        return part

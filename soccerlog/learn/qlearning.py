@@ -51,6 +51,8 @@ Credit = Literal["team", "difference"]
 CREDITS: tuple[str, ...] = ("team", "difference")
 GoalCredit = Literal["team", "scorer"]
 GOAL_CREDITS: tuple[str, ...] = ("team", "scorer")
+ProgressCredit = Literal["team", "ball"]
+PROGRESS_CREDITS: tuple[str, ...] = ("team", "ball")
 DecisionTiming = Literal["clock", "events"]
 DECISION_TIMINGS: tuple[str, ...] = ("clock", "events")
 N_LEARNERS = 4  # players 1..4; player 0 is the hand-coded goalie
@@ -84,6 +86,9 @@ class LearnerSettings:
     # The reward variants of docs/learning.md (learn/credit.py); the defaults are the paper's reward.
     goal_weight: float = 1.0  # a goal is worth +-goal_weight (the paper's +-1)
     goal_credit: GoalCredit = "team"  # "scorer": a goal for goes to the last learner to touch the ball before it
+    # "ball": the ballProgress term of weights over the extended metric set goes only to the learner that last
+    # touched the ball (learn/credit.py; docs/learning.md "Metrics past the twelve")
+    progress_credit: ProgressCredit = "team"
     shaping: Shaping = "immediate"  # "potential": the weighted metrics as a potential, F = g Phi(s') - Phi(s)
     state_encoding: StateEncoding = "full"  # "region", "region_ball": coarser projections of the full state
     n_step: int = 1  # decisions in a Q-target's return before its bootstrap (1: the paper's); 0: to the game's end
@@ -136,6 +141,7 @@ class LearnerSettings:
             raise bad("discount", "must be > 0 with shaping potential")
         for name, allowed in (
             ("goal_credit", GOAL_CREDITS),
+            ("progress_credit", PROGRESS_CREDITS),
             ("shaping", SHAPINGS),
             ("state_encoding", STATE_ENCODINGS),
         ):
@@ -289,6 +295,7 @@ _BOOLEAN_FIELDS = tuple(f.name for f in fields(LearnerSettings) if isinstance(f.
 _VARIANT_FIELDS = (
     "goal_weight",
     "goal_credit",
+    "progress_credit",
     "shaping",
     "state_encoding",
     "n_step",

@@ -106,7 +106,9 @@ class _BatchWriter:
     """Scores each batch (`scoring.score_ticks`: the metric and reward functions `rescore` calls) and writes it."""
 
     def __init__(self, setup: _WriterSetup) -> None:
-        self._writer = recorder.LogWriter(setup.path, config=setup.log_config, tick_ns=setup.tick_ns)
+        self._writer = recorder.LogWriter(
+            setup.path, config=setup.log_config, tick_ns=setup.tick_ns, metric_set=setup.weights.metric_set.name
+        )
         self._weights, self._params = setup.weights, setup.params
         variant = setup.variant
         self._variant = variant if variant is not None and not variant.is_paper else None
@@ -161,7 +163,7 @@ class _BatchWriter:
         )
         self._prev_has = scored.metrics.last_has
         for side in SIDES:
-            values, possession = scored.metrics.values(side), scored.metrics.possession(side)
+            values, possession = scored.values(side), scored.metrics.possession(side)  # the weights' metric set
             w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
             immediate, delayed, total = scored.immediate[side], scored.delayed[side], scored.total(side)
             if self._variant is not None:  # the immediate channel holds the shaped part, delayed the goal part

@@ -26,8 +26,10 @@ def copy_log(
     rewards: Mapping[str, RewardArrays] | None = None,
 ) -> None:
     """Write every readable channel, event and attachment of `log` to a new log at `out` under `config`;
-    `rewards` (side -> arrays) replaces the reward channels."""
-    with recorder.LogWriter(out, config=config, start_time_ns=log.start_time_ns, tick_ns=log.tick_ns) as writer:
+    `rewards` (side -> arrays) replaces the reward channels. The copy holds the source's metric set."""
+    with recorder.LogWriter(
+        out, config=config, start_time_ns=log.start_time_ns, tick_ns=log.tick_ns, metric_set=log.metric_set
+    ) as writer:
         if log.has(schema.TOPIC_STATE):
             writer.write_states(log.states())
         if log.has(schema.TOPIC_ACTIONS):

@@ -19,6 +19,7 @@ from typing import Any, Literal
 import numpy as np
 
 from soccerlog.infra.errors import UserError, cut, did_you_mean
+from soccerlog.scoring.metric_sets import ALL_METRIC_NAMES, EXTRA_METRIC_NAMES, PAPER12, MetricSet, metric_set_of_width
 from soccerlog.scoring.metrics import METRIC_NAMES, N_METRICS
 
 SIDES: tuple[str, ...] = ("west", "east")
@@ -51,14 +52,17 @@ def _json_repr(value: Any) -> str:
 
 @dataclass(frozen=True, eq=False)
 class Weights:
-    """Twelve finite reward weights in ``METRIC_NAMES`` order; ``vector`` is a read-only float64 (12,)."""
+    """Finite reward weights of one metric set, in its order; ``vector`` is a read-only float64 (12,) for
+    the paper's twelve or (14,) for the extended set (``metric_sets``): its length says the set."""
 
     vector: np.ndarray
 
     def __post_init__(self) -> None:
         vec = np.array(self.vector, dtype=np.float64)  # a private copy
-        if vec.shape != (N_METRICS,):
-            raise ValueError(f"Weights need a ({N_METRICS},) vector, got shape {vec.shape}")
+        if vec.ndim != 1 or vec.shape[0] not in (N_METRICS, len(ALL_METRIC_NAMES)):
+            raise ValueError(
+                f"Weights need a ({N_METRICS},) or ({len(ALL_METRIC_NAMES)},) vector, got shape {vec.shape}"
+            )
         if not np.isfinite(vec).all():
             raise ValueError(f"Weights must be finite, got {vec.tolist()}")
         if not np.abs(vec).sum() <= MAX_WEIGHT_SUM:
@@ -74,32 +78,46 @@ class Weights:
 
     def __getitem__(self, name: str) -> float:
         """The weight of metric ``name``."""
-        return float(self.vector[METRIC_NAMES.index(name)])
+        return float(self.vector[self.metric_set.names.index(name)])
+
+    @property
+    def metric_set(self) -> MetricSet:
+        """The metric set these weights are over (paper12: 12 weights, extended: 14)."""
+        return metric_set_of_width(self.vector.shape[0])
+
+    @property
+    def n(self) -> int:
+        """The number of weights (of metrics the reward reads)."""
+        return int(self.vector.shape[0])
 
     @classmethod
-    def equal(cls) -> Weights:
-        """All weights 1.0: the paper's baseline."""
-        return cls(np.ones(N_METRICS))
+    def equal(cls, metric_set: MetricSet = PAPER12) -> Weights:
+        """All weights 1.0: the paper's baseline (over the twelve unless another set is given)."""
+        return cls(np.ones(metric_set.n))
 
     @classmethod
     def from_mapping(cls, d: Any, source: str = "weights") -> Weights:
-        """Weights from ``{metric name: number}`` with exactly the twelve names. Raises ``UserError``
-        (one line, prefixed by ``source``, naming the key) for a non-object, unknown or missing keys,
-        non-numbers (strings, booleans, null), non-finite numbers, and weights whose absolute values sum
-        past ``MAX_WEIGHT_SUM`` (the rewards would overflow)."""
+        """Weights from ``{metric name: number}`` with exactly the names of one metric set: the twelve
+        (paper12), or the twelve and the extended set's two (a file that names either of those is over the
+        extended set and needs all fourteen). Raises ``UserError`` (one line, prefixed by ``source``,
+        naming the key) for a non-object, unknown or missing keys, non-numbers (strings, booleans, null),
+        non-finite numbers, and weights whose absolute values sum past ``MAX_WEIGHT_SUM`` (the rewards
+        would overflow)."""
         if not isinstance(d, Mapping):
             raise UserError(
                 f"{source}: expected a JSON object mapping the {N_METRICS} metric names to numbers, got {_json_type(d)}"
             )
         for key in d:
-            if key not in METRIC_NAMES:
-                raise UserError(f"{source}: unknown key {cut(repr(key))}{did_you_mean(key, METRIC_NAMES)}")
-        missing = [name for name in METRIC_NAMES if name not in d]
+            if key not in ALL_METRIC_NAMES:
+                raise UserError(f"{source}: unknown key {cut(repr(key))}{did_you_mean(key, ALL_METRIC_NAMES)}")
+        names = ALL_METRIC_NAMES if any(key in EXTRA_METRIC_NAMES for key in d) else METRIC_NAMES
+        missing = [name for name in names if name not in d]
         if missing:
             plural = "s" if len(missing) > 1 else ""
-            raise UserError(f"{source}: missing key{plural} {', '.join(repr(k) for k in missing)}")
+            extended = " (of the extended metric set)" if names is ALL_METRIC_NAMES else ""
+            raise UserError(f"{source}: missing key{plural} {', '.join(repr(k) for k in missing)}{extended}")
         values = []
-        for name in METRIC_NAMES:
+        for name in names:
             raw = d[name]
             if isinstance(raw, bool) or not isinstance(raw, int | float):
                 raise UserError(f"{source}: {name!r} must be a number, got {_json_repr(raw)}")
@@ -120,7 +138,7 @@ class Weights:
 
     def to_dict(self) -> dict[str, float]:
         """``{metric name: weight}`` in canonical order (the weights file format)."""
-        return dict(zip(METRIC_NAMES, self.vector.tolist(), strict=True))
+        return dict(zip(self.metric_set.names, self.vector.tolist(), strict=True))
 
 
 def _json_type(value: Any) -> str:
@@ -138,7 +156,7 @@ def _json_type(value: Any) -> str:
 
 
 def load_weights(path: str | Path) -> Weights:
-    """Read a weights file (a JSON object of the twelve metric names to finite numbers).
+    """Read a weights file (a JSON object of one metric set's names to finite numbers).
     Every problem raises a one-line ``UserError`` naming the file and the key or JSON line."""
     path = Path(path)
     source = f"weights file {path}"
@@ -199,20 +217,27 @@ PAPER_WEIGHTS = Weights.from_mapping(
 # ------------------------------------------------------------------------------------------------- rewards
 
 
-def _values(values: np.ndarray) -> np.ndarray:
+def _values(values: np.ndarray, n: int = N_METRICS) -> np.ndarray:
     v = np.asarray(values, dtype=np.float64)
-    if v.ndim != 2 or v.shape[1] != N_METRICS:
-        raise ValueError(f"metric values must have shape (T, {N_METRICS}), got {v.shape}")
+    if v.ndim != 2 or v.shape[1] != n:
+        raise ValueError(f"metric values must have shape (T, {n}), got {v.shape}")
     return v
+
+
+def _width_of(values: np.ndarray) -> int:
+    """The metric set's width of a values array: its columns when a set has that many, else the twelve."""
+    shape = np.shape(values)
+    return shape[1] if len(shape) == 2 and shape[1] in (N_METRICS, len(ALL_METRIC_NAMES)) else N_METRICS
 
 
 def immediate_reward(values: np.ndarray, weights: Weights) -> np.ndarray:
     """``(T,)`` immediate reward: sum_i w_i * m_i, summed left to right in canonical order (so the
-    result is the same on every platform, whatever BLAS numpy uses)."""
-    v = _values(values)
+    result is the same on every platform, whatever BLAS numpy uses). ``values`` has one column per weight
+    (the weights' metric set)."""
     w = weights.vector
+    v = _values(values, w.shape[0])
     out = np.zeros(v.shape[0])
-    for i in range(N_METRICS):
+    for i in range(w.shape[0]):
         out += w[i] * v[:, i]
     return out
 
@@ -220,13 +245,14 @@ def immediate_reward(values: np.ndarray, weights: Weights) -> np.ndarray:
 def immediate_rewards(values: np.ndarray, weights: np.ndarray | Sequence[Weights]) -> np.ndarray:
     """``(T, K)`` immediate rewards under K weight vectors at once (``(K, 12)`` array or K ``Weights``):
     one matrix product. Agrees with ``immediate_reward`` per column to rounding (~1e-15), not bit for bit."""
-    v = _values(values)
     if isinstance(weights, np.ndarray):
         w = np.asarray(weights, dtype=np.float64)
     else:
-        w = np.array([wt.vector for wt in weights], dtype=np.float64).reshape(-1, N_METRICS)
-    if w.ndim != 2 or w.shape[1] != N_METRICS:
-        raise ValueError(f"weight matrix must have shape (K, {N_METRICS}), got {w.shape}")
+        n = weights[0].n if len(weights) else N_METRICS
+        w = np.array([wt.vector for wt in weights], dtype=np.float64).reshape(-1, n)
+    v = _values(values, _width_of(values))
+    if w.ndim != 2 or w.shape[1] != v.shape[1]:
+        raise ValueError(f"weight matrix must have shape (K, {v.shape[1]}), got {w.shape}")
     return v @ w.T
 
 
@@ -235,16 +261,16 @@ def immediate_rewards_exact(values: np.ndarray, weights: np.ndarray, block_ticks
     ``immediate_reward`` under that vector: the same products summed in the same order, vectorised over
     K and computed in blocks of ticks that stay in cache. What ``rescore`` uses to reproduce logged rewards.
     """
-    v = _values(values)
     w = np.asarray(weights, dtype=np.float64)
-    if w.ndim != 2 or w.shape[1] != N_METRICS:
-        raise ValueError(f"weight matrix must have shape (K, {N_METRICS}), got {w.shape}")
+    v = _values(values, _width_of(values))
+    if w.ndim != 2 or w.shape[1] != v.shape[1]:
+        raise ValueError(f"weight matrix must have shape (K, {v.shape[1]}), got {w.shape}")
     out = np.zeros((v.shape[0], w.shape[0]))
     product = np.empty((min(block_ticks, v.shape[0]), w.shape[0]))
     for start in range(0, v.shape[0], block_ticks):
         block = out[start : start + block_ticks]
         tmp = product[: block.shape[0]]
-        for i in range(N_METRICS):
+        for i in range(w.shape[1]):
             np.multiply(v[start : start + block_ticks, i, None], w[None, :, i], out=tmp)
             block += tmp
     return out

@@ -12,6 +12,7 @@ from typing import Any
 
 import numpy as np
 
+from soccerlog.scoring.metric_sets import ExtraMetrics, compute_extra_metrics
 from soccerlog.scoring.metrics import (
     DEFAULT_PARAMS,
     MetricParams,
@@ -25,11 +26,22 @@ from soccerlog.scoring.reward import SIDES, Goal, Weights, delayed_reward, immed
 
 @dataclass(frozen=True, eq=False)
 class ScoredTicks:
-    """Metrics of both perspectives and each side's immediate, delayed and total reward, per tick."""
+    """Metrics of both perspectives and each side's immediate, delayed and total reward, per tick.
+
+    ``extra``: the metrics past the twelve (``metric_sets``), computed when the weights are over the
+    extended set, else None; ``values(side)`` is the values of the weights' set, twelve or fourteen columns.
+    """
 
     metrics: TeamMetrics
     immediate: dict[str, np.ndarray]
     delayed: dict[str, np.ndarray]
+    extra: ExtraMetrics | None = None
+
+    def values(self, side: str) -> np.ndarray:
+        """``(T, 12)`` the twelve, or ``(T, 14)`` with the extended set's two appended."""
+        if self.extra is None:
+            return self.metrics.values(side)
+        return np.concatenate([self.metrics.values(side), self.extra.values(side)], axis=1)
 
     def total(self, side: str) -> np.ndarray:
         total: np.ndarray[Any, np.dtype[np.float64]] = self.immediate[side] + self.delayed[side]
@@ -67,9 +79,19 @@ def score_ticks(
     Pass the previous batch's `metrics.last_has` as `prev_has` to continue a game batch by batch.
     """
     metrics = compute_metrics(robot_xy[:, :5], robot_xy[:, 5:], ball_xy, params=params, prev_has=prev_has)
-    immediate = {side: immediate_reward(metrics.values(side), weights) for side in SIDES}
-    delayed = {side: delayed_reward(goal_by, side) for side in SIDES}
-    return ScoredTicks(metrics, immediate, delayed)
+    extra = _extra(robot_xy, ball_xy, weights)
+    scored = ScoredTicks(metrics, {}, {side: delayed_reward(goal_by, side) for side in SIDES}, extra)
+    scored.immediate.update({side: immediate_reward(scored.values(side), weights) for side in SIDES})
+    return scored
+
+
+def _extra(robot_xy: np.ndarray, ball_xy: np.ndarray, weights: Weights) -> ExtraMetrics | None:
+    """The metrics past the twelve when `weights` read them (any leading axes), else None."""
+    if weights.metric_set.is_paper:
+        return None
+    xy = np.asarray(robot_xy, dtype=np.float64)
+    ball = np.broadcast_to(np.asarray(ball_xy, dtype=np.float64), (*xy.shape[:-2], 2))
+    return compute_extra_metrics(xy[..., :5, :], xy[..., 5:, :], ball)
 
 
 def score_streams(
@@ -87,10 +109,14 @@ def score_streams(
     xy = np.asarray(robot_xy, dtype=np.float64)
     ball = np.broadcast_to(np.asarray(ball_xy, dtype=np.float64), (xy.shape[0], *np.shape(ball_xy)))
     delayed = {side: delayed_reward(goal_by, side) for side in SIDES}
+    extra = _extra(xy, ball, weights)
     scored = []
-    for metrics in compute_metrics_streams(xy[:, :, :5], xy[:, :, 5:], ball, params=params, prev_has=prev_has):
-        immediate = {side: immediate_reward(metrics.values(side), weights) for side in SIDES}
-        scored.append(ScoredTicks(metrics, immediate, dict(delayed)))
+    streams = compute_metrics_streams(xy[:, :, :5], xy[:, :, 5:], ball, params=params, prev_has=prev_has)
+    for k, metrics in enumerate(streams):
+        mine = None if extra is None else ExtraMetrics(west=extra.west[k], east=extra.east[k])
+        one = ScoredTicks(metrics, {}, dict(delayed), mine)
+        one.immediate.update({side: immediate_reward(one.values(side), weights) for side in SIDES})
+        scored.append(one)
     return scored
 
 
@@ -116,10 +142,10 @@ def score_few_ticks(
     if codes.shape != (metrics.west.shape[0],):
         raise ValueError(f"goal_by must have shape (T,) with T = len(ball_xy), got {codes.shape}")
     w = weights.vector
-    immediate, delayed = {}, {}
+    scored = ScoredTicks(metrics, {}, {}, _extra(robot_xy, ball_xy, weights))
     for side in sides:
         own, opp = (_WEST, _EAST) if side == "west" else (_EAST, _WEST)
-        terms = np.concatenate([np.zeros((len(codes), 1)), metrics.values(side) * w], axis=1)  # 0.0, w_i * m_i
-        immediate[side] = np.add.accumulate(terms, axis=1)[:, -1]  # summed left to right (accumulate is serial)
-        delayed[side] = (codes == own).astype(np.float64) - (codes == opp)
-    return ScoredTicks(metrics, immediate, delayed)
+        terms = np.concatenate([np.zeros((len(codes), 1)), scored.values(side) * w], axis=1)  # 0.0, w_i * m_i
+        scored.immediate[side] = np.add.accumulate(terms, axis=1)[:, -1]  # summed left to right (serial)
+        scored.delayed[side] = (codes == own).astype(np.float64) - (codes == opp)
+    return scored

@@ -359,11 +359,11 @@ def test_mcap_that_is_not_soccerlog(tmp_path):
 
 def test_newer_format_is_refused(tmp_path, monkeypatch):
     path = tmp_path / "future.mcap"
-    monkeypatch.setattr(schema, "FORMAT_VERSION", 99)
+    monkeypatch.setitem(schema.FORMAT_VERSIONS, "paper12", 99)
     with recorder.LogWriter(path, config={}):
         pass
-    monkeypatch.setattr(schema, "FORMAT_VERSION", 1)
-    with pytest.raises(recorder.LogError, match="format 99"):
+    monkeypatch.setitem(schema.FORMAT_VERSIONS, "paper12", 1)
+    with pytest.raises(recorder.LogError, match="format 99; this reader knows up to 2"):
         recorder.open(path)
 
 
