@@ -8,6 +8,7 @@ from collections import Counter
 from typing import Any
 
 import recorder
+from recorder import schema
 from soccerlog.cli.logs import NOT_GAMES, add_strict_option, log_kind, open_log, warnings_reported
 from soccerlog.infra.errors import UserError
 from soccerlog.logs.damage import describe_damage
@@ -118,11 +119,14 @@ def describe(log: recorder.Log) -> dict[str, Any]:
         )
     attachments = [{"name": name, "bytes": len(data)} for name, data in log.attachments.items()]
     tick_s = log.tick_ns / 1e9
+    # a log of another metric set than the paper's twelve says so (a paper12 log's description is as it was)
+    metric_set = {} if log.metric_set == schema.DEFAULT_METRIC_SET else {"metric_set": log.metric_set}
     return {
         "path": str(log.path),
         "kind": log_kind(log),
         "format_version": int(log.format.get("format_version", 0)) or None,
         "library": log.library,
+        **metric_set,
         "teams": _teams(log.config),
         "seed": _game_value(log.config, "seed"),
         "ticks": log.n_ticks,
@@ -165,6 +169,8 @@ def print_text(info: dict[str, Any]) -> None:
         f"log          {info['path']}",
         f"format       soccerlog log format {info['format_version']} ({info['library']})",
     ]
+    if "metric_set" in info:
+        lines[-1] = lines[-1].replace(" (", f", metric set {info['metric_set']} (", 1)
     if info["kind"] == "game":
         lines += [
             f"teams        {teams['west']} (west) vs {teams['east']} (east)",

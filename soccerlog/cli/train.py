@@ -26,6 +26,7 @@ from soccerlog.infra.errors import UserError
 from soccerlog.infra.limits import check_count
 from soccerlog.infra.outputs import PARTIAL_SUFFIX, check_output, partial_path
 from soccerlog.infra.signals import StopRequest
+from soccerlog.learn.credit import check_progress_credit
 from soccerlog.learn.games import LEARNER_NAME, sequence_paths, train
 from soccerlog.learn.policy import Policy, load_policy, policy_from_log
 from soccerlog.learn.qlearning import CREDITS, LearnerSettings
@@ -194,6 +195,7 @@ def run(args: argparse.Namespace) -> int:
         changes = settings_changes(start.settings, settings)
         if changes:
             print(f"soccerlog train: note: continuing {args.start} with {'; '.join(changes)}", file=sys.stderr)
+    check_progress_credit(settings, weights)  # before the work
     plan = [
         _Game(
             path=path,

@@ -92,6 +92,16 @@ def last_toucher(robot_xy: np.ndarray, ball_xy: np.ndarray, skip: np.ndarray, *,
     return np.where(at >= 0, who[np.maximum(at, 0)], before)
 
 
+def check_progress_credit(settings: LearnerSettings, weights: Weights) -> None:
+    """A UserError when `settings` credit the ballProgress term to the ball's learner but `weights` are not
+    over the extended metric set (there is no such term)."""
+    if settings.progress_credit == "ball" and weights.metric_set.is_paper:
+        raise UserError(
+            "learner setting progress_credit 'ball': needs weights over the extended metric set "
+            "(a weights file with ballProgress; --metric-set extended)"
+        )
+
+
 class TickRewards:
     """Streams a game's ticks in order and returns each learner's per-tick reward ``(T, 4)``."""
 
@@ -111,12 +121,8 @@ class TickRewards:
         self.variant = self.settings.variant
         self.robots = learner_robots(side)
         self._progress_weight = 0.0
+        check_progress_credit(self.settings, weights)
         if self.settings.progress_credit == "ball":
-            if weights.metric_set.is_paper:
-                raise UserError(
-                    "learner setting progress_credit 'ball': needs weights over the extended metric set "
-                    "(a weights file with ballProgress; --metric-set extended)"
-                )
             # the team part is scored without the progress term; the term is paid to the ball's learner
             column = N_METRICS + EXTRA_METRIC_NAMES.index("ballProgress")
             self._progress_weight = float(weights.vector[column])

@@ -26,7 +26,8 @@ def assert_reproduces(log: recorder.Log) -> None:
     for side in SIDES:
         logged_m, logged_r = log.metrics(side), log.rewards(side)
         assert np.array_equal(r.tick, logged_m.tick)
-        assert np.array_equal(r.metrics.values(side), logged_m.values)  # recomputed from states, exactly
+        width = logged_m.values.shape[1]  # the twelve, or the extended set's fourteen
+        assert np.array_equal(r.values(side, width), logged_m.values)  # recomputed from states, exactly
         assert np.array_equal(r.metrics.possession(side), logged_m.possession)
         assert np.array_equal(r.immediate(side)[:, 0], logged_r.immediate)
         assert np.array_equal(r.delayed[side], logged_r.delayed)
