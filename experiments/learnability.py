@@ -45,6 +45,7 @@ from soccerlog.learn.offline import learn_offline, write_policy_log  # noqa: E40
 from soccerlog.learn.policy import load_policy  # noqa: E402
 from soccerlog.learn.qlearning import LearnerSettings  # noqa: E402
 from soccerlog.learn.state import N_BITS, project_states  # noqa: E402
+from soccerlog.scoring.metric_sets import EXTENDED  # noqa: E402
 from soccerlog.scoring.reward import PAPER_WEIGHTS, Weights  # noqa: E402
 from soccerlog.stats import mean_ci, t_cdf, welch  # noqa: E402
 
@@ -53,7 +54,13 @@ EVAL_OPPONENTS = ("null", "brian")
 DATA_SECONDS = 600.0
 EVAL_SECONDS = 200.0
 TRAIN_GAMES = 10
-WEIGHTS = {"paper": PAPER_WEIGHTS, "equal": Weights.equal(), "zero": Weights(np.zeros(12))}
+WEIGHTS = {
+    "paper": PAPER_WEIGHTS,
+    "equal": Weights.equal(),
+    "zero": Weights(np.zeros(12)),
+    # the extended metric set (docs/learning.md "Metrics past the twelve"): the ball's progress alone, weight 1
+    "progress": Weights(np.eye(EXTENDED.n)[EXTENDED.names.index("ballProgress")]),
+}
 
 
 @dataclass(frozen=True)
@@ -141,6 +148,28 @@ VARIANTS: tuple[Variant, ...] = (
     _v("timing", "paper-diff-c40", "paper", "credit=difference", "decision_ticks=40"),
     _v("timing", "paper-diff-events", "paper", "credit=difference", "decision_timing=events", "decision_ticks=20"),
     _v("timing", "paper-diff-events-c10", "paper", "credit=difference", "decision_timing=events"),
+    # metrics past the twelve (issue 25, item 2; docs/learning.md "Metrics past the twelve"): `learns` (difference
+    # credit) paid the ball's progress toward the goal as a potential, credited to the learner at the ball, with
+    # the goal to its scorer at 10 (VMAS's ratio, goal 10x the progress of a whole attack) or 1 (at the shaping)
+    _v(
+        "progress",
+        "progress-diff-ball-g10",
+        "progress",
+        "credit=difference",
+        "progress_credit=ball",
+        "shaping=potential",
+        "goal_credit=scorer",
+        "goal_weight=10",
+    ),
+    _v(
+        "progress",
+        "progress-diff-ball-g1",
+        "progress",
+        "credit=difference",
+        "progress_credit=ball",
+        "shaping=potential",
+        "goal_credit=scorer",
+    ),
 )
 #: The paired comparison of the timing variants (the same training seeds and evaluation games) is against this.
 PAIRED_BASE = "online:paper-diff-c20"
