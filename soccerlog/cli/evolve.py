@@ -109,7 +109,8 @@ def register(sub: argparse._SubParsersAction[argparse.ArgumentParser]) -> None:
         "evolve",
         help="search reward weights with the paper's GA (or CMA-ES); resumable run directory",
         description=(
-            "Search the twelve reward weights: each individual trains a fresh learning team for one game under "
+            "Search the twelve reward weights (the fourteen of the extended metric set with --metric-set "
+            "extended): each individual trains a fresh learning team for one game under "
             "its weights, then plays evaluation games with the policy read back from its training log; its "
             "fitness is the mean score rate of those games, read from their logs (the paper's Equation 3: a "
             "win s_own > s_opp scores s_own*(s_own-s_opp)/(s_own+s_opp), a loss s_opp*(s_own-s_opp)/"
