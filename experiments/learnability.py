@@ -161,6 +161,17 @@ VARIANTS: tuple[Variant, ...] = (
         "goal_credit=scorer",
         "goal_weight=10",
     ),
+    _v(  # the same paid as VMAS pays it: the undiscounted difference (the discount's charge on the level gone)
+        "progress",
+        "progress-diff-ball-g10-d1",
+        "progress",
+        "credit=difference",
+        "progress_credit=ball",
+        "shaping=potential",
+        "shaping_discount=1",
+        "goal_credit=scorer",
+        "goal_weight=10",
+    ),
     _v(
         "progress",
         "progress-diff-ball-g1",

@@ -90,6 +90,9 @@ class LearnerSettings:
     # touched the ball (learn/credit.py; docs/learning.md "Metrics past the twelve")
     progress_credit: ProgressCredit = "team"
     shaping: Shaping = "immediate"  # "potential": the weighted metrics as a potential, F = g Phi(s') - Phi(s)
+    # with shaping potential, g per tick: 0 (the default) the learner's own discount per tick; 1 the undiscounted
+    # difference Phi(s') - Phi(s) (VMAS's progress reward; `record`/`rescore --shaping-discount`)
+    shaping_discount: float = 0.0
     state_encoding: StateEncoding = "full"  # "region", "region_ball": coarser projections of the full state
     n_step: int = 1  # decisions in a Q-target's return before its bootstrap (1: the paper's); 0: to the game's end
     # "clock": all four decide every decision_ticks (the paper's); "events": each when its decision ends (learn/team.py)
@@ -139,6 +142,11 @@ class LearnerSettings:
             raise bad("goal_weight", "must be a number in [0, 1e6]")
         if self.shaping == "potential" and self.discount == 0.0:
             raise bad("discount", "must be > 0 with shaping potential")
+        sd = self.shaping_discount
+        if isinstance(sd, bool) or not isinstance(sd, int | float) or not (math.isfinite(sd) and 0.0 <= sd <= 1.0):
+            raise bad("shaping_discount", "must be a number in [0, 1] (0: the learner's discount per tick)")
+        if sd != 0.0 and self.shaping != "potential":
+            raise bad("shaping_discount", "applies only with shaping potential")
         for name, allowed in (
             ("goal_credit", GOAL_CREDITS),
             ("progress_credit", PROGRESS_CREDITS),
@@ -199,7 +207,8 @@ class LearnerSettings:
         """The team reward's form these settings give (goal weight; shaping with the discount per tick, which
         only a potential uses)."""
         potential = self.shaping == "potential"
-        return RewardVariant(self.goal_weight, self.shaping, self.tick_discount if potential else 1.0)
+        gamma = (self.shaping_discount or self.tick_discount) if potential else 1.0
+        return RewardVariant(self.goal_weight, self.shaping, gamma)
 
     def discounts(self, n: int) -> np.ndarray:
         """``gamma**(j / D)`` for j = 0..n: the weights of a decision's n ticks and, last, its bootstrap."""
@@ -297,6 +306,7 @@ _VARIANT_FIELDS = (
     "goal_credit",
     "progress_credit",
     "shaping",
+    "shaping_discount",
     "state_encoding",
     "n_step",
     "decision_timing",

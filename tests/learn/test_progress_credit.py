@@ -64,6 +64,22 @@ def test_under_a_potential_it_pays_the_balls_forward_motion() -> None:
     assert (east[20:-1, 1] < 0).all() and (east[20:-1, [0, 2, 3]] == 0).all()  # robot 7 carries it backward
 
 
+def test_an_undiscounted_difference_pays_the_balls_moves_only() -> None:
+    """shaping_discount=1: the term is progress(t) - progress(t - 1) (VMAS's form), with no charge on the level:
+    a ball that stands still pays nothing, whoever has it."""
+    robot_xy, ball, goals = _touching(40)
+    ball[5:10] = ball[5]  # the ball stands still for five ticks
+    settings = LearnerSettings(progress_credit="ball", shaping="potential", shaping_discount=1.0)
+    only = Weights(np.where(np.arange(14) == PROGRESS, 1.0, 0.0))
+    r = TickRewards("west", only, settings=settings).add(robot_xy, ball, goals)
+    phi = compute_extra_metrics(robot_xy[:, :5], robot_xy[:, 5:], ball).west[:, 0]
+    assert np.array_equal(r[1:20, 1], phi[1:20] - phi[:19])
+    assert (r[6:10, 1] == 0).all() and (r[10:20, 1] > 0).all()
+    with pytest.raises(UserError, match="shaping_discount: applies only with shaping potential"):
+        LearnerSettings(shaping_discount=1.0)
+    assert "shaping_discount" not in LearnerSettings(shaping="potential").to_dict()
+
+
 @pytest.mark.parametrize("credit", ["team", "difference"])
 def test_batches_give_what_one_call_gives_bit_for_bit(credit: str) -> None:
     robot_xy, ball, goals = _touching(300)
