@@ -39,7 +39,7 @@ from typing import Final
 
 from soccerlog.sim.exact import hypot
 from soccerlog.sim.types import Command, Observation, Vec, command
-from soccerlog.teams.geometry import add, angle, angle_between, extend, norm, scale, sub, unit, with_length
+from soccerlog.teams.geometry import add, angle, angle_between, extend, norm, norm_le, scale, sub, unit, with_length
 
 ROBOT_RADIUS_M: Final = 0.06
 HALF_LENGTH_M, HALF_WIDTH_M = 1.37, 0.7625
@@ -167,7 +167,7 @@ def approach(o: Observation, aim: Vec) -> Vec:
     """The ball player's target: the point SPOT_M behind the ball on the line from `aim` through the
     ball, then the ball itself once within KICK_DIST_M (as SibHeteroG's kickspot rule)."""
     b = o.ball
-    if norm(b) <= KICK_DIST_M:
+    if norm_le(b, KICK_DIST_M):
         return b
     return add(b, scale(unit(sub(b, aim)), SPOT_M))
 

@@ -8,6 +8,12 @@ sum with compensation, one square root and one differential correction), so it r
 without leaving C. The scaling power of two is found by halving and doubling (exact for normal
 numbers) instead of `frexp`; zero, subnormal, infinite and NaN inputs go to `math.hypot` itself.
 
+`hypot_order(x, y, r)` places `math.hypot(x, y)` against r (below, equal, above, unordered) without the
+exact arithmetic when the plain `sqrt(x*x + y*y)` is far enough from r that both must fall on the same
+side: the plain root is within 2.1 units of the last place of the true length (4.7e-16 of it), CPython's
+hypot within one unit, and the margin is 1e-14 of r; closer than that, or out of the range where the
+squares keep their precision, the exact hypot decides. The teams mostly compare lengths with radii.
+
 `fmod_2pi` is `math.fmod(x, TWO_PI)`, which is exact (IEEE fmod has no rounding): for |x| < 4 pi it is x,
 or x minus or plus 2 pi, and by Sterbenz's lemma that one subtraction is exact too; the rest goes to
 `math.fmod`. The simulator wraps two angles a robot a tick.
@@ -27,6 +33,19 @@ from typing import Final
 TWO_PI: Final = 2.0 * math.pi
 _SPLIT: Final = 134217729.0  # Veltkamp's constant, 2**27 + 1
 _SMALLEST_NORMAL: Final = 2.2250738585072014e-308
+#: hypot_order's fast answer: r's factors outside of which the plain root and CPython's hypot agree on the side,
+#: and the ranges of squared lengths and of r where the plain root keeps that accuracy (no underflow, no overflow)
+_BELOW: Final = 1.0 - 1e-14
+_ABOVE: Final = 1.0 + 1e-14
+_SQUARE_MIN: Final = 1e-280
+_SQUARE_MAX: Final = 1e280
+_RADIUS_MIN: Final = 1e-140
+_RADIUS_MAX: Final = 1e140
+#: hypot_order's answers
+BELOW: Final = -1
+EQUAL: Final = 0
+ABOVE: Final = 1
+UNORDERED: Final = 2
 
 
 def _add_product(  # noqa: PLR0917 - CPython's C step: the accumulator it returns, passed back in that order
@@ -109,3 +128,47 @@ def hypot(x: float, y: float) -> float:
     if COMPILED:
         return hypot_arithmetic(x, y)
     return math.hypot(x, y)
+
+
+def _order(h: float, r: float) -> int:
+    return BELOW if h < r else ABOVE if h > r else EQUAL if h == r else UNORDERED
+
+
+def hypot_order_arithmetic(x: float, y: float, r: float) -> int:
+    """Where `math.hypot(x, y)` lies against `r`: BELOW (-1), EQUAL (0), ABOVE (1) or UNORDERED (2, a NaN); the
+    plain root where it is far enough from r, the exact hypot otherwise.
+
+    >>> [hypot_order_arithmetic(3.0, 4.0, r) for r in (6.0, 5.0, 4.0, math.nan)]
+    [-1, 0, 1, 2]
+    """
+    s = x * x + y * y
+    if _SQUARE_MIN < s < _SQUARE_MAX and _RADIUS_MIN < r < _RADIUS_MAX:
+        d = math.sqrt(s)
+        if d < r * _BELOW:
+            return BELOW
+        if d > r * _ABOVE:
+            return ABOVE
+    return _order(hypot_arithmetic(x, y), r)
+
+
+def hypot_order(x: float, y: float, r: float) -> int:
+    """Where `math.hypot(x, y)` lies against `r` (BELOW, EQUAL, ABOVE, UNORDERED): `hypot_order_arithmetic` when
+    compiled, the math module's hypot compared in pure Python."""
+    if COMPILED:
+        return hypot_order_arithmetic(x, y, r)
+    return _order(math.hypot(x, y), r)
+
+
+def hypot_lt(x: float, y: float, r: float) -> bool:
+    """`math.hypot(x, y) < r`, the same answer."""
+    return hypot_order(x, y, r) == BELOW
+
+
+def hypot_le(x: float, y: float, r: float) -> bool:
+    """`math.hypot(x, y) <= r`, the same answer."""
+    return hypot_order(x, y, r) <= EQUAL  # BELOW or EQUAL
+
+
+def hypot_gt(x: float, y: float, r: float) -> bool:
+    """`math.hypot(x, y) > r`, the same answer."""
+    return hypot_order(x, y, r) == ABOVE

@@ -27,6 +27,7 @@ from soccerlog.teams.geometry import (
     dot,
     extend,
     norm,
+    norm_lt,
     polar,
     sub,
     with_length,
@@ -141,7 +142,7 @@ def free_direction(o: Observation, goal: Vec, range_m: float) -> float:
         for rim in group:
             c = extend(rim, R)  # the other robot's centre
             cr = norm(c)
-            if cr < 2 * R + MARGIN_M or (cr < range_m and cr < goal_r + R and norm(sub(goal, c)) < goal_r):
+            if cr < 2 * R + MARGIN_M or (cr < range_m and cr < goal_r + R and norm_lt(sub(goal, c), goal_r)):
                 _add_obstacle(obstacles, _Obstacle.around(goal, c, r=R, own_r=R))
     direction = angle(goal)
     if obstacles and _Obstacle(obstacles[0].left, obstacles[-1].right).obscures(direction):
@@ -190,7 +191,7 @@ class AIKHomoG:
     def decide(self, o: Observation) -> Command:
         if not self.is_attacker(o):
             f = self.force(o)
-            if norm(f) < FORCE_LIMIT:
+            if norm_lt(f, FORCE_LIMIT):
                 return command(angle(o.ball), 0.0, kick=False)
             return command(free_direction(o, f, RANGE_M), FIELD_SPEED, kick=False)
         return self.attack(o)
@@ -221,15 +222,15 @@ class AIKHomoG:
         gpb = sub(o.ball, gp)  # the ball seen from the goalie line's centre
         k = (-1.0 if gpb[1] < 0.0 else 1.0) if self.is_behind(gpb[0], 0.0) else math.sin(angle(gpb))
         gp = (self._goalie_x - px, k * GOAL_WIDTH_M / 2 - py)
-        if norm(gp) < MARGIN_M:
+        if norm_lt(gp, MARGIN_M):
             return (0.0, 0.0)
-        if not any(norm(sub(extend(rim, R), gp)) < MARGIN_M for rim in o.mates):
+        if not any(norm_lt(sub(extend(rim, R), gp), MARGIN_M) for rim in o.mates):
             f = add(f, with_length(gp, GOALIE_G / dot(gp, gp)))
         for role in self._offensive:
             rp = (role[0] - px, role[1] - py)
-            if norm(rp) < MARGIN_M:
+            if norm_lt(rp, MARGIN_M):
                 return (0.0, 0.0)
-            if not any(norm(sub(extend(rim, R), rp)) < MARGIN_M for rim in o.mates):
+            if not any(norm_lt(sub(extend(rim, R), rp), MARGIN_M) for rim in o.mates):
                 f = add(f, with_length(rp, GOALIE_G / dot(rp, rp)))
         return f
 

@@ -6,7 +6,7 @@ from typing import Final
 
 from soccerlog.sim.types import Command, Observation, command
 from soccerlog.teams.base import Memoryless
-from soccerlog.teams.geometry import add, angle, closest_rim, kickspot, norm, scale
+from soccerlog.teams.geometry import add, angle, closest_rim, kickspot, norm, norm_lt, scale
 
 BACKSPOT_M: Final = 0.30
 SPOT_OFFSET_Y_M: Final = 0.70
@@ -33,6 +33,6 @@ class BasicTeam(Memoryless):
         heading = angle(target)
         if o.player != 3:
             mate = closest_rim(o.mates)
-            if mate is not None and norm(mate) < AVOID_M:
+            if mate is not None and norm_lt(mate, AVOID_M):
                 heading = angle(scale(mate, -1.0))
         return command(heading, 1.0, kick=o.can_kick)

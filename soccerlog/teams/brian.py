@@ -7,7 +7,17 @@ from typing import Final
 
 from soccerlog.sim.types import Command, Observation, Vec, command
 from soccerlog.teams.base import Memoryless
-from soccerlog.teams.geometry import add, angle, closest_rim, i_am_closest_to, norm, scale, sub, wrap_pi
+from soccerlog.teams.geometry import (
+    add,
+    angle,
+    closest_rim,
+    i_am_closest_to,
+    norm_le,
+    norm_lt,
+    scale,
+    sub,
+    wrap_pi,
+)
 
 POST_Y_M: Final = 0.21
 CLOSE_M: Final = 0.12
@@ -31,7 +41,7 @@ class BrianTeam(Memoryless):
     def decide(self, o: Observation) -> Command:
         b, g, (px, py) = o.ball, o.opp_goal, o.position
         east = o.side == "east"
-        close = norm(b) <= CLOSE_M
+        close = norm_le(b, CLOSE_M)
         ahead = b[0] < 0.0 if east else b[0] > 0.0
         # behind_ball = ahead and in the post sector; the sector test only where have_ball can hold
         have_ball = close and ahead and _in_sector(b, add(g, (0.0, POST_Y_M)), add(g, (0.0, -POST_Y_M)))
@@ -39,7 +49,7 @@ class BrianTeam(Memoryless):
             to_ball = angle(b)
             clear_shot = have_ball  # the same post-sector test as behind_ball, already passed
             # quirk: the egocentric goal vector minus twice... |G - 2p| mixes frames, as the original.
-            if clear_shot and norm(sub(g, (2.0 * px, 2.0 * py))) < 0.3:
+            if clear_shot and norm_lt(sub(g, (2.0 * px, 2.0 * py)), 0.3):
                 return command(to_ball, 1.0, kick=o.can_kick)
             deep = px > 1.0 if east else px < -1.0
             return command(to_ball, 1.0, kick=deep and o.can_kick)
@@ -53,9 +63,9 @@ class BrianTeam(Memoryless):
         if in_their_half and i_am_closest_to(o, o.own_goal, margin_m=CLOSEST_MARGIN_M):
             return command(angle((-px, -py)), 1.0, kick=False)
         opp = closest_rim(o.opponents)
-        if opp is not None and norm(opp) < CLOSE_M:
+        if opp is not None and norm_lt(opp, CLOSE_M):
             return command(angle(scale(opp, -1.0)), 1.0, kick=False)
         mate = closest_rim(o.mates)
-        if mate is not None and norm(mate) < 2.0 * CLOSE_M:
+        if mate is not None and norm_lt(mate, 2.0 * CLOSE_M):
             return command(angle(scale(mate, -1.0)), 1.0, kick=False)
         return command(angle(b), 1.0, kick=False)  # head to the ball

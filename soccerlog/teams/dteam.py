@@ -22,6 +22,7 @@ from soccerlog.teams.geometry import (
     angle,
     closest_index,
     norm,
+    norm_lt,
     polar,
     scale,
     sub,
@@ -132,7 +133,7 @@ class _Robot:
         if behind_point(b, g) and angle(b) < DRIVE_ANGLE_LIMIT:
             self.move_to(g)
             # quirk: the reported heading ([0, 2pi) but for the first tick after a placement) against atan2
-            if abs(o.heading_rad - angle(g)) < KICK_RAD and norm(g) < KICK_RANGE_M:
+            if abs(o.heading_rad - angle(g)) < KICK_RAD and norm_lt(g, KICK_RANGE_M):
                 self.kick = True
         else:
             self.get_behind(b, angle(b), g)
@@ -152,9 +153,9 @@ class _Robot:
 
     def avoid(self) -> None:
         o = self.o
-        if self.closest_mate is not None and norm(o.mates[self.closest_mate]) < AVOID_M:
+        if self.closest_mate is not None and norm_lt(o.mates[self.closest_mate], AVOID_M):
             self.move_to(scale(o.mates[self.closest_mate], -1.0))
-        elif self.closest_opp is not None and norm(o.opponents[self.closest_opp]) < AVOID_M:
+        elif self.closest_opp is not None and norm_lt(o.opponents[self.closest_opp], AVOID_M):
             self.move_to(scale(o.opponents[self.closest_opp], -1.0))
 
 

@@ -6,7 +6,7 @@ import math
 from collections.abc import Sequence
 from typing import Final
 
-from soccerlog.sim.exact import hypot
+from soccerlog.sim.exact import hypot, hypot_gt, hypot_le, hypot_lt
 from soccerlog.sim.types import Observation, Vec
 from soccerlog.sim.world import wrap_2pi, wrap_pi
 
@@ -25,6 +25,9 @@ __all__ = [
     "i_am_closest_to",
     "kickspot",
     "norm",
+    "norm_gt",
+    "norm_le",
+    "norm_lt",
     "polar",
     "rotate",
     "scale",
@@ -50,6 +53,21 @@ def scale(a: Vec, k: float) -> Vec:
 
 def norm(a: Vec) -> float:
     return hypot(a[0], a[1])
+
+
+def norm_lt(a: Vec, r: float) -> bool:
+    """`norm(a) < r`, the same answer, mostly without the exact hypot (`exact.hypot_order`)."""
+    return hypot_lt(a[0], a[1], r)
+
+
+def norm_le(a: Vec, r: float) -> bool:
+    """`norm(a) <= r`, the same answer, mostly without the exact hypot."""
+    return hypot_le(a[0], a[1], r)
+
+
+def norm_gt(a: Vec, r: float) -> bool:
+    """`norm(a) > r`, the same answer, mostly without the exact hypot."""
+    return hypot_gt(a[0], a[1], r)
 
 
 def unit(a: Vec) -> Vec:
@@ -155,8 +173,7 @@ def i_am_closest_to(obs: Observation, target: Vec, *, margin_m: float = 0.0, tie
     """
     tx, ty = target
     mine = hypot(tx, ty) - margin_m
-    for mx, my in obs.mates:
-        d = hypot(tx - mx, ty - my)
-        if d < mine or (d == mine and not tie_is_mine):
+    for mx, my in obs.mates:  # d < mine, or d <= mine when a tie is not mine (d = hypot(tx - mx, ty - my))
+        if hypot_lt(tx - mx, ty - my, mine) if tie_is_mine else hypot_le(tx - mx, ty - my, mine):
             return False
     return True

@@ -28,6 +28,9 @@ from soccerlog.teams.geometry import (
     closest_rim,
     i_am_closest_to,
     norm,
+    norm_gt,
+    norm_le,
+    norm_lt,
     rotate,
     scale,
     sub,
@@ -107,7 +110,7 @@ class _Robot:
 
     # ------------------------------------------------------------------------------------ tests
     def close_to_ball(self) -> bool:
-        return norm(sub(self.me, self.ball_g)) <= CLOSE_TO_BALL_M
+        return norm_le(sub(self.me, self.ball_g), CLOSE_TO_BALL_M)
 
     def behind_ball(self) -> bool:
         bx, px = self.ball_g[0], self.me[0]
@@ -183,7 +186,7 @@ class _Robot:
         og = o.own_goal
         d = sub(og, p)
         d = (d[0], d[1] / GOALIE_ELLIPSE_Y)
-        if norm(d) < GOALIE_CLOSE_M:  # close: the spot in front of the ball, toward my goal
+        if norm_lt(d, GOALIE_CLOSE_M):  # close: the spot in front of the ball, toward my goal
             shift = ROBOT_RADIUS_M + BALL_RADIUS_M
             spot = (p[0] + (shift if self.east else -shift), p[1])
         else:  # far: on my goal line, level with half the ball's y, within the posts
@@ -211,7 +214,7 @@ class _Robot:
         kick = False
         speed = 1.0
         if self.have_ball():
-            if self.clear_shot() and norm(o.opp_goal) < SHOOT_RANGE_M:
+            if self.clear_shot() and norm_lt(o.opp_goal, SHOOT_RANGE_M):
                 kick, heading = True, angle(o.ball)  # shoot
             elif self.closest_to(add(self.me, o.own_goal)):
                 kick, heading = True, angle(o.ball)  # clear
@@ -219,15 +222,15 @@ class _Robot:
                 heading = self.go_behind_ball()
         elif self.closest_to(self.ball_g):
             heading = self.go_behind_ball()
-        elif self.closest_to((0.0, 0.0)) and norm(self.ball_g) > CENTER_RADIUS_M:
+        elif self.closest_to((0.0, 0.0)) and norm_gt(self.ball_g, CENTER_RADIUS_M):
             wait = (CENTER_OFFSET_M if self.east else -CENTER_OFFSET_M, 0.0)
             heading, speed = self.ease_to(sub(wait, self.me), self.face_their_goal())
         else:
             opp = closest_rim(o.opponents)
             mate = closest_rim(o.mates)
-            if opp is not None and norm(opp) < AVOID_OPP_M:
+            if opp is not None and norm_lt(opp, AVOID_OPP_M):
                 heading = angle(scale(opp, -1.0))
-            elif mate is not None and norm(mate) < AVOID_MATE_M:
+            elif mate is not None and norm_lt(mate, AVOID_MATE_M):
                 heading = angle(scale(mate, -1.0))
             else:
                 heading = angle(self.predict_ego(DEFAULT_LOOK_AHEAD_S))

@@ -11,7 +11,7 @@ from typing import Final
 
 from soccerlog.sim.types import Command, Observation, Vec, command
 from soccerlog.teams.base import Memoryless
-from soccerlog.teams.geometry import add, angle, kickspot, norm, rotate, scale, unit, with_length, wrap_pi
+from soccerlog.teams.geometry import add, angle, kickspot, norm, norm_gt, rotate, scale, unit, with_length, wrap_pi
 
 BEHIND_MIN_X_M: Final = 0.03
 AVOID_SAFETY_M: Final = 0.16  # RADIUS + 0.1: inside it a repulsion "infinitely" strong
@@ -58,7 +58,7 @@ def avoid_mates(o: Observation) -> Vec:
             continue
         total = add(total, with_length(m, -mag))
         largest = max(largest, mag)
-    if norm(total) > 1.0:
+    if norm_gt(total, 1.0):
         total = with_length(total, largest)
     return total
 

@@ -11,7 +11,18 @@ from typing import Final
 
 from soccerlog.sim.types import Command, Observation, Vec, command
 from soccerlog.teams.base import Memoryless
-from soccerlog.teams.geometry import ROBOT_RADIUS_M, add, angle, closest_rim, kickspot, norm, scale, sub
+from soccerlog.teams.geometry import (
+    ROBOT_RADIUS_M,
+    add,
+    angle,
+    closest_rim,
+    kickspot,
+    norm,
+    norm_gt,
+    norm_lt,
+    scale,
+    sub,
+)
 
 FAR_M: Final = 0.30  # RADIUS * 5
 KICK_DIST_M: Final = 0.066  # RADIUS * 1.1
@@ -48,13 +59,13 @@ def target(o: Observation) -> Vec:
         return chase
     if o.player == 1:
         cherry = sub((CHERRY_X_M if east else -CHERRY_X_M, 0.0), o.position)
-        spot = cherry if dist_b > FAR_M or norm(o.position) > FAR_M else chase
+        spot = cherry if dist_b > FAR_M or norm_gt(o.position, FAR_M) else chase
     else:
         backspot = kickspot(o, BACKSPOT_M)
         offset = SPOT_OFFSET_Y_M if o.player == 2 else -SPOT_OFFSET_Y_M
         spot = add(backspot, (0.0, offset)) if dist_b > FAR_M else chase
     mate = closest_rim(o.mates)
-    if mate is not None and norm(mate) < AVOID_M:
+    if mate is not None and norm_lt(mate, AVOID_M):
         return scale(mate, -1.0)  # away from the closest teammate
     return spot
 

@@ -75,3 +75,48 @@ def test_fmod_2pi_at_the_multiples_and_their_neighbours() -> None:
         for x in (m, math.nextafter(m, math.inf), math.nextafter(m, -math.inf), -m, 2.0 * m, 0.5 * m):
             assert _same(exact.fmod_2pi_arithmetic(x), math.fmod(x, exact.TWO_PI)), x
     assert _same(exact.fmod_2pi(-0.0), -0.0) and exact.fmod_2pi(7.0) == math.fmod(7.0, exact.TWO_PI)
+
+
+def _order_of(h: float, r: float) -> int:
+    return exact.BELOW if h < r else exact.ABOVE if h > r else exact.EQUAL if h == r else exact.UNORDERED
+
+
+@given(
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(allow_nan=True, allow_infinity=True),
+    st.floats(allow_nan=True, allow_infinity=True),
+)
+def test_hypot_order_places_math_hypot_against_any_float(x: float, y: float, r: float) -> None:
+    assert exact.hypot_order_arithmetic(x, y, r) == _order_of(math.hypot(x, y), r)
+
+
+@given(st.floats(-3.0, 3.0), st.floats(-3.0, 3.0), st.integers(-40, 40))
+def test_hypot_order_at_radii_within_a_few_units_of_the_length(x: float, y: float, k: int) -> None:
+    """The radii where the plain root and the exact hypot could disagree: k units in the last place of the
+    hypot away, and k * 1e-16 of it (the edge of the fast answer's margin, 1e-14, at k = 40 * 2.5)."""
+    h = math.hypot(x, y)
+    r = h
+    for _ in range(abs(k)):
+        r = math.nextafter(r, math.copysign(math.inf, k))
+    for radius in (r, h * (1.0 + k * 2.5e-16)):
+        assert exact.hypot_order_arithmetic(x, y, radius) == _order_of(h, radius), (x, y, radius)
+
+
+def test_hypot_order_on_vectors_of_every_scale_against_radii_near_their_length() -> None:
+    rng = random.Random(2626)
+    for i in range(50_000):
+        if i % 2:
+            x, y = rng.uniform(-3.0, 3.0), rng.uniform(-3.0, 3.0)
+        else:
+            x, y = (math.ldexp(rng.random(), rng.randint(-600, 600)), math.ldexp(rng.random(), rng.randint(-600, 600)))
+        h = math.hypot(x, y)
+        r = h * (1.0 + rng.choice((-1.0, 1.0)) * math.ldexp(1.0, -rng.randint(40, 60)))
+        assert exact.hypot_order_arithmetic(x, y, r) == _order_of(h, r), (x, y, r)
+
+
+def test_the_comparisons_are_math_hypots() -> None:
+    for x, y, r in [(3.0, 4.0, 5.0), (0.06, 0.0, 0.1), (1.0, 1.0, 1.0), (math.nan, 0.0, 1.0), (0.0, 0.0, 0.0)]:
+        h = math.hypot(x, y)
+        assert exact.hypot_lt(x, y, r) == (h < r)
+        assert exact.hypot_le(x, y, r) == (h <= r)
+        assert exact.hypot_gt(x, y, r) == (h > r)
