@@ -37,7 +37,7 @@ from soccerlog.infra.outputs import OutputLock, check_output, commit, lock_parti
 from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.scoring.reward import SIDES, RewardVariant, Weights
 from soccerlog.scoring.ticks import goal_codes, score_ticks
-from soccerlog.sim.game import GameConfig, GameResult, TickRecord
+from soccerlog.sim.game import GameConfig, GameResult, TickRecord, TickRows
 from soccerlog.sim.world import World
 
 PACKAGES = ("soccerlog", "numpy", "pymunk", "mcap", "protobuf", "rerun-sdk", "polars")
@@ -333,15 +333,14 @@ class RecordingSink:
     _lock: OutputLock | None = None
     _failed: bool = False
     _writer: _BatchWriter | _BackgroundWriter | None = None
-    # The batch's states and commands as flat lists of numbers (one list.extend a tick: the game loop's cost of
-    # recording; numpy reads a flat list of Python numbers ten times faster than nested tuples).
-    _rows: list[float] = field(default_factory=list)
-    _commands: list[float | int | bool] = field(default_factory=list)
-    _ticks: list[int] = field(default_factory=list)
-    _scores: list[tuple[int, int]] = field(default_factory=list)
-    _events: list[Event] = field(default_factory=list)
+    # The batch's ticks as flat lists of numbers, which the (compiled) game loop fills itself (`sim.game.TickRows`:
+    # no TickRecord and no Python call a tick; numpy reads a flat list of numbers ten times faster than tuples).
+    rows: TickRows = field(init=False)
     _decisions: list[DecisionArrays] = field(default_factory=list)
     _attachments: list[tuple[str, bytes, str]] = field(default_factory=list)
+
+    def __post_init__(self) -> None:
+        self.rows = TickRows(batch_ticks=self.batch_ticks)
 
     def write_decisions(self, decisions: DecisionArrays) -> None:
         """Queue a learner's completed decisions for the next batch (a learner team calls this)."""
@@ -381,16 +380,13 @@ class RecordingSink:
         _OPEN_SINKS.add(self)
 
     def tick(self, record: TickRecord) -> None:
-        self._ticks.append(record.tick)
-        self._rows.extend(record.state)
-        extend = self._commands.extend
-        for command in record.commands:
-            extend(command)
-        self._scores.append(record.score)
-        for e in record.events:
-            self._events.append(Event(e.tick, e.kind, dict(e.detail)))
-        if len(self._ticks) >= self.batch_ticks:
-            self._flush(self._writer)
+        """Take a tick from its record (the game loop fills `rows` itself and calls `batch_full`)."""
+        if self.rows.add_record(record):
+            self.batch_full()
+
+    def batch_full(self) -> None:
+        """Score and write the batch in `rows`."""
+        self._flush(self._writer)
 
     def end(self, result: GameResult) -> None:
         self._finish(result)
@@ -429,32 +425,31 @@ class RecordingSink:
                     self._lock.release()
 
     def _flush(self, writer: _BatchWriter | _BackgroundWriter | None) -> None:
-        if writer is None or not (self._ticks or self._decisions or self._attachments):
+        if writer is None or not (len(self.rows) or self._decisions or self._attachments):
             return
         # Take the buffers first: a flush cut short (an exception, Ctrl-C) loses its own batch only.
-        rows, commands, scores, tick_list, events = self._rows, self._commands, self._scores, self._ticks, self._events
-        self._ticks, self._rows, self._commands, self._scores, self._events = [], [], [], [], []
+        rows = self.rows.take()
         decisions, self._decisions = self._decisions, []
         attachments, self._attachments = tuple(self._attachments), []
         merged = None
         if decisions:
             merged = DecisionArrays.concat(decisions)
             merged = merged.select(np.lexsort((merged.robot, merged.tick)))
-        n = len(tick_list)
+        n = len(rows)
         if n:
-            state = np.array(rows, dtype=np.float64).reshape(n, len(rows) // n)
-            cmds = np.array(commands, dtype=np.float64).reshape(n, 10, 5)
+            state = np.frombuffer(rows.state.getvalue(), dtype="<f8").reshape(n, -1)
+            cmds = np.frombuffer(rows.commands.getvalue(), dtype="<f8").reshape(n, 10, 5)
         else:  # only decisions or attachments (a learner's last ones, at the end)
             state, cmds = np.zeros((0, 54)), np.zeros((0, 10, 5))
         try:
             self._write(
                 writer,
                 _Batch(
-                    ticks=np.array(tick_list, dtype=np.int64),
+                    ticks=np.frombuffer(rows.ticks.getvalue(), dtype="<i8"),
                     state=state,
                     commands=cmds,
-                    scores=np.array(scores, dtype=np.int64).reshape(n, 2),
-                    events=events,
+                    scores=np.frombuffer(rows.scores.getvalue(), dtype="<i8").reshape(n, 2),
+                    events=[Event(e.tick, e.kind, dict(e.detail)) for e in rows.events],
                     decisions=merged,
                     attachments=attachments,
                 ),

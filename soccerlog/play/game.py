@@ -18,8 +18,10 @@ from soccerlog.infra.errors import UserError
 # `X as X`: the game's data are re-exported from here (strict mypy's no implicit re-export)
 from soccerlog.sim.game import GameConfig as GameConfig
 from soccerlog.sim.game import GameResult as GameResult
+from soccerlog.sim.game import RowSink as RowSink
 from soccerlog.sim.game import Sink as Sink
 from soccerlog.sim.game import TickRecord as TickRecord
+from soccerlog.sim.game import TickRows as TickRows
 from soccerlog.sim.world import TickEvent, World
 from soccerlog.teams import Team, make_team
 
@@ -113,6 +115,15 @@ class Game:
         self.world = World(config.sim, world_rng)
         for sink in self.sinks:
             sink.start(config, self.world)
+        # a sink with `rows` (the recorder) gets its ticks there, without a TickRecord, after the others' `tick`
+        self._record_sinks: list[Sink] = []
+        self._row_sinks: list[tuple[TickRows, Sink]] = []
+        for sink in self.sinks:
+            rows = getattr(sink, "rows", None)
+            if isinstance(rows, TickRows):
+                self._row_sinks.append((rows, sink))
+            else:
+                self._record_sinks.append(sink)
         self.events: list[TickEvent] = []
         self.n_ticks = config.ticks
         self.ticks_done = 0  # counted once every sink has the tick: an interrupted game reports what was kept
@@ -127,17 +138,20 @@ class Game:
         """Play the next tick; return its events."""
         if self.over:
             raise RuntimeError(f"the game is over after {self.ticks_done} ticks")
-        world, sinks = self.world, self.sinks
+        world = self.world
         tick = self.ticks_done
         commands = tuple(self.west.act(world.observations("west")) + self.east.act(world.observations("east")))
         tick_events = world.step(commands)
         self.events += tick_events
-        if sinks:
+        if self._record_sinks:
             score = (world.score_west, world.score_east)
             # TickRecord's fields in order, without the named tuple's Python-level constructor (as sim.types.command)
             record = _new_tuple(TickRecord, (tick, commands, world.snapshot(), score, tick_events))
-            for sink in sinks:
+            for sink in self._record_sinks:
                 sink.tick(record)
+        for rows, sink in self._row_sinks:
+            if rows.add(tick, world=world, commands=commands, events=tick_events):
+                cast(RowSink, sink).batch_full()
         self.ticks_done = tick + 1
         return tick_events
 

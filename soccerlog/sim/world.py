@@ -76,6 +76,7 @@ from typing import Final, NamedTuple
 
 import numpy as np
 import pymunk
+from librt.strings import BytesWriter, write_f64_le
 
 from soccerlog.sim.config import SimConfig
 from soccerlog.sim.contact import TIE, Centre, any_within, deepest_inside, reach2
@@ -635,7 +636,7 @@ class World:
     def snapshot(self) -> tuple[float, ...]:
         """The state as a flat tuple: ball x, y, vx, vy; then per robot x, y, heading [0, 2pi), vx, vy."""
         out = [self.ball_x, self.ball_y, self.ball_vx, self.ball_vy]
-        append = out.append  # one item at a time: no tuple a robot (the recorder takes a snapshot a tick)
+        append = out.append  # one item at a time: no tuple a robot
         for r in self.robots:
             append(r.x)
             append(r.y)
@@ -643,3 +644,17 @@ class World:
             append(r.vx)
             append(r.vy)
         return tuple(out)
+
+    def write_snapshot(self, out: BytesWriter) -> None:
+        """Write `snapshot`'s numbers to `out` as little-endian doubles (the recorder's rows, a tick at a time:
+        compiled, no number is boxed)."""
+        write_f64_le(out, self.ball_x)
+        write_f64_le(out, self.ball_y)
+        write_f64_le(out, self.ball_vx)
+        write_f64_le(out, self.ball_vy)
+        for r in self.robots:
+            write_f64_le(out, r.x)
+            write_f64_le(out, r.y)
+            write_f64_le(out, wrap_2pi(r.heading_rad))
+            write_f64_le(out, r.vx)
+            write_f64_le(out, r.vy)
