@@ -22,6 +22,7 @@ import importlib.metadata
 import multiprocessing
 import os
 import signal
+from collections.abc import Sequence
 from dataclasses import dataclass, field
 from multiprocessing.connection import Connection
 from pathlib import Path
@@ -36,7 +37,7 @@ from soccerlog import __version__
 from soccerlog.infra.outputs import OutputLock, check_output, commit, lock_partial, partial_path
 from soccerlog.scoring.metrics import DEFAULT_PARAMS, MetricParams
 from soccerlog.scoring.reward import SIDES, RewardVariant, Weights
-from soccerlog.scoring.ticks import goal_codes, score_ticks
+from soccerlog.scoring.ticks import ScoredTicks, goal_codes, score_ticks
 from soccerlog.sim.game import GameConfig, GameResult, TickRecord, TickRows
 from soccerlog.sim.world import World
 
@@ -114,17 +115,46 @@ class _BatchWriter:
         self._prev_has = (False, False)
 
     def write(self, b: _Batch) -> None:
-        w = self._writer
-        if len(b.ticks):
-            self._write_ticks(b)
-        if b.decisions is not None:
-            w.write_decisions(b.decisions)
-        for name, data, media_type in b.attachments:
-            w.attach(name, data, media_type)
-        w.flush()
+        self.write_all([b])
 
-    def _write_ticks(self, b: _Batch) -> None:
+    def write_all(self, batches: Sequence[_Batch]) -> None:
+        """Write `batches` in order, each flushed as its own chunks, with their ticks scored in one call (a writer
+        that has fallen behind catches up at numpy's pace, not at 200 ticks a call): the bytes of writing them
+        one by one, since every metric and reward is a function of its tick (and possession of the one before)."""
         w = self._writer
+        scored = self._score([b for b in batches if len(b.ticks)])
+        start = 0
+        for b in batches:
+            if len(b.ticks):
+                self._write_ticks(b, scored, start=start)
+                start += len(b.ticks)
+            if b.decisions is not None:
+                w.write_decisions(b.decisions)
+            for name, data, media_type in b.attachments:
+                w.attach(name, data, media_type)
+            w.flush()
+
+    def _score(self, batches: Sequence[_Batch]) -> ScoredTicks | None:
+        if not batches:
+            return None
+        ticks = np.concatenate([b.ticks for b in batches])
+        state = np.concatenate([b.state for b in batches])
+        goals = [(e.tick, str(e.detail["side"])) for b in batches for e in b.events if e.kind == "goal"]
+        scored = score_ticks(
+            state[:, 4:].reshape(len(ticks), 10, 5)[:, :, 0:2],
+            state[:, 0:2],
+            goal_codes(ticks, goals),
+            weights=self._weights,
+            params=self._params,
+            prev_has=self._prev_has,
+        )
+        self._prev_has = scored.metrics.last_has
+        return scored
+
+    def _write_ticks(self, b: _Batch, scored: ScoredTicks | None, *, start: int) -> None:
+        assert scored is not None
+        w = self._writer
+        ticks = slice(start, start + len(b.ticks))
         for e in b.events:
             w.write_event(e)
         robots = b.state[:, 4:].reshape(len(b.ticks), 10, 5)
@@ -150,23 +180,15 @@ class _BatchWriter:
                 state=c[:, :, 4].astype(np.int64),
             )
         )
-        goals = [(e.tick, str(e.detail["side"])) for e in b.events if e.kind == "goal"]
-        scored = score_ticks(
-            robots[:, :, 0:2],
-            b.state[:, 0:2],
-            goal_codes(b.ticks, goals),
-            weights=self._weights,
-            params=self._params,
-            prev_has=self._prev_has,
-        )
-        self._prev_has = scored.metrics.last_has
         for side in SIDES:
-            values, possession = scored.metrics.values(side), scored.metrics.possession(side)
+            values, possession = scored.metrics.values(side)[ticks], scored.metrics.possession(side)[ticks]
             w.write_metrics(side, MetricArrays(tick=b.ticks, values=values, possession=possession))
-            immediate, delayed, total = scored.immediate[side], scored.delayed[side], scored.total(side)
+            immediate, delayed = scored.immediate[side][ticks], scored.delayed[side][ticks]
+            total = immediate + delayed  # ScoredTicks.total of these ticks
             if self._variant is not None:  # the immediate channel holds the shaped part, delayed the goal part
+                phi = immediate
                 immediate, delayed = self._variant.apply(immediate, delayed, self._phi[side])
-                self._phi[side] = float(scored.immediate[side][-1])
+                self._phi[side] = float(phi[-1])
                 total = immediate + delayed
             w.write_rewards(side, RewardArrays(tick=b.ticks, immediate=immediate, delayed=delayed, total=total))
 
@@ -176,6 +198,10 @@ class _BatchWriter:
                 self._writer.write_event(end_event)
         finally:
             self._writer.close()
+
+
+#: The most batches a writer process that has fallen behind takes in one `write_all` (30 batches: 5 minutes of game)
+CATCH_UP_BATCHES = 30
 
 
 def _writer_process(conn: Connection, parent_end: Connection, setup: _WriterSetup) -> None:
@@ -202,13 +228,25 @@ def _serve(conn: Connection, setup: _WriterSetup) -> int:
         return 1
     conn.send(("ready", None))
     try:
+        message: tuple[str, Any] | None = None
         while True:
             try:
-                kind, payload = conn.recv()
+                kind, payload = message if message is not None else conn.recv()
             except EOFError:
                 return 1  # the game process is gone: leave the log unfinished, as after a crash
+            message = None
             if kind == "batch":
-                bw.write(payload)
+                batches = [payload]  # and the batches waiting behind it, written at once (write_all)
+                while len(batches) < CATCH_UP_BATCHES and conn.poll():
+                    try:
+                        message = conn.recv()
+                    except EOFError:
+                        break  # the batches in hand are written; the next recv says the game process is gone
+                    if message[0] != "batch":
+                        break
+                    batches.append(message[1])
+                    message = None
+                bw.write_all(batches)
             else:
                 bw.close(payload)
                 conn.send(("closed", None))

@@ -158,10 +158,10 @@ def test_train_says_where_the_ticks_are_after_a_failed_write(
 ) -> None:
     from soccerlog.logs.recording import _BatchWriter
 
-    def full_disk(self: _BatchWriter, batch: object) -> None:
+    def full_disk(self: _BatchWriter, batches: object) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(_BatchWriter, "write", full_disk)
+    monkeypatch.setattr(_BatchWriter, "write_all", full_disk)
     out = tmp_path / "t.mcap"
     line = _error(capsys, ["train", "--seconds", "30", "--quiet", "-o", str(out)], code=1)
     assert line == (

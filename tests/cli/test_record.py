@@ -256,10 +256,10 @@ def test_a_failing_disk_is_a_one_line_error(
 ) -> None:
     from soccerlog.logs.recording import _BatchWriter
 
-    def full_disk(self: _BatchWriter, batch: object) -> None:
+    def full_disk(self: _BatchWriter, batches: object) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(_BatchWriter, "write", full_disk)
+    monkeypatch.setattr(_BatchWriter, "write_all", full_disk)
     out = tmp_path / "g.mcap"
     assert main(["record", "--seconds", "30", "--quiet", "-o", str(out)]) == 1
     err = capsys.readouterr().err

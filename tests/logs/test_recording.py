@@ -3,9 +3,11 @@ change nothing; a failing writer is an error, not a hang."""
 
 from __future__ import annotations
 
+import dataclasses
 import multiprocessing
 import subprocess
 import sys
+from collections.abc import Sequence
 from pathlib import Path
 
 import polars as pl
@@ -17,10 +19,10 @@ from recorder import schema
 from soccerlog.cli.main import main
 from soccerlog.infra.errors import UserError
 from soccerlog.infra.outputs import partial_path
-from soccerlog.logs.recording import RecordingSink, _BatchWriter, _WriterSetup, background_writing_available
+from soccerlog.logs.recording import RecordingSink, _Batch, _BatchWriter, _WriterSetup, background_writing_available
 from soccerlog.play.game import GameConfig, play_game
 from soccerlog.scoring.metrics import METRIC_NAMES, Possession
-from soccerlog.scoring.reward import SIDES
+from soccerlog.scoring.reward import SIDES, RewardVariant
 
 
 def test_log_format_names_match_the_metrics_module() -> None:
@@ -67,6 +69,44 @@ def test_writer_process_writes_the_same_bytes(tmp_path: Path) -> None:
     assert multiprocessing.active_children() == []  # the writer process was joined
 
 
+@pytest.mark.parametrize(
+    "variant", [None, RewardVariant(goal_weight=5.0, shaping="potential")], ids=["paper", "potential"]
+)
+def test_batches_written_at_once_give_the_bytes_of_batches_written_one_by_one(
+    *, tmp_path: Path, monkeypatch: pytest.MonkeyPatch, variant: RewardVariant | None
+) -> None:
+    """A writer process that has fallen behind writes the batches waiting for it in one `write_all` (their ticks
+    scored in one call): possession's carry, the goals, and the potential's carry across batches as one by one."""
+    batches: list[_Batch] = []
+    setups: list[_WriterSetup] = []
+    real_init, real_write_all = _BatchWriter.__init__, _BatchWriter.write_all
+
+    def keep_setup(self: _BatchWriter, setup: _WriterSetup) -> None:
+        setups.append(setup)
+        real_init(self, setup)
+
+    def keep_batches(self: _BatchWriter, given: Sequence[_Batch]) -> None:
+        batches.extend(given)
+        real_write_all(self, given)
+
+    monkeypatch.setattr(_BatchWriter, "__init__", keep_setup)
+    monkeypatch.setattr(_BatchWriter, "write_all", keep_batches)
+    config = GameConfig("sibhetero", "basic", seconds=60.0, seed=4)
+    result = play_game(config, sinks=[RecordingSink(tmp_path / "g.mcap", background=False, variant=variant)])
+    monkeypatch.undo()
+    assert result.score_west + result.score_east >= 2 and len(batches) == 6  # goals in more than one batch
+    logs = []
+    for name, groups in (("one-by-one", [[b] for b in batches]), ("at-once", [batches[:1], batches[1:4], batches[4:]])):
+        writer = _BatchWriter(dataclasses.replace(setups[0], path=tmp_path / f"{name}.mcap"))
+        for group in groups:
+            writer.write_all(group)
+        writer.close(None)
+        logs.append((tmp_path / f"{name}.mcap").read_bytes())
+    assert logs[0] == logs[1]
+    reread = recorder.open(tmp_path / "at-once.mcap")
+    assert reread.n_ticks == 1200 and reread.rewards("west").equals(recorder.open(tmp_path / "g.mcap").rewards("west"))
+
+
 def test_a_missing_output_folder_is_refused_before_the_game(tmp_path: Path) -> None:
     sink = RecordingSink(tmp_path / "missing-folder" / "g.mcap")
     with pytest.raises(UserError, match="does not exist"):
@@ -103,10 +143,10 @@ def test_a_finished_log_takes_its_name_and_an_existing_one_is_kept(tmp_path: Pat
 
 @needs_fork
 def test_writer_process_error_reaches_the_game(tmp_path: Path, monkeypatch: pytest.MonkeyPatch) -> None:
-    def broken(self: _BatchWriter, batch: object) -> None:
+    def broken(self: _BatchWriter, batches: object) -> None:
         raise OSError(28, "No space left on device")
 
-    monkeypatch.setattr(_BatchWriter, "write", broken)  # the forked writer inherits the patch
+    monkeypatch.setattr(_BatchWriter, "write_all", broken)  # the forked writer inherits the patch
     with pytest.raises(OSError, match="No space left"):
         play_game(GameConfig("brian", "null", seconds=30.0), sinks=[RecordingSink(tmp_path / "g.mcap")])
     assert multiprocessing.active_children() == []
