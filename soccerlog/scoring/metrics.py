@@ -328,6 +328,23 @@ def convex_hull_area_m2(team: np.ndarray) -> np.ndarray:
     return area.reshape(lead)
 
 
+def _stream_hulls(teams: np.ndarray) -> np.ndarray:
+    """``convex_hull_area_m2`` of ``teams (K, S, T, N, 2)`` (K teams, S streams of T ticks), flattened to
+    ``(K, S * T)``, computed once for a stream whose team stands exactly where stream 0's does (a learner's
+    counterfactual moves its own team only): each set's area is its own, whatever the batch."""
+    k, n_streams, t = teams.shape[:3]
+    blocks = [(team, s) for team in range(k) for s in range(n_streams)]
+    first = {
+        (team, s): (team, 0) if s > 0 and np.array_equal(teams[team, s], teams[team, 0]) else (team, s)
+        for team, s in blocks
+    }
+    distinct = [b for b in blocks if first[b] == b]
+    areas = convex_hull_area_m2(np.stack([teams[b] for b in distinct]))  # (len(distinct), T)
+    row = {b: i for i, b in enumerate(distinct)}
+    out = np.stack([areas[row[first[b]]] for b in blocks])  # (K * S, T)
+    return out.reshape(k, n_streams * t)
+
+
 def has_ball(team: np.ndarray, ball: np.ndarray, radius_m: float) -> np.ndarray:
     """``(T,)`` bool: some robot of ``team (T, 5, 2)`` within ``radius_m`` of ``ball (T, 2)``."""
     return np.asarray(within(team, ball, radius_m).any(axis=-1))
@@ -425,7 +442,7 @@ def compute_metrics_streams(
     sep = _separation_blocks(ax, ay, bx, by, ox, oy, count=True) / _SEP_MAX  # (2, 3, N)
     sw, se = sep[0].T, sep[1].T  # A = west / A = east: (N, 3) with columns ball, west goal, east goal
 
-    hull_w, hull_e = convex_hull_area_m2(np.stack([w, e])) / params.field_area_m2
+    hull_w, hull_e = _stream_hulls(np.stack([w, e]).reshape(2, n_streams, t, 5, 2)) / params.field_area_m2
 
     has_w = has_ball(w, ball, params.possession_radius_m).reshape(n_streams, t)
     has_e = has_ball(e, ball, params.possession_radius_m).reshape(n_streams, t)
