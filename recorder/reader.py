@@ -505,6 +505,11 @@ class Log:
         return [a.name for a in self._index.attachments]
 
     @property
+    def attachment_media_types(self) -> dict[str, str]:
+        """Name -> media type of every attachment the log indexes (`attachments` has the data that reads back)."""
+        return {a.name: a.media_type for a in self._index.attachments}
+
+    @property
     def attachments(self) -> dict[str, bytes]:
         """Name -> data of every attachment whose CRC checks out."""
         out: dict[str, bytes] = {}

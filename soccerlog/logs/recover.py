@@ -25,7 +25,8 @@ def copy_log(
     *,
     rewards: Mapping[str, RewardArrays] | None = None,
 ) -> None:
-    """Write every readable channel, event and attachment of `log` to a new log at `out` under `config`;
+    """Write every readable channel, event and attachment (with its media type) of `log` to a new log at `out`
+    under `config`;
     `rewards` (side -> arrays) replaces the reward channels."""
     with recorder.LogWriter(out, config=config, start_time_ns=log.start_time_ns, tick_ns=log.tick_ns) as writer:
         if log.has(schema.TOPIC_STATE):
@@ -47,8 +48,9 @@ def copy_log(
             writer.write_generations(log.generations())
         for event in log.events:
             writer.write_event(event)
+        media_types = log.attachment_media_types
         for name, data in log.attachments.items():
-            writer.attach(name, data, "application/octet-stream")
+            writer.attach(name, data, media_types[name])
 
 
 def recover_log(log: recorder.Log, out: str | os.PathLike[str]) -> Damage:
