@@ -37,7 +37,7 @@ import math
 from enum import IntEnum
 from typing import Final
 
-from soccerlog.sim.exact import hypot
+from soccerlog.sim.exact import hypot, hypot_lt
 from soccerlog.sim.types import Command, Observation, Vec, command
 from soccerlog.teams.geometry import add, angle, angle_between, extend, norm, norm_le, scale, sub, unit, with_length
 
@@ -98,8 +98,10 @@ def fear(o: Observation, *, opponents: bool = True) -> Vec:
     walls within FEAR_WALL_M of my rim; each grows linearly from 0 at the edge to 1 at contact."""
     fx = fy = 0.0
     for vx, vy in o.mates + o.opponents if opponents else o.mates:
+        if not hypot_lt(vx, vy, FEAR_M):  # most robots are farther: no exact length needed for them
+            continue
         r = hypot(vx, vy)
-        if 0.0 < r < FEAR_M:
+        if r > 0.0:
             k = (FEAR_M - r) / (FEAR_M * r)
             fx -= vx * k
             fy -= vy * k

@@ -32,7 +32,7 @@ from typing import Final
 import numpy as np
 
 from soccerlog.learn.actions import BALL_ACTIONS, ROBOT_RADIUS_M, act
-from soccerlog.sim.exact import hypot
+from soccerlog.sim.exact import hypot_lt
 from soccerlog.sim.types import Command, Observation, command
 from soccerlog.teams import sibhetero
 from soccerlog.teams.geometry import extend
@@ -118,8 +118,8 @@ class LearnerControl:
         last = self._last_xy[j]
         self._last_xy[j] = o.position
         if last is not None and self._last_speed[j] >= STUCK_SPEED and self._escape_left[j] == 0:
-            moved = hypot(o.position[0] - last[0], o.position[1] - last[1])
-            self._stuck[j] = self._stuck[j] + 1 if moved < STUCK_MOVE_M else 0
+            moved_little = hypot_lt(o.position[0] - last[0], o.position[1] - last[1], STUCK_MOVE_M)
+            self._stuck[j] = self._stuck[j] + 1 if moved_little else 0
         else:
             self._stuck[j] = 0
         if self._stuck[j] >= STUCK_TICKS:
