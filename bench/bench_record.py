@@ -23,10 +23,15 @@ from soccerlog.play.game import GameConfig, play_game
 
 
 class TimedSink:
-    """A RecordingSink whose calls are timed (the recording work done inside the game loop)."""
+    """A RecordingSink whose calls are timed (the recording work done inside the game loop, but for the ticks
+    the compiled loop packs into `rows` itself: the sink's calls are its start, each full batch and its end)."""
 
     def __init__(self, sink: RecordingSink) -> None:
         self.sink, self.seconds = sink, 0.0
+        self.rows = sink.rows  # the game loop fills the sink's rows and calls batch_full
+
+    def batch_full(self) -> None:
+        self._timed(self.sink.batch_full)
 
     def _timed(self, method: Any, *args: Any) -> None:
         t0 = time.perf_counter()
