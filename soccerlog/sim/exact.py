@@ -8,7 +8,7 @@ sum with compensation, one square root and one differential correction), so it r
 without leaving C. The scaling power of two is found by halving and doubling (exact for normal
 numbers) instead of `frexp`; zero, subnormal, infinite and NaN inputs go to `math.hypot` itself.
 
-`hypot_order(x, y, r)` places `math.hypot(x, y)` against r (below, equal, above, unordered) without the
+`hypot_lt`, `hypot_le` and `hypot_gt` place `math.hypot(x, y)` against r (below, equal, above, unordered) without the
 exact arithmetic when the plain `sqrt(x*x + y*y)` is far enough from r that both must fall on the same
 side: the plain root is within 2.1 units of the last place of the true length (4.7e-16 of it), CPython's
 hypot within one unit, and the margin is 1e-14 of r; closer than that, or out of the range where the
@@ -33,15 +33,16 @@ from typing import Final
 TWO_PI: Final = 2.0 * math.pi
 _SPLIT: Final = 134217729.0  # Veltkamp's constant, 2**27 + 1
 _SMALLEST_NORMAL: Final = 2.2250738585072014e-308
-#: hypot_order's fast answer: r's factors outside of which the plain root and CPython's hypot agree on the side,
-#: and the ranges of squared lengths and of r where the plain root keeps that accuracy (no underflow, no overflow)
+#: hypot_order_arithmetic's fast answer: r's factors outside of which the plain root and CPython's hypot agree on
+#: the side, and the ranges of squared lengths and of r where the plain root keeps that accuracy (no underflow or
+#: overflow)
 _BELOW: Final = 1.0 - 1e-14
 _ABOVE: Final = 1.0 + 1e-14
 _SQUARE_MIN: Final = 1e-280
 _SQUARE_MAX: Final = 1e280
 _RADIUS_MIN: Final = 1e-140
 _RADIUS_MAX: Final = 1e140
-#: hypot_order's answers
+#: hypot_order_arithmetic's answers
 BELOW: Final = -1
 EQUAL: Final = 0
 ABOVE: Final = 1
@@ -151,24 +152,22 @@ def hypot_order_arithmetic(x: float, y: float, r: float) -> int:
     return _order(hypot_arithmetic(x, y), r)
 
 
-def hypot_order(x: float, y: float, r: float) -> int:
-    """Where `math.hypot(x, y)` lies against `r` (BELOW, EQUAL, ABOVE, UNORDERED): `hypot_order_arithmetic` when
-    compiled, the math module's hypot compared in pure Python."""
-    if COMPILED:
-        return hypot_order_arithmetic(x, y, r)
-    return _order(math.hypot(x, y), r)
-
-
 def hypot_lt(x: float, y: float, r: float) -> bool:
-    """`math.hypot(x, y) < r`, the same answer."""
-    return hypot_order(x, y, r) == BELOW
+    """`math.hypot(x, y) < r`, the same answer (`hypot_order_arithmetic` when compiled)."""
+    if COMPILED:
+        return hypot_order_arithmetic(x, y, r) == BELOW
+    return math.hypot(x, y) < r
 
 
 def hypot_le(x: float, y: float, r: float) -> bool:
     """`math.hypot(x, y) <= r`, the same answer."""
-    return hypot_order(x, y, r) <= EQUAL  # BELOW or EQUAL
+    if COMPILED:
+        return hypot_order_arithmetic(x, y, r) <= EQUAL  # BELOW or EQUAL
+    return math.hypot(x, y) <= r
 
 
 def hypot_gt(x: float, y: float, r: float) -> bool:
     """`math.hypot(x, y) > r`, the same answer."""
-    return hypot_order(x, y, r) == ABOVE
+    if COMPILED:
+        return hypot_order_arithmetic(x, y, r) == ABOVE
+    return math.hypot(x, y) > r
