@@ -1,6 +1,6 @@
 """Named metric sets: the paper's twelve (``paper12``, the default) and ``extended``, the twelve plus two
 metrics of position only (the paper's future work: "form completely new metrics out of only the position
-information"; docs/learning.md "Metrics past the twelve", docs/metrics-extended.md).
+information"; docs/learning.md "Metrics past the twelve", docs/metrics.md).
 
 A metric set names the columns of a values array and of a weight vector, in order; the extended set's
 first twelve columns are the paper's twelve, so a twelve-column array is the extended array's left part.
