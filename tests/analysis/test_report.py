@@ -93,6 +93,8 @@ def test_report_of_a_ga_run(tmp_path, ga_run):
     per_gen = next(t for t in tables(rep) if "best_so_far" in t.columns)
     assert np.allclose(per_gen["best"].to_numpy(), gen.best) and np.allclose(per_gen["mean"].to_numpy(), gen.mean)
     assert np.allclose(per_gen["best_so_far"].to_numpy(), gen.best_so_far)
+    settings = next(t for t in tables(rep) if "setting" in t.columns)
+    assert settings.columns == ["setting", "value"] and "population" in settings["setting"].to_list()
     best = next(t for t in tables(rep) if "weight" in t.columns)
     expect = json.loads((ga_run / "best.json").read_text())
     assert dict(zip(best["metric"], best["weight"], strict=True)) == expect

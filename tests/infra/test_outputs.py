@@ -4,6 +4,7 @@ renamed when whole; never over an input."""
 from __future__ import annotations
 
 import os
+import re
 import subprocess
 import sys
 from pathlib import Path
@@ -19,6 +20,7 @@ from soccerlog.infra.outputs import (
     lock_partial,
     locked_dir,
     partial_path,
+    writable_folder,
 )
 
 
@@ -198,3 +200,15 @@ def test_every_rename_onto_an_output_syncs_the_file_before_and_its_folder_after(
     outputs.commit(tmp_path / "c.partial", tmp_path / "c")
     assert calls == [f"file:{tmp_path / 'c.partial'}", "rename", "folder"]
     assert (tmp_path / "a.txt").read_text() == "whole" and (tmp_path / "b.bin").read_bytes() == b"x"
+
+
+def test_writable_folder_says_what_is_wrong_with_the_path(tmp_path: Path) -> None:
+    """The env's record_dir and the like: an empty path and a file in the way are named in the message."""
+    with pytest.raises(UserError, match=r"^record_dir: must be a folder path, got ' '$"):
+        writable_folder(" ", "record_dir")
+    a_file = tmp_path / "notes.txt"
+    a_file.write_text("kept")
+    with pytest.raises(UserError, match=rf"^record_dir: {re.escape(str(a_file))} exists and is not a folder$"):
+        writable_folder(a_file, "record_dir")
+    assert a_file.read_text() == "kept"
+    assert writable_folder(tmp_path / "a" / "b", "record_dir").is_dir()
