@@ -380,13 +380,54 @@ def _enum(
         v.number = number
 
 
+def _proto_file(name: str) -> descriptor_pb2.FileDescriptorProto:
+    """An empty proto3 file of the format's package."""
+    fd = descriptor_pb2.FileDescriptorProto()
+    fd.name = name
+    fd.package = PACKAGE
+    fd.syntax = "proto3"
+    return fd
+
+
+def _evolve_file(name: str, metric_names: Sequence[str], *, suffix: str) -> descriptor_pb2.FileDescriptorProto:
+    """A GA run log's messages over `metric_names`, each message's name ending in `suffix`."""
+    fd = _proto_file(name)
+    weights = f"MetricWeights{suffix}"
+    _message(fd, weights, [(m, "double") for m in metric_names])
+    _message(
+        fd,
+        f"EvolveIndividual{suffix}",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("index", "fixed32"),
+            ("weights", weights),
+            ("fitness", "double"),
+            ("train_seed", "fixed64"),
+        ],
+    )
+    _message(
+        fd,
+        f"EvolveGeneration{suffix}",
+        [
+            ("tick", "fixed64"),
+            ("t", "double"),
+            ("best", "double"),
+            ("mean", "double"),
+            ("std", "double"),
+            ("best_so_far", "double"),
+            ("best_weights", weights),
+            ("best_generation", "fixed32"),
+            ("best_index", "fixed32"),
+        ],
+    )
+    return fd
+
+
 @cache
 def file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     """The schema of every soccerlog message, as a proto3 file descriptor."""
-    fd = descriptor_pb2.FileDescriptorProto()
-    fd.name = PROTO_FILE_NAME
-    fd.package = PACKAGE
-    fd.syntax = "proto3"
+    fd = _proto_file(PROTO_FILE_NAME)
     _enum(fd, "Team", ("WEST", "EAST"))
     _message(fd, "Ball", [("x", "double"), ("y", "double"), ("vx", "double"), ("vy", "double")])
     _message(
@@ -473,10 +514,7 @@ def file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
 @cache
 def learner_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     """The schema of the learner's messages, a proto3 file of its own (no dependencies)."""
-    fd = descriptor_pb2.FileDescriptorProto()
-    fd.name = LEARNER_PROTO_FILE_NAME
-    fd.package = PACKAGE
-    fd.syntax = "proto3"
+    fd = _proto_file(LEARNER_PROTO_FILE_NAME)
     _message(
         fd,
         "LearnerDecision",
@@ -498,49 +536,14 @@ def learner_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
 @cache
 def evolve_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     """The schema of a GA run log's messages, a proto3 file of its own (no dependencies)."""
-    fd = descriptor_pb2.FileDescriptorProto()
-    fd.name = EVOLVE_PROTO_FILE_NAME
-    fd.package = PACKAGE
-    fd.syntax = "proto3"
-    _message(fd, "MetricWeights", [(name, "double") for name in METRIC_NAMES])
-    _message(
-        fd,
-        "EvolveIndividual",
-        [
-            ("tick", "fixed64"),
-            ("t", "double"),
-            ("index", "fixed32"),
-            ("weights", "MetricWeights"),
-            ("fitness", "double"),
-            ("train_seed", "fixed64"),
-        ],
-    )
-    _message(
-        fd,
-        "EvolveGeneration",
-        [
-            ("tick", "fixed64"),
-            ("t", "double"),
-            ("best", "double"),
-            ("mean", "double"),
-            ("std", "double"),
-            ("best_so_far", "double"),
-            ("best_weights", "MetricWeights"),
-            ("best_generation", "fixed32"),
-            ("best_index", "fixed32"),
-        ],
-    )
-    return fd
+    return _evolve_file(EVOLVE_PROTO_FILE_NAME, METRIC_NAMES, suffix="")
 
 
 @cache
 def metrics_extended_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     """The extended metric set's metrics message, a proto3 file of its own (no dependencies: its enums are
     nested copies of log.proto's, the same numbers)."""
-    fd = descriptor_pb2.FileDescriptorProto()
-    fd.name = METRICS_EXTENDED_PROTO_FILE_NAME
-    fd.package = PACKAGE
-    fd.syntax = "proto3"
+    fd = _proto_file(METRICS_EXTENDED_PROTO_FILE_NAME)
     names = METRIC_SETS["extended"]
     metrics = _message(
         fd,
@@ -558,39 +561,7 @@ def metrics_extended_file_descriptor_proto() -> descriptor_pb2.FileDescriptorPro
 @cache
 def evolve_extended_file_descriptor_proto() -> descriptor_pb2.FileDescriptorProto:
     """A GA run log's messages over the extended metric set, a proto3 file of its own."""
-    fd = descriptor_pb2.FileDescriptorProto()
-    fd.name = EVOLVE_EXTENDED_PROTO_FILE_NAME
-    fd.package = PACKAGE
-    fd.syntax = "proto3"
-    _message(fd, "MetricWeightsExtended", [(name, "double") for name in METRIC_SETS["extended"]])
-    _message(
-        fd,
-        "EvolveIndividualExtended",
-        [
-            ("tick", "fixed64"),
-            ("t", "double"),
-            ("index", "fixed32"),
-            ("weights", "MetricWeightsExtended"),
-            ("fitness", "double"),
-            ("train_seed", "fixed64"),
-        ],
-    )
-    _message(
-        fd,
-        "EvolveGenerationExtended",
-        [
-            ("tick", "fixed64"),
-            ("t", "double"),
-            ("best", "double"),
-            ("mean", "double"),
-            ("std", "double"),
-            ("best_so_far", "double"),
-            ("best_weights", "MetricWeightsExtended"),
-            ("best_generation", "fixed32"),
-            ("best_index", "fixed32"),
-        ],
-    )
-    return fd
+    return _evolve_file(EVOLVE_EXTENDED_PROTO_FILE_NAME, METRIC_SETS["extended"], suffix="Extended")
 
 
 _PROTO_FILES = {
